@@ -1,0 +1,1 @@
+//! Figures of the wheel-rail toolkit (work in progress).

@@ -1,0 +1,1 @@
+//! Amplitude spectra and peak detection (work in progress).

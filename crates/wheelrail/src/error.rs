@@ -1,0 +1,193 @@
+//! Error types of the library.
+//!
+//! Every error names the value that was wrong and the rule it broke, or, for an integration
+//! failure, the time, the state and the tolerances at which it happened.
+
+use serde::Serialize;
+use std::fmt;
+
+/// A pair of integration tolerances: the local error of each component `i` is kept below
+/// `atol + rtol * |y_i|` (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4, Eq. 4.10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+impl Tolerances {
+    /// Builds a checked pair.
+    ///
+    /// ```
+    /// use wheelrail::Tolerances;
+    /// let tol = Tolerances::new(1e-9, 1e-12).unwrap();
+    /// assert_eq!(tol.rtol, 1e-9);
+    /// assert!(Tolerances::new(-1.0, 1e-12).is_err());
+    /// ```
+    pub fn new(rtol: f64, atol: f64) -> Result<Self, ParamError> {
+        let tol = Tolerances { rtol, atol };
+        tol.validate()?;
+        Ok(tol)
+    }
+
+    /// Checks that `rtol` lies in [1e-15, 1) and `atol` in [0, ∞), both finite, and that
+    /// they are not both zero.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_finite("rtol", self.rtol)?;
+        check_finite("atol", self.atol)?;
+        if !(1e-15..1.0).contains(&self.rtol) {
+            return Err(ParamError::new(
+                "rtol",
+                self.rtol,
+                "must lie in [1e-15, 1): below 1e-15 the error estimate is rounding noise",
+            ));
+        }
+        if self.atol < 0.0 {
+            return Err(ParamError::new("atol", self.atol, "must be >= 0"));
+        }
+        Ok(())
+    }
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            rtol: 1e-9,
+            atol: 1e-12,
+        }
+    }
+}
+
+impl fmt::Display for Tolerances {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "rtol = {:e}, atol = {:e}", self.rtol, self.atol)
+    }
+}
+
+/// A value that breaks a rule: a parameter out of its physical range, a non-finite number,
+/// an option out of bounds.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid value {value} for `{name}`: {rule}")]
+pub struct ParamError {
+    /// The name of the value, as the user spells it.
+    pub name: String,
+    /// The offending value.
+    pub value: f64,
+    /// The rule it breaks.
+    pub rule: String,
+}
+
+impl ParamError {
+    /// Builds an error for `name = value` breaking `rule`.
+    pub fn new(name: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
+        ParamError {
+            name: name.into(),
+            value,
+            rule: rule.into(),
+        }
+    }
+}
+
+/// Fails unless `value` is finite.
+pub fn check_finite(name: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, value, "must be a finite number"))
+    }
+}
+
+/// Fails unless `value` is finite and `> 0`.
+pub fn check_positive(name: &str, value: f64) -> Result<(), ParamError> {
+    check_finite(name, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, value, "must be > 0"))
+    }
+}
+
+/// Fails unless `value` is finite and `>= 0`.
+pub fn check_non_negative(name: &str, value: f64) -> Result<(), ParamError> {
+    check_finite(name, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, value, "must be >= 0"))
+    }
+}
+
+/// Fails unless `value` is finite and lies in `[lo, hi]`.
+pub fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    check_finite(name, value)?;
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            name,
+            value,
+            format!("must lie in [{lo}, {hi}]"),
+        ))
+    }
+}
+
+/// Why an integration stopped before reaching its end time.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    /// More step attempts than allowed.
+    #[error("maximum step count {max_steps} exceeded at t = {t} (state {state:?}; {tol})")]
+    MaxSteps {
+        /// The limit.
+        max_steps: u64,
+        /// Time reached.
+        t: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+        /// Tolerances in force.
+        tol: Tolerances,
+    },
+    /// The step size fell below what the floating-point time can resolve.
+    #[error("step size {h:e} underflowed at t = {t} (state {state:?}; {tol})")]
+    StepSizeUnderflow {
+        /// Time reached.
+        t: f64,
+        /// The rejected step size.
+        h: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+        /// Tolerances in force.
+        tol: Tolerances,
+    },
+    /// The state or its derivative became infinite or NaN and step-size reduction did not help.
+    #[error("non-finite state or derivative at t = {t} (state {state:?}; {tol})")]
+    NonFinite {
+        /// Time reached.
+        t: f64,
+        /// Last finite state.
+        state: Vec<f64>,
+        /// Tolerances in force.
+        tol: Tolerances,
+    },
+    /// Switching events accumulate (Zeno behaviour, e.g. a rigid impact chattering to rest).
+    #[error(
+        "chattering at t = {t}: {events} switching events within {window:e} time units \
+         (state {state:?}; {tol}); impacts accumulate, e.g. a rigid stop with the body \
+         coming to rest on it"
+    )]
+    Chattering {
+        /// Time of the last event.
+        t: f64,
+        /// Number of events counted.
+        events: usize,
+        /// Length of the time window they fell in.
+        window: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+        /// Tolerances in force.
+        tol: Tolerances,
+    },
+    /// An input to the integrator was invalid.
+    #[error(transparent)]
+    Invalid(#[from] ParamError),
+}

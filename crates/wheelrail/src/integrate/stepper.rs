@@ -1,0 +1,459 @@
+//! One Runge-Kutta step of each method, its error estimate, and step-size control
+//! (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4 and the codes DOPRI5/DOP853).
+
+use super::Method;
+use super::dense::{MAX_COEFFS, Polynomial};
+use super::tableau::{
+    DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_DENSE,
+    DP5_ERROR, QUINTIC_HERMITE, RK4, Tableau,
+};
+use crate::error::Tolerances;
+use crate::system::PiecewiseSmooth;
+
+/// Stage storage and the results of the last step attempt.
+#[derive(Debug, Clone)]
+pub(crate) struct Work<const N: usize> {
+    /// Stage derivatives; `k[0]` is `f(t0, y0)`.
+    pub k: [[f64; N]; 16],
+    /// Proposed new state.
+    pub y1: [f64; N],
+    /// `f(t0 + h, y1)`, valid once [`finish_step`] ran.
+    pub f1: [f64; N],
+    /// RK4 step doubling: state and derivative at the half step.
+    pub y_half: [f64; N],
+    pub f_half: [f64; N],
+}
+
+impl<const N: usize> Work<N> {
+    pub fn new() -> Self {
+        Work {
+            k: [[0.0; N]; 16],
+            y1: [0.0; N],
+            f1: [0.0; N],
+            y_half: [0.0; N],
+            f_half: [0.0; N],
+        }
+    }
+}
+
+/// Scaled RMS norm of `e`, with scale `atol + rtol * max(|y0|, |y1|)`.
+#[inline]
+fn error_norm<const N: usize>(e: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: Tolerances) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        let r = e[i] / sc;
+        s += r * r;
+    }
+    (s / N as f64).sqrt()
+}
+
+/// Stages `1..S` of tableau `tab` for a step of size `h` from `(t, y)`, reading and
+/// writing `k` (whose first `S` rows are used); `k[0]` must hold `f(t, y)`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stages<Sys: PiecewiseSmooth<N>, const N: usize, const S: usize>(
+    sys: &Sys,
+    mode: Sys::Mode,
+    tab: &Tableau<S>,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    k: &mut [[f64; N]; 16],
+) {
+    for i in 1..S {
+        let mut yi = *y;
+        // No test for zero coefficients: a multiply is cheaper than a branch here.
+        for j in 0..i {
+            let ha = h * tab.a[i][j];
+            for n in 0..N {
+                yi[n] += ha * k[j][n];
+            }
+        }
+        let mut ki = [0.0; N];
+        sys.rhs(mode, t + tab.c[i] * h, &yi, &mut ki);
+        k[i] = ki;
+    }
+}
+
+/// `y + h Σ w_j k_j`.
+#[inline(always)]
+fn combine<const N: usize, const S: usize>(
+    y: &[f64; N],
+    h: f64,
+    w: &[f64; S],
+    k: &[[f64; N]; 16],
+) -> [f64; N] {
+    let mut out = *y;
+    for j in 0..S {
+        let hb = h * w[j];
+        for n in 0..N {
+            out[n] += hb * k[j][n];
+        }
+    }
+    out
+}
+
+/// Attempts one step; fills `work.y1` and returns the scaled error norm and the number of
+/// vector-field evaluations spent. `work.k[0]` must hold `f(t, y)`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
+    method: Method,
+    sys: &Sys,
+    mode: Sys::Mode,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    tol: Tolerances,
+    work: &mut Work<N>,
+) -> (f64, u64) {
+    match method {
+        Method::Dp5 => {
+            // Stages 1..=6; stage 6 is evaluated at y1 (first same as last).
+            stages(sys, mode, &DP5, t, y, h, &mut work.k);
+            work.y1 = combine(y, h, &DP5.b, &work.k);
+            let mut e = [0.0; N];
+            for n in 0..N {
+                let mut s = 0.0;
+                for j in 0..7 {
+                    s += DP5_ERROR[j] * work.k[j][n];
+                }
+                e[n] = h * s;
+            }
+            (error_norm(&e, y, &work.y1, tol), 6)
+        }
+        Method::Dop853 => {
+            stages(sys, mode, &DOP853, t, y, h, &mut work.k);
+            work.y1 = combine(y, h, &DOP853.b, &work.k);
+            // Hairer's combined estimate: |h| err5² / sqrt(err5² + 0.01 err3²), scaled RMS.
+            let (mut e5, mut e3) = (0.0, 0.0);
+            for n in 0..N {
+                let sc = tol.atol + tol.rtol * y[n].abs().max(work.y1[n].abs());
+                let (mut s5, mut s3) = (0.0, 0.0);
+                for j in 0..12 {
+                    s5 += DOP853_E5[j] * work.k[j][n];
+                    s3 += DOP853_E3[j] * work.k[j][n];
+                }
+                e5 += (s5 / sc) * (s5 / sc);
+                e3 += (s3 / sc) * (s3 / sc);
+            }
+            let deno = e5 + 0.01 * e3;
+            let err = if deno > 0.0 {
+                h.abs() * e5 / (deno * N as f64).sqrt()
+            } else {
+                0.0
+            };
+            (err, 11)
+        }
+        Method::Rk4 => {
+            // One full step.
+            let mut full = [[0.0; N]; 16];
+            full[0] = work.k[0];
+            stages(sys, mode, &RK4, t, y, h, &mut full);
+            let w = combine(y, h, &RK4.b, &full);
+            // Two half steps; the first keeps its stages in `work.k`.
+            let hh = 0.5 * h;
+            stages(sys, mode, &RK4, t, y, hh, &mut work.k);
+            work.y_half = combine(y, hh, &RK4.b, &work.k);
+            let mut fh = [0.0; N];
+            sys.rhs(mode, t + hh, &work.y_half, &mut fh);
+            work.f_half = fh;
+            let mut second = [[0.0; N]; 16];
+            second[0] = fh;
+            let yh = work.y_half;
+            stages(sys, mode, &RK4, t + hh, &yh, hh, &mut second);
+            work.y1 = combine(&yh, hh, &RK4.b, &second);
+            let mut e = [0.0; N];
+            for n in 0..N {
+                e[n] = (work.y1[n] - w[n]) / 15.0;
+            }
+            (error_norm(&e, y, &work.y1, tol), 10)
+        }
+    }
+}
+
+/// Completes an accepted step: `work.f1 = f(t + h, y1)`. Returns the evaluations spent.
+pub(crate) fn finish_step<Sys: PiecewiseSmooth<N>, const N: usize>(
+    method: Method,
+    sys: &Sys,
+    mode: Sys::Mode,
+    t1: f64,
+    work: &mut Work<N>,
+) -> u64 {
+    match method {
+        Method::Dp5 => {
+            work.f1 = work.k[6];
+            0
+        }
+        Method::Dop853 | Method::Rk4 => {
+            let mut f1 = [0.0; N];
+            sys.rhs(mode, t1, &work.y1, &mut f1);
+            work.f1 = f1;
+            if method == Method::Dop853 {
+                work.k[12] = f1;
+            }
+            1
+        }
+    }
+}
+
+/// Builds the dense output of an accepted (and finished) step. Returns the polynomial and
+/// the evaluations spent (DOP853 needs three more stages).
+pub(crate) fn dense_output<Sys: PiecewiseSmooth<N>, const N: usize>(
+    method: Method,
+    sys: &Sys,
+    mode: Sys::Mode,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    work: &Work<N>,
+) -> (Polynomial<N>, u64) {
+    let mut p = Polynomial {
+        h,
+        len: 0,
+        alternating: true,
+        r: [[0.0; N]; MAX_COEFFS],
+    };
+    // The first four nested coefficients are common to DP5 and DOP853 (Hermite part).
+    let hermite = |p: &mut Polynomial<N>| {
+        for n in 0..N {
+            let diff = work.y1[n] - y[n];
+            let bspl = h * work.k[0][n] - diff;
+            p.r[0][n] = y[n];
+            p.r[1][n] = diff;
+            p.r[2][n] = bspl;
+            p.r[3][n] = diff - h * work.f1[n] - bspl;
+        }
+    };
+    match method {
+        Method::Dp5 => {
+            hermite(&mut p);
+            for n in 0..N {
+                let mut s = 0.0;
+                for j in 0..7 {
+                    s += DP5_DENSE[j] * work.k[j][n];
+                }
+                p.r[4][n] = h * s;
+            }
+            p.len = 5;
+            (p, 0)
+        }
+        Method::Dop853 => {
+            hermite(&mut p);
+            let mut k = work.k;
+            for s in 0..3 {
+                let stage = 13 + s;
+                let mut yi = *y;
+                for j in 0..stage {
+                    let a = DOP853_EXTRA_A[s][j];
+                    if a != 0.0 {
+                        for n in 0..N {
+                            yi[n] += h * a * k[j][n];
+                        }
+                    }
+                }
+                let mut ki = [0.0; N];
+                sys.rhs(mode, t + DOP853_EXTRA_C[s] * h, &yi, &mut ki);
+                k[stage] = ki;
+            }
+            for (i, d) in DOP853_DENSE.iter().enumerate() {
+                for n in 0..N {
+                    let mut s = 0.0;
+                    for j in 0..16 {
+                        s += d[j] * k[j][n];
+                    }
+                    p.r[4 + i][n] = h * s;
+                }
+            }
+            p.len = 8;
+            (p, 3)
+        }
+        Method::Rk4 => {
+            let rows = [
+                *y,
+                scale(h, &work.k[0]),
+                work.y_half,
+                scale(h, &work.f_half),
+                work.y1,
+                scale(h, &work.f1),
+            ];
+            p.alternating = false;
+            p.len = 6;
+            for (row, basis) in rows.iter().zip(QUINTIC_HERMITE.iter()) {
+                for (j, &b) in basis.iter().enumerate() {
+                    if b != 0.0 {
+                        for n in 0..N {
+                            p.r[j][n] += b * row[n];
+                        }
+                    }
+                }
+            }
+            (p, 0)
+        }
+    }
+}
+
+fn scale<const N: usize>(h: f64, v: &[f64; N]) -> [f64; N] {
+    let mut out = *v;
+    for x in out.iter_mut() {
+        *x *= h;
+    }
+    out
+}
+
+/// log2(1e-4), the floor of the previous error in the PI controller.
+const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
+
+/// log2(x) for finite x > 0, to about 1e-4 absolute. The step-size controller needs its
+/// factor err^(1/(q+1)) only to a few digits (it multiplies it by a safety factor of 0.9),
+/// and libm's `pow` costs as much as one evaluation of the wheel-rail vector field.
+#[inline]
+fn approx_log2(x: f64) -> f64 {
+    let bits = x.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    // Mantissa m in [1, 2).
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    // log2(m) on [1, 2) through u = (m − 1)/(m + 1): log2 m = (2/ln 2)(u + u³/3 + u⁵/5 + u⁷/7).
+    let u = (m - 1.0) / (m + 1.0);
+    let u2 = u * u;
+    let series = u * (2.0 + u2 * (2.0 / 3.0 + u2 * (2.0 / 5.0 + u2 * (2.0 / 7.0))));
+    exponent as f64 + series * std::f64::consts::LOG2_E
+}
+
+/// 2^x for |x| < 1000, to about 1e-7 relative (see [`approx_log2`]).
+#[inline]
+fn approx_exp2(x: f64) -> f64 {
+    let x = x.clamp(-1000.0, 1000.0);
+    // floor(x) without a libm call: truncate, then step down for negative fractions.
+    let mut n = x as i64 as f64;
+    if n > x {
+        n -= 1.0;
+    }
+    let f = x - n;
+    // 2^f = e^(f ln 2) on [0, 1) by its Taylor series to degree 7.
+    let z = f * std::f64::consts::LN_2;
+    let p = 1.0
+        + z * (1.0
+            + z * (0.5
+                + z * (1.0 / 6.0
+                    + z * (1.0 / 24.0 + z * (1.0 / 120.0 + z * (1.0 / 720.0 + z / 5040.0))))));
+    p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
+}
+
+/// Step-size controller with Gustafsson's PI stabilisation, as in DOPRI5 and DOP853.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Controller {
+    expo: f64,
+    beta: f64,
+    safety: f64,
+    /// Smallest and largest factor by which one step may change the step size.
+    fac_min: f64,
+    fac_max: f64,
+    /// `err_old^beta` of the last accepted step.
+    err_old_beta: f64,
+}
+
+impl Controller {
+    pub fn new(method: Method) -> Self {
+        let (expo, beta, fac_min, fac_max) = match method {
+            // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10.
+            Method::Dp5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
+            // dop853.f: expo1 = 1/8 - 0.2 beta, fac1 = 0.333, fac2 = 6; we use the PI
+            // stabilisation beta = 0.04 (Hairer's default is 0), which removes most of the
+            // rejections on the oscillatory free flight of the wheel-rail model.
+            Method::Dop853 => (1.0 / 8.0 - 0.04 * 0.2, 0.04, 0.333, 6.0),
+            // Step doubling estimates the local error of order h^5.
+            Method::Rk4 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 5.0),
+        };
+        Controller {
+            expo,
+            beta,
+            safety: 0.9,
+            fac_min,
+            fac_max,
+            err_old_beta: 1e-4f64.powf(beta),
+        }
+    }
+
+    /// Next step size after an accepted step of size `h` with error `err <= 1`.
+    pub fn accept(&mut self, h: f64, err: f64, after_reject: bool) -> f64 {
+        // err^expo and max(err, 1e-4)^beta from one logarithm.
+        let log_err = approx_log2(err.max(1e-300));
+        let fac11 = approx_exp2(self.expo * log_err);
+        let fac =
+            (fac11 / self.err_old_beta / self.safety).clamp(1.0 / self.fac_max, 1.0 / self.fac_min);
+        self.err_old_beta = approx_exp2(self.beta * log_err.max(LOG2_1E_MINUS_4));
+        let h_new = h / fac;
+        if after_reject { h_new.min(h) } else { h_new }
+    }
+
+    /// Next step size after a rejected step of size `h` with error `err > 1`.
+    pub fn reject(&mut self, h: f64, err: f64) -> f64 {
+        let fac11 = approx_exp2(self.expo * approx_log2(err));
+        h / (fac11 / self.safety).min(1.0 / self.fac_min)
+    }
+}
+
+/// Initial step size by Hairer's `hinit` (HNW I, §II.4, "Starting step size").
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn initial_step<Sys: PiecewiseSmooth<N>, const N: usize>(
+    sys: &Sys,
+    mode: Sys::Mode,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    order: u32,
+    tol: Tolerances,
+    h_max: f64,
+) -> (f64, u64) {
+    let norm = |v: &[f64; N]| {
+        let mut s = 0.0;
+        for i in 0..N {
+            let sc = tol.atol + tol.rtol * y[i].abs();
+            s += (v[i] / sc).powi(2);
+        }
+        (s / N as f64).sqrt()
+    };
+    let dnf = norm(f0);
+    let dny = norm(y);
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        0.01 * dny / dnf
+    };
+    h = h.min(h_max);
+    let mut y1 = *y;
+    for i in 0..N {
+        y1[i] += h * f0[i];
+    }
+    let mut f1 = [0.0; N];
+    sys.rhs(mode, t + h, &y1, &mut f1);
+    let mut d = [0.0; N];
+    for i in 0..N {
+        d[i] = f1[i] - f0[i];
+    }
+    let der2 = norm(&d) / h;
+    let der12 = der2.max(dnf);
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / order as f64)
+    };
+    ((100.0 * h).min(h1).min(h_max), 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approximate_log_and_exp_are_accurate_enough_for_step_control() {
+        for &x in &[1e-300, 1e-20, 1e-4, 0.3, 1.0, 1.7, 42.0, 1e10, 1e300] {
+            assert!((approx_log2(x) - x.log2()).abs() < 2e-4, "log2 {x}");
+        }
+        for &x in &[-990.0, -30.5, -1.0, -0.01, 0.0, 0.5, 3.3, 100.0] {
+            let e = 2f64.powf(x);
+            assert!(((approx_exp2(x) - e) / e).abs() < 1e-6, "exp2 {x}");
+        }
+    }
+}

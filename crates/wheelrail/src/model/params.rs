@@ -1,0 +1,303 @@
+//! The dimensionless parameters of the wheel-rail model (paper Eq 8 and Eq 9), by name.
+
+use crate::error::{ParamError, check_finite, check_non_negative, check_positive, check_range};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The dimensionless parameter set of paper Eq 8.
+///
+/// Field names are those the CLI and config files use.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelRailParams {
+    /// Forcing frequency ω (dimensionless).
+    pub omega: f64,
+    /// Forcing phase τ (rad).
+    pub tau: f64,
+    /// Gap b between the wheel and the rail (contact while x1 > b).
+    pub b: f64,
+    /// Primary damping ratio ζ = C1 / (2 sqrt(K1 M1)).
+    pub zeta: f64,
+    /// Mass ratio μm = M2 / M1.
+    pub mu_m: f64,
+    /// Damping ratio μc2 = C2 / C1 (secondary suspension).
+    pub mu_c2: f64,
+    /// Damping ratio μc3 = C3 / C1 (rail contact).
+    pub mu_c3: f64,
+    /// Linear air-spring stiffness ratio μk21 = K21 / K1.
+    pub mu_k21: f64,
+    /// Cubic air-spring stiffness ratio μk22 = K22 / K1 (as the paper defines it).
+    pub mu_k22: f64,
+    /// Rail contact stiffness ratio μk3 = K3 / K1.
+    pub mu_k3: f64,
+    /// Share of the forcing on the bogie, p2 = P2 / (P1 + P2).
+    pub p2: f64,
+    /// Newton restitution coefficient r of the `rigid` contact law.
+    pub restitution: f64,
+}
+
+impl WheelRailParams {
+    /// The printed set of the paper's section 5 with b = 0.55 and ω = 1.15 (the `paper`
+    /// preset). See `model.md`: b = 0.055 printed in §5.1 reads as a dropped digit of
+    /// Eq 9's δ2/sqrt(δ1² + δ2²) = 0.5547, and §5.2 reuses "the same system" with 0.55.
+    ///
+    /// ```
+    /// let p = wheelrail::WheelRailParams::paper();
+    /// assert_eq!((p.omega, p.b, p.mu_k22), (1.15, 0.55, 1091.0));
+    /// ```
+    pub fn paper() -> Self {
+        WheelRailParams {
+            omega: 1.15,
+            tau: 0.0,
+            b: 0.55,
+            zeta: 0.013,
+            mu_m: 1.39,
+            mu_c2: 0.714,
+            mu_c3: 0.039,
+            mu_k21: 0.9125,
+            mu_k22: 1091.0,
+            mu_k3: 34125.0,
+            p2: 0.4,
+            restitution: 0.8,
+        }
+    }
+
+    /// Reads parameter `p`.
+    pub fn get(&self, p: Param) -> f64 {
+        match p {
+            Param::Omega => self.omega,
+            Param::Tau => self.tau,
+            Param::B => self.b,
+            Param::Zeta => self.zeta,
+            Param::MuM => self.mu_m,
+            Param::MuC2 => self.mu_c2,
+            Param::MuC3 => self.mu_c3,
+            Param::MuK21 => self.mu_k21,
+            Param::MuK22 => self.mu_k22,
+            Param::MuK3 => self.mu_k3,
+            Param::P2 => self.p2,
+            Param::Restitution => self.restitution,
+        }
+    }
+
+    /// Sets parameter `p` to `value` and checks the value against its rule.
+    ///
+    /// ```
+    /// use wheelrail::{Param, WheelRailParams};
+    /// let mut p = WheelRailParams::paper();
+    /// p.set(Param::Omega, 1.1).unwrap();
+    /// assert_eq!(p.omega, 1.1);
+    /// assert!(p.set(Param::Zeta, -0.1).is_err());
+    /// ```
+    pub fn set(&mut self, p: Param, value: f64) -> Result<(), ParamError> {
+        p.check(value)?;
+        match p {
+            Param::Omega => self.omega = value,
+            Param::Tau => self.tau = value,
+            Param::B => self.b = value,
+            Param::Zeta => self.zeta = value,
+            Param::MuM => self.mu_m = value,
+            Param::MuC2 => self.mu_c2 = value,
+            Param::MuC3 => self.mu_c3 = value,
+            Param::MuK21 => self.mu_k21 = value,
+            Param::MuK22 => self.mu_k22 = value,
+            Param::MuK3 => self.mu_k3 = value,
+            Param::P2 => self.p2 = value,
+            Param::Restitution => self.restitution = value,
+        }
+        Ok(())
+    }
+
+    /// Checks every parameter against its rule.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for p in Param::ALL {
+            p.check(self.get(p))?;
+        }
+        Ok(())
+    }
+
+    /// The forcing period 2π/ω.
+    pub fn forcing_period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.omega
+    }
+}
+
+impl Default for WheelRailParams {
+    fn default() -> Self {
+        WheelRailParams::paper()
+    }
+}
+
+/// A typed parameter id, parsed from its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    /// ω
+    Omega,
+    /// τ
+    Tau,
+    /// b
+    B,
+    /// ζ
+    Zeta,
+    /// μm
+    MuM,
+    /// μc2
+    MuC2,
+    /// μc3
+    MuC3,
+    /// μk21
+    MuK21,
+    /// μk22
+    MuK22,
+    /// μk3
+    MuK3,
+    /// p2
+    P2,
+    /// Restitution coefficient of the rigid law.
+    Restitution,
+}
+
+impl Param {
+    /// Every parameter, in the order of [`WheelRailParams`].
+    pub const ALL: [Param; 12] = [
+        Param::Omega,
+        Param::Tau,
+        Param::B,
+        Param::Zeta,
+        Param::MuM,
+        Param::MuC2,
+        Param::MuC3,
+        Param::MuK21,
+        Param::MuK22,
+        Param::MuK3,
+        Param::P2,
+        Param::Restitution,
+    ];
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Omega => "omega",
+            Param::Tau => "tau",
+            Param::B => "b",
+            Param::Zeta => "zeta",
+            Param::MuM => "mu_m",
+            Param::MuC2 => "mu_c2",
+            Param::MuC3 => "mu_c3",
+            Param::MuK21 => "mu_k21",
+            Param::MuK22 => "mu_k22",
+            Param::MuK3 => "mu_k3",
+            Param::P2 => "p2",
+            Param::Restitution => "restitution",
+        }
+    }
+
+    /// The symbol and meaning, for help texts.
+    pub fn description(self) -> &'static str {
+        match self {
+            Param::Omega => "ω, dimensionless forcing frequency (> 0)",
+            Param::Tau => "τ, forcing phase in rad",
+            Param::B => "b, wheel-rail gap; contact while x1 > b (> 0)",
+            Param::Zeta => "ζ, primary damping ratio (>= 0)",
+            Param::MuM => "μm = M2/M1, mass ratio (> 0)",
+            Param::MuC2 => "μc2 = C2/C1, secondary damping ratio (>= 0)",
+            Param::MuC3 => "μc3 = C3/C1, rail contact damping ratio (>= 0)",
+            Param::MuK21 => "μk21 = K21/K1, linear air-spring stiffness ratio (>= 0)",
+            Param::MuK22 => "μk22 = K22/K1, cubic air-spring stiffness ratio (>= 0)",
+            Param::MuK3 => "μk3 = K3/K1, rail contact stiffness ratio (>= 0)",
+            Param::P2 => "p2 = P2/(P1+P2), share of the forcing on the bogie, in [0, 1]",
+            Param::Restitution => "r, restitution coefficient of the rigid law, in [0, 1]",
+        }
+    }
+
+    /// Parses a parameter name.
+    pub fn parse(name: &str) -> Result<Param, UnknownName> {
+        Param::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| UnknownName {
+                kind: "parameter",
+                name: name.to_string(),
+                known: Param::ALL.iter().map(|p| p.name().to_string()).collect(),
+            })
+    }
+
+    /// Checks `value` against this parameter's physical range.
+    pub fn check(self, value: f64) -> Result<(), ParamError> {
+        let name = self.name();
+        match self {
+            Param::Omega | Param::B | Param::MuM => check_positive(name, value),
+            Param::Tau => check_finite(name, value),
+            Param::Zeta | Param::MuC2 | Param::MuC3 | Param::MuK21 | Param::MuK22 | Param::MuK3 => {
+                check_non_negative(name, value)
+            }
+            Param::P2 | Param::Restitution => check_range(name, value, 0.0, 1.0),
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not among the known ones.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {kind} `{name}`; known: {}", known.join(", "))]
+pub struct UnknownName {
+    /// What kind of name (parameter, preset, contact law, …).
+    pub kind: &'static str,
+    /// The name given.
+    pub name: String,
+    /// The names that would have been accepted.
+    pub known: Vec<String>,
+}
+
+/// The contact law between wheel and rail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactLaw {
+    /// The paper's Kelvin-Voigt rail contact acting only while x1 > b (the default): the
+    /// spring force is continuous at x1 = b, the damping force jumps.
+    #[default]
+    OneSided,
+    /// Eq 8 read literally: the contact spring and damper act at all times.
+    AlwaysOn,
+    /// A rigid stop at x1 = b with Newton's restitution: x1' → −r x1'.
+    Rigid,
+}
+
+impl ContactLaw {
+    /// Every law.
+    pub const ALL: [ContactLaw; 3] = [
+        ContactLaw::OneSided,
+        ContactLaw::AlwaysOn,
+        ContactLaw::Rigid,
+    ];
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactLaw::OneSided => "one-sided",
+            ContactLaw::AlwaysOn => "always-on",
+            ContactLaw::Rigid => "rigid",
+        }
+    }
+
+    /// Parses a law name.
+    pub fn parse(name: &str) -> Result<ContactLaw, UnknownName> {
+        ContactLaw::ALL
+            .into_iter()
+            .find(|c| c.name() == name)
+            .ok_or_else(|| UnknownName {
+                kind: "contact law",
+                name: name.to_string(),
+                known: ContactLaw::ALL
+                    .iter()
+                    .map(|c| c.name().to_string())
+                    .collect(),
+            })
+    }
+}

@@ -1,0 +1,182 @@
+//! The two-degree-of-freedom wheelset-bogie system of paper Eq 8.
+
+use super::params::{ContactLaw, WheelRailParams};
+use crate::error::ParamError;
+use crate::system::{CrossingAction, CrossingDirection, PiecewiseSmooth};
+
+/// Whether the wheel is in contact with the rail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactMode {
+    /// x1 < b: no rail force.
+    Free,
+    /// x1 > b: the rail spring and damper act (one-sided law).
+    Contact,
+}
+
+/// The wheel-rail vibro-impact system, state `[x1, x1', x2, x2']` (downward positive):
+///
+/// ```text
+/// x1'' + 2ζ(1 + μc3 H) x1' − 2ζ x2' + x1 − x2 + μk3 H (x1 − b) = (1 − p2) sin(ωt + τ)
+/// μm x2'' − 2ζ x1' + 2ζ(1 + μc2) x2' − x1 + (1 + μk21) x2 + μk22 x2³ = p2 sin(ωt + τ)
+/// ```
+///
+/// with H = 1 in contact and 0 otherwise (the `one-sided` law), H = 1 always
+/// (`always-on`, Eq 8 read literally), or H = 0 and a rigid stop at x1 = b with restitution
+/// (`rigid`). Surface 0 is the contact surface g = x1 − b; its rising crossings are the
+/// impacts of the paper's Poincaré section.
+///
+/// ```
+/// use wheelrail::{ContactLaw, WheelRail, WheelRailParams};
+/// let sys = WheelRail::new(WheelRailParams::paper(), ContactLaw::OneSided).unwrap();
+/// assert_eq!(sys.params().b, 0.55);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelRail {
+    params: WheelRailParams,
+    contact: ContactLaw,
+    /// 1/μm, so that the vector field multiplies instead of dividing.
+    inv_mu_m: f64,
+}
+
+/// Index of the contact surface x1 = b.
+pub const CONTACT_SURFACE: usize = 0;
+
+impl WheelRail {
+    /// A checked model.
+    pub fn new(params: WheelRailParams, contact: ContactLaw) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(WheelRail {
+            params,
+            contact,
+            inv_mu_m: 1.0 / params.mu_m,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &WheelRailParams {
+        &self.params
+    }
+
+    /// The contact law.
+    pub fn contact(&self) -> ContactLaw {
+        self.contact
+    }
+
+    /// Checks that a start state is admissible: finite, and for the rigid law not inside
+    /// the rail (x1 <= b).
+    pub fn check_initial_state(&self, y: &[f64; 4]) -> Result<(), ParamError> {
+        let names = ["x1", "v1", "x2", "v2"];
+        for (n, v) in names.iter().zip(y) {
+            crate::error::check_finite(&format!("initial {n}"), *v)?;
+        }
+        if self.contact == ContactLaw::Rigid && y[0] > self.params.b {
+            return Err(ParamError::new(
+                "initial x1",
+                y[0],
+                format!(
+                    "must be <= b = {} under the rigid contact law (the wheel cannot start \
+                     inside the rail)",
+                    self.params.b
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The contact indicator H of a mode under this law.
+    pub fn contact_factor(&self, mode: ContactMode) -> f64 {
+        match (self.contact, mode) {
+            (ContactLaw::OneSided, ContactMode::Contact) | (ContactLaw::AlwaysOn, _) => 1.0,
+            _ => 0.0,
+        }
+    }
+
+    /// Mechanical energy ½x1'² + ½μm x2'² + ½(x1 − x2)² + ½μk21 x2² + ¼μk22 x2⁴
+    /// + ½μk3 H (x1 − b)², conserved when ζ = 0 and there is no forcing.
+    pub fn energy(&self, y: &[f64; 4], mode: ContactMode) -> f64 {
+        let p = &self.params;
+        let [x1, v1, x2, v2] = *y;
+        let h = self.contact_factor(mode);
+        0.5 * v1 * v1
+            + 0.5 * p.mu_m * v2 * v2
+            + 0.5 * (x1 - x2).powi(2)
+            + 0.5 * p.mu_k21 * x2 * x2
+            + 0.25 * p.mu_k22 * x2.powi(4)
+            + 0.5 * p.mu_k3 * h * (x1 - p.b).powi(2)
+    }
+
+    /// The forcing phase ωt + τ reduced to [0, 2π).
+    pub fn phase(&self, t: f64) -> f64 {
+        (self.params.omega * t + self.params.tau).rem_euclid(2.0 * std::f64::consts::PI)
+    }
+}
+
+impl PiecewiseSmooth<4> for WheelRail {
+    type Mode = ContactMode;
+
+    fn initial_mode(&self, _t: f64, y: &[f64; 4]) -> ContactMode {
+        let b = self.params.b;
+        if self.contact == ContactLaw::OneSided && (y[0] > b || (y[0] == b && y[1] > 0.0)) {
+            ContactMode::Contact
+        } else {
+            ContactMode::Free
+        }
+    }
+
+    #[inline]
+    fn rhs(&self, mode: ContactMode, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+        let p = &self.params;
+        let h = self.contact_factor(mode);
+        let s = (p.omega * t + p.tau).sin();
+        let [x1, v1, x2, v2] = *y;
+        let two_zeta = 2.0 * p.zeta;
+        dy[0] = v1;
+        dy[1] = (1.0 - p.p2) * s - two_zeta * (1.0 + p.mu_c3 * h) * v1 + two_zeta * v2 - x1 + x2
+            - p.mu_k3 * h * (x1 - p.b);
+        dy[2] = v2;
+        dy[3] = (p.p2 * s + two_zeta * v1 - two_zeta * (1.0 + p.mu_c2) * v2 + x1
+            - (1.0 + p.mu_k21) * x2
+            - p.mu_k22 * x2 * x2 * x2)
+            * self.inv_mu_m;
+    }
+
+    fn surface_count(&self) -> usize {
+        1
+    }
+
+    #[inline]
+    fn surface_value(&self, _k: usize, _t: f64, y: &[f64; 4]) -> f64 {
+        y[0] - self.params.b
+    }
+
+    #[inline]
+    fn surface_rate(&self, _k: usize, _t: f64, _y: &[f64; 4], dy: &[f64; 4]) -> f64 {
+        dy[0]
+    }
+
+    fn on_crossing(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _mode: ContactMode,
+        _t: f64,
+        y: &[f64; 4],
+    ) -> CrossingAction<ContactMode, 4> {
+        match (self.contact, direction) {
+            (ContactLaw::OneSided, CrossingDirection::Rising) => {
+                CrossingAction::Switch(ContactMode::Contact)
+            }
+            (ContactLaw::OneSided, CrossingDirection::Falling) => {
+                CrossingAction::Switch(ContactMode::Free)
+            }
+            (ContactLaw::AlwaysOn, _) => CrossingAction::Record,
+            (ContactLaw::Rigid, CrossingDirection::Rising) => CrossingAction::Reset {
+                mode: ContactMode::Free,
+                // Newton's law at the stop; the position is put on the stop exactly.
+                state: [self.params.b, -self.params.restitution * y[1], y[2], y[3]],
+            },
+            (ContactLaw::Rigid, CrossingDirection::Falling) => CrossingAction::Record,
+        }
+    }
+}

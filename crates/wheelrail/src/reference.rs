@@ -1,0 +1,270 @@
+//! Reference systems with known answers, integrated by the same machinery as the wheel-rail
+//! model (see `known-values.md`).
+
+use crate::system::{CrossingAction, CrossingDirection, PiecewiseSmooth};
+
+/// The harmonic oscillator y'' = −y, with an optional recorded level surface y = `level`.
+/// From (0, 1) the solution is y = sin t, which reaches the level at t = asin(level).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HarmonicOscillator {
+    /// Level whose crossings are reported, if any.
+    pub level: Option<f64>,
+}
+
+impl PiecewiseSmooth<2> for HarmonicOscillator {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _m: (), _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+    }
+    fn surface_count(&self) -> usize {
+        usize::from(self.level.is_some())
+    }
+    fn surface_value(&self, _k: usize, _t: f64, y: &[f64; 2]) -> f64 {
+        y[0] - self.level.unwrap_or(0.0)
+    }
+    fn surface_rate(&self, _k: usize, _t: f64, _y: &[f64; 2], dy: &[f64; 2]) -> f64 {
+        dy[0]
+    }
+}
+
+/// A body falling under gravity `g` onto a floor at height `floor`, bouncing with
+/// restitution `restitution`. State `[height, velocity]`.
+///
+/// With `cubic_surface` the floor is detected through g = (x − floor)³, whose rate vanishes
+/// at the root: the degenerate case DifferentialEquations.jl once got wrong (DiffEqBase
+/// issue 671).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeFall {
+    /// Gravity.
+    pub g: f64,
+    /// Floor height.
+    pub floor: f64,
+    /// Restitution coefficient.
+    pub restitution: f64,
+    /// Use the cubic surface function.
+    pub cubic_surface: bool,
+}
+
+impl PiecewiseSmooth<2> for FreeFall {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _m: (), _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -self.g;
+    }
+    fn surface_count(&self) -> usize {
+        1
+    }
+    fn surface_value(&self, _k: usize, _t: f64, y: &[f64; 2]) -> f64 {
+        let d = y[0] - self.floor;
+        if self.cubic_surface { d * d * d } else { d }
+    }
+    fn surface_rate(&self, _k: usize, _t: f64, y: &[f64; 2], dy: &[f64; 2]) -> f64 {
+        let d = y[0] - self.floor;
+        if self.cubic_surface {
+            3.0 * d * d * dy[0]
+        } else {
+            dy[0]
+        }
+    }
+    fn on_crossing(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _m: (),
+        _t: f64,
+        y: &[f64; 2],
+    ) -> CrossingAction<(), 2> {
+        match direction {
+            CrossingDirection::Falling => CrossingAction::Reset {
+                mode: (),
+                state: [self.floor, -self.restitution * y[1]],
+            },
+            CrossingDirection::Rising => CrossingAction::Record,
+        }
+    }
+}
+
+/// The harmonically forced linear impact oscillator x'' + c x' + k x = A cos ωt with a
+/// rigid stop at x = d (x <= d) and Newton restitution r. State `[x, x']`.
+///
+/// Its non-impacting period-1 orbit grazes the stop at A_gr = d·sqrt((k − ω²)² + (cω)²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactOscillator {
+    /// Damping c.
+    pub c: f64,
+    /// Stiffness k.
+    pub k: f64,
+    /// Forcing amplitude A.
+    pub amplitude: f64,
+    /// Forcing frequency ω.
+    pub omega: f64,
+    /// Stop position d.
+    pub stop: f64,
+    /// Restitution r.
+    pub restitution: f64,
+}
+
+impl ImpactOscillator {
+    /// The forcing amplitude at which the non-impacting orbit grazes the stop.
+    pub fn grazing_amplitude(&self) -> f64 {
+        self.stop * ((self.k - self.omega.powi(2)).powi(2) + (self.c * self.omega).powi(2)).sqrt()
+    }
+}
+
+impl PiecewiseSmooth<2> for ImpactOscillator {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _m: (), t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = self.amplitude * (self.omega * t).cos() - self.c * y[1] - self.k * y[0];
+    }
+    fn surface_count(&self) -> usize {
+        1
+    }
+    fn surface_value(&self, _k: usize, _t: f64, y: &[f64; 2]) -> f64 {
+        y[0] - self.stop
+    }
+    fn surface_rate(&self, _k: usize, _t: f64, _y: &[f64; 2], dy: &[f64; 2]) -> f64 {
+        dy[0]
+    }
+    fn on_crossing(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _m: (),
+        _t: f64,
+        y: &[f64; 2],
+    ) -> CrossingAction<(), 2> {
+        match direction {
+            CrossingDirection::Rising => CrossingAction::Reset {
+                mode: (),
+                state: [self.stop, -self.restitution * y[1]],
+            },
+            CrossingDirection::Falling => CrossingAction::Record,
+        }
+    }
+}
+
+/// The exact bouncing-ball model: a ball under unit gravity above a table moving as
+/// z = Γ sin t (so Γ = Aω²/g with ω = g = 1), with restitution e on the relative velocity.
+/// State `[height, velocity]` of the ball. Surface 0 is g = y − z(t).
+///
+/// Holmes (1982, J. Sound Vib. 84): a period-1 orbit exists iff Γ >= π(1−e)/(1+e), and it
+/// period-doubles at Γ_PD = sqrt[(π(1−e)/(1+e))² + (2(1+e²)/(1+e)²)²].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BouncingBall {
+    /// Γ, the table's peak acceleration over g.
+    pub gamma: f64,
+    /// Restitution e.
+    pub restitution: f64,
+}
+
+impl BouncingBall {
+    /// Table height at time t.
+    pub fn table(&self, t: f64) -> f64 {
+        self.gamma * t.sin()
+    }
+
+    /// Table velocity at time t.
+    pub fn table_velocity(&self, t: f64) -> f64 {
+        self.gamma * t.cos()
+    }
+
+    /// Smallest Γ with a period-1 orbit, π(1−e)/(1+e).
+    pub fn gamma_period1(e: f64) -> f64 {
+        std::f64::consts::PI * (1.0 - e) / (1.0 + e)
+    }
+
+    /// Γ at which the period-1 orbit period-doubles.
+    pub fn gamma_period_doubling(e: f64) -> f64 {
+        let a = Self::gamma_period1(e);
+        let b = 2.0 * (1.0 + e * e) / (1.0 + e).powi(2);
+        (a * a + b * b).sqrt()
+    }
+
+    /// Impact phase φ ∈ (0, π/2) of the stable period-1 orbit: Γ cos φ = π(1−e)/(1+e).
+    pub fn period1_phase(&self) -> Option<f64> {
+        let c = Self::gamma_period1(self.restitution) / self.gamma;
+        (c <= 1.0).then(|| c.acos())
+    }
+}
+
+impl PiecewiseSmooth<2> for BouncingBall {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _m: (), _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -1.0;
+    }
+    fn surface_count(&self) -> usize {
+        1
+    }
+    fn surface_value(&self, _k: usize, t: f64, y: &[f64; 2]) -> f64 {
+        y[0] - self.table(t)
+    }
+    fn surface_rate(&self, _k: usize, t: f64, _y: &[f64; 2], dy: &[f64; 2]) -> f64 {
+        dy[0] - self.table_velocity(t)
+    }
+    fn on_crossing(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _m: (),
+        t: f64,
+        y: &[f64; 2],
+    ) -> CrossingAction<(), 2> {
+        match direction {
+            CrossingDirection::Falling => {
+                let w = self.table_velocity(t);
+                CrossingAction::Reset {
+                    mode: (),
+                    state: [self.table(t), w - self.restitution * (y[1] - w)],
+                }
+            }
+            CrossingDirection::Rising => CrossingAction::Record,
+        }
+    }
+}
+
+/// The forced Duffing oscillator x'' + δx' + αx + βx³ = γ cos ωt. State `[x, x']`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Duffing {
+    /// Damping δ.
+    pub delta: f64,
+    /// Linear stiffness α.
+    pub alpha: f64,
+    /// Cubic stiffness β.
+    pub beta: f64,
+    /// Forcing amplitude γ.
+    pub gamma: f64,
+    /// Forcing frequency ω.
+    pub omega: f64,
+}
+
+impl Duffing {
+    /// The chaotic case x'' + 0.2x' − x + x³ = 0.3 cos t (`known-values.md`).
+    pub fn chaotic() -> Self {
+        Duffing {
+            delta: 0.2,
+            alpha: -1.0,
+            beta: 1.0,
+            gamma: 0.3,
+            omega: 1.0,
+        }
+    }
+}
+
+impl PiecewiseSmooth<2> for Duffing {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _m: (), t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = self.gamma * (self.omega * t).cos()
+            - self.delta * y[1]
+            - self.alpha * y[0]
+            - self.beta * y[0].powi(3);
+    }
+}

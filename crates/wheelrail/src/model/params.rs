@@ -34,6 +34,9 @@ pub struct WheelRailParams {
     pub p2: f64,
     /// Newton restitution coefficient r of the `rigid` contact law.
     pub restitution: f64,
+    /// Scale F of the forcing: the right-hand sides are F(1 − p2) sin(ωt + τ) and
+    /// F p2 sin(ωt + τ). Eq 8 has F = 1; F = 0 gives the free system.
+    pub forcing: f64,
 }
 
 impl WheelRailParams {
@@ -59,6 +62,7 @@ impl WheelRailParams {
             mu_k3: 34125.0,
             p2: 0.4,
             restitution: 0.8,
+            forcing: 1.0,
         }
     }
 
@@ -77,6 +81,7 @@ impl WheelRailParams {
             Param::MuK3 => self.mu_k3,
             Param::P2 => self.p2,
             Param::Restitution => self.restitution,
+            Param::Forcing => self.forcing,
         }
     }
 
@@ -104,6 +109,7 @@ impl WheelRailParams {
             Param::MuK3 => self.mu_k3 = value,
             Param::P2 => self.p2 = value,
             Param::Restitution => self.restitution = value,
+            Param::Forcing => self.forcing = value,
         }
         Ok(())
     }
@@ -156,11 +162,13 @@ pub enum Param {
     P2,
     /// Restitution coefficient of the rigid law.
     Restitution,
+    /// Forcing scale F.
+    Forcing,
 }
 
 impl Param {
     /// Every parameter, in the order of [`WheelRailParams`].
-    pub const ALL: [Param; 12] = [
+    pub const ALL: [Param; 13] = [
         Param::Omega,
         Param::Tau,
         Param::B,
@@ -173,6 +181,7 @@ impl Param {
         Param::MuK3,
         Param::P2,
         Param::Restitution,
+        Param::Forcing,
     ];
 
     /// The name used on the command line and in files.
@@ -190,6 +199,7 @@ impl Param {
             Param::MuK3 => "mu_k3",
             Param::P2 => "p2",
             Param::Restitution => "restitution",
+            Param::Forcing => "forcing",
         }
     }
 
@@ -208,6 +218,7 @@ impl Param {
             Param::MuK3 => "μk3 = K3/K1, rail contact stiffness ratio (>= 0)",
             Param::P2 => "p2 = P2/(P1+P2), share of the forcing on the bogie, in [0, 1]",
             Param::Restitution => "r, restitution coefficient of the rigid law, in [0, 1]",
+            Param::Forcing => "F, forcing scale; Eq 8 has F = 1 (>= 0)",
         }
     }
 
@@ -229,9 +240,13 @@ impl Param {
         match self {
             Param::Omega | Param::B | Param::MuM => check_positive(name, value),
             Param::Tau => check_finite(name, value),
-            Param::Zeta | Param::MuC2 | Param::MuC3 | Param::MuK21 | Param::MuK22 | Param::MuK3 => {
-                check_non_negative(name, value)
-            }
+            Param::Zeta
+            | Param::MuC2
+            | Param::MuC3
+            | Param::MuK21
+            | Param::MuK22
+            | Param::MuK3
+            | Param::Forcing => check_non_negative(name, value),
             Param::P2 | Param::Restitution => check_range(name, value, 0.0, 1.0),
         }
     }

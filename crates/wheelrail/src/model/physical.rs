@@ -224,6 +224,7 @@ impl PhysicalInputs {
             mu_k3: k3 / self.k1,
             p2: self.delta2 / (self.delta1 + self.delta2),
             restitution: base.restitution,
+            forcing: base.forcing,
         };
         Ok(Derivation {
             inputs: *self,

@@ -17,11 +17,11 @@ pub enum ContactMode {
 /// The wheel-rail vibro-impact system, state `[x1, x1', x2, x2']` (downward positive):
 ///
 /// ```text
-/// x1'' + 2ζ(1 + μc3 H) x1' − 2ζ x2' + x1 − x2 + μk3 H (x1 − b) = (1 − p2) sin(ωt + τ)
-/// μm x2'' − 2ζ x1' + 2ζ(1 + μc2) x2' − x1 + (1 + μk21) x2 + μk22 x2³ = p2 sin(ωt + τ)
+/// x1'' + 2ζ(1 + μc3 H) x1' − 2ζ x2' + x1 − x2 + μk3 H (x1 − b) = F (1 − p2) sin(ωt + τ)
+/// μm x2'' − 2ζ x1' + 2ζ(1 + μc2) x2' − x1 + (1 + μk21) x2 + μk22 x2³ = F p2 sin(ωt + τ)
 /// ```
 ///
-/// with H = 1 in contact and 0 otherwise (the `one-sided` law), H = 1 always
+/// (F = 1 in Eq 8), with H = 1 in contact and 0 otherwise (the `one-sided` law), H = 1 always
 /// (`always-on`, Eq 8 read literally), or H = 0 and a rigid stop at x1 = b with restitution
 /// (`rigid`). Surface 0 is the contact surface g = x1 − b; its rising crossings are the
 /// impacts of the paper's Poincaré section.
@@ -128,7 +128,7 @@ impl PiecewiseSmooth<4> for WheelRail {
     fn rhs(&self, mode: ContactMode, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
         let p = &self.params;
         let h = self.contact_factor(mode);
-        let s = (p.omega * t + p.tau).sin();
+        let s = p.forcing * (p.omega * t + p.tau).sin();
         let [x1, v1, x2, v2] = *y;
         let two_zeta = 2.0 * p.zeta;
         dy[0] = v1;

@@ -1,10 +1,12 @@
 //! Classification of periodic motion q = p/n: p impacts in n forcing periods (the notation
-//! of the paper's ref. [41], Luo & Xie).
+//! of the paper's ref. \[41\], Luo & Xie).
 //!
 //! The period n is read off the stroboscopic section, once per forcing period: the motion
 //! is n-periodic when every stroboscopic point returns to within the tolerance after n
-//! periods, across the whole recorded window. The impact count p is then counted in each
-//! block of n periods, and must be the same in every block.
+//! periods, across the whole recorded window. The impact count p is then counted in every
+//! window of n consecutive periods (sliding by one period), and must be the same in all of
+//! them: an n-periodic motion has the same impacts in any n periods. Non-finite states never
+//! match.
 
 use serde::Serialize;
 
@@ -59,7 +61,8 @@ pub struct Periodicity {
     /// Impacts per forcing period over the whole window.
     pub impacts_per_period: f64,
     /// For the detected n, the largest mismatch |S_{k+n} − S_k|∞ over the window; for an
-    /// aperiodic motion, the smallest such mismatch over all n tried.
+    /// aperiodic motion, the smallest such mismatch over all n tried (infinite, written as
+    /// `null` in JSON, when no n could be tried).
     pub mismatch: f64,
     /// The absolute tolerance it was compared with.
     pub tol_abs: f64,
@@ -131,18 +134,22 @@ pub fn detect_period<const N: usize>(
                 strobe[i]
                     .iter()
                     .zip(&strobe[i + n])
-                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+                    // NaN compares as an infinite mismatch, never as a match.
+                    .map(|(a, b)| {
+                        let d = (a - b).abs();
+                        if d.is_nan() { f64::INFINITY } else { d }
+                    })
+                    .fold(0.0f64, f64::max)
             })
             .fold(0.0f64, f64::max);
         best_mismatch = best_mismatch.min(mismatch);
         if mismatch > tol_abs {
             continue;
         }
-        // Impacts per block of n periods must agree.
-        let blocks = periods / n;
-        let counts: Vec<usize> = (0..blocks)
+        // Impacts in every window of n consecutive periods must agree.
+        let counts: Vec<usize> = (0..=periods - n)
             .map(|j| {
-                let a = strobe_t0 + (j * n) as f64 * period;
+                let a = strobe_t0 + j as f64 * period;
                 let b = a + n as f64 * period;
                 impact_times.iter().filter(|&&t| t >= a && t < b).count()
             })

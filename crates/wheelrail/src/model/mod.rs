@@ -1,6 +1,7 @@
 //! The wheel-rail model: parameters and presets, physical inputs, the speed mapping, the
 //! weld-joint irregularity, and the system itself.
 
+pub mod fast_sin;
 pub mod irregularity;
 pub mod params;
 pub mod physical;

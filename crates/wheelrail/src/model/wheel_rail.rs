@@ -85,6 +85,7 @@ impl WheelRail {
     }
 
     /// The contact indicator H of a mode under this law.
+    #[inline(always)]
     pub fn contact_factor(&self, mode: ContactMode) -> f64 {
         match (self.contact, mode) {
             (ContactLaw::OneSided, ContactMode::Contact) | (ContactLaw::AlwaysOn, _) => 1.0,
@@ -124,11 +125,11 @@ impl PiecewiseSmooth<4> for WheelRail {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, mode: ContactMode, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
         let p = &self.params;
         let h = self.contact_factor(mode);
-        let s = p.forcing * (p.omega * t + p.tau).sin();
+        let s = p.forcing * super::fast_sin::fast_sin(p.omega * t + p.tau);
         let [x1, v1, x2, v2] = *y;
         let two_zeta = 2.0 * p.zeta;
         dy[0] = v1;

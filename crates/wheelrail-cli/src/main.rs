@@ -1,0 +1,47 @@
+//! `wheelrail`: the command-line front end of the wheel-rail vibro-impact toolkit.
+
+mod config;
+mod irregularity;
+mod output;
+mod params;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Nonlinear dynamics of the railway wheel-rail vibro-impact system (Jin, Li & Zhang).
+#[derive(Debug, Parser)]
+#[command(name = "wheelrail", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Integrate one trajectory and write its impacts, section, time series and run.json.
+    Simulate(Box<simulate::SimulateArgs>),
+    /// Print the dimensionless parameters, their Eq 9 derivation, K3, C3 and speed ↔ ω.
+    Params(Box<params::ParamsArgs>),
+    /// Write a weld-joint irregularity profile (Eq 1) as CSV.
+    Irregularity(irregularity::IrregularityArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Params(a) => params::run(a),
+        Command::Irregularity(a) => irregularity::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            for cause in e.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::FAILURE
+        }
+    }
+}

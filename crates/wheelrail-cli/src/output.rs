@@ -1,0 +1,85 @@
+//! Output files: written atomically (a file is either complete or absent), CSV with a
+//! header line, and JSON.
+
+use anyhow::{Context, Result};
+use std::fs::{self, File};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Creates `dir` (and parents) and checks that it is writable.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create output folder `{}`", dir.display()))?;
+    let probe = dir.join(".wheelrail-write-probe");
+    File::create(&probe)
+        .and_then(|_| fs::remove_file(&probe))
+        .with_context(|| format!("output folder `{}` is not writable", dir.display()))?;
+    Ok(())
+}
+
+/// Writes `path` through `fill`: into `<path>.tmp` first, renamed over `path` only when
+/// `fill` and the flush succeeded. On failure the temporary file is removed.
+pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let tmp = tmp_path(path);
+    let result = (|| -> Result<()> {
+        let file =
+            File::create(&tmp).with_context(|| format!("cannot create `{}`", tmp.display()))?;
+        let mut w = BufWriter::new(file);
+        fill(&mut w)?;
+        w.flush()
+            .with_context(|| format!("cannot write `{}`", tmp.display()))?;
+        w.get_ref()
+            .sync_all()
+            .with_context(|| format!("cannot sync `{}`", tmp.display()))?;
+        fs::rename(&tmp, path)
+            .with_context(|| format!("cannot rename `{}` to `{}`", tmp.display(), path.display()))
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn tmp_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    path.with_file_name(name)
+}
+
+/// Writes a CSV file: `header` (comma-separated names), then one line per row.
+pub fn write_csv<I>(path: &Path, header: &str, rows: I) -> Result<()>
+where
+    I: IntoIterator,
+    I::Item: AsRef<[f64]>,
+{
+    write_atomic(path, |w| {
+        writeln!(w, "{header}")?;
+        for row in rows {
+            write_row(w, row.as_ref())?;
+        }
+        Ok(())
+    })
+}
+
+/// One CSV row of numbers, each in the shortest form that reads back to the same f64.
+pub fn write_row(w: &mut dyn Write, row: &[f64]) -> Result<()> {
+    let mut first = true;
+    for v in row {
+        if !first {
+            w.write_all(b",")?;
+        }
+        write!(w, "{v}")?;
+        first = false;
+    }
+    w.write_all(b"\n")?;
+    Ok(())
+}
+
+/// Writes pretty-printed JSON.
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    write_atomic(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        writeln!(w)?;
+        Ok(())
+    })
+}

@@ -1,0 +1,458 @@
+//! Backend-independent preparation of a chart: validation, cleaning of
+//! non-finite points, axis ranges, clipping to the ranges, legend placement.
+
+use std::path::Path;
+
+use crate::{Panel, PlotError, Zoom};
+
+/// How a chart's series are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    Scatter,
+    Line,
+}
+
+/// Plot corner that holds the legend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Corner {
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+/// A series reduced to what is drawn: finite points inside the ranges.
+#[derive(Debug, Clone)]
+pub(crate) struct CleanSeries {
+    pub label: String,
+    /// Scatter: one run holding all points. Line: the pieces of the line
+    /// between gaps (non-finite points) and cuts at the plot border.
+    pub runs: Vec<Vec<(f64, f64)>>,
+}
+
+/// Everything needed to draw one chart, in either backend.
+#[derive(Debug, Clone)]
+pub(crate) struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub kind: Kind,
+    pub series: Vec<CleanSeries>,
+    pub peaks: Vec<(f64, f64)>,
+    /// Zoom window to outline (full view of a zoomed Poincaré map).
+    pub mark: Option<Zoom>,
+    pub legend: Option<Corner>,
+    pub non_finite: usize,
+}
+
+/// Relative span below which data count as one value (guards plotters' tick
+/// computation against ranges lost in rounding).
+const DEGENERATE: f64 = 1e-9;
+
+/// Axis range of the finite `values`: `(min, max)` widened by 5 % of the span
+/// on each side, or `None` when no value is finite.
+///
+/// A degenerate set (a single value, all values equal up to a relative
+/// 10⁻⁹) gets the span `v ± 10 %·|v|`, or `-1..1` around zero.
+///
+/// ```
+/// use wheelrail_plot::data_range;
+///
+/// assert_eq!(data_range([0.0, 10.0, f64::NAN]), Some((-0.5, 10.5)));
+/// assert_eq!(data_range([2.0, 2.0]), Some((1.8, 2.2)));
+/// assert_eq!(data_range([0.0]), Some((-1.0, 1.0)));
+/// assert_eq!(data_range([f64::INFINITY]), None);
+/// ```
+pub fn data_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = finite_min_max(values)?;
+    let span = hi - lo;
+    if span <= DEGENERATE * lo.abs().max(hi.abs()) {
+        let c = 0.5 * (lo + hi);
+        let half = if c == 0.0 { 1.0 } else { 0.1 * c.abs() };
+        return Some((c - half, c + half));
+    }
+    let (a, b) = (lo - 0.05 * span, hi + 0.05 * span);
+    // Near f64::MAX the margin overflows; drop it rather than plot to infinity.
+    if a.is_finite() && b.is_finite() {
+        Some((a, b))
+    } else {
+        Some((lo, hi))
+    }
+}
+
+/// Vertical range of a spectrum: from 0 when no amplitude is negative, with
+/// 12 % head room above the highest value for the peak labels.
+fn amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = finite_min_max(values)?;
+    if lo < 0.0 {
+        return data_range([lo, hi]);
+    }
+    if hi <= 0.0 {
+        return Some((0.0, 1.0));
+    }
+    Some((0.0, hi * 1.12))
+}
+
+fn finite_min_max(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+fn valid_range(r: (f64, f64)) -> bool {
+    r.0.is_finite() && r.1.is_finite() && r.0 < r.1
+}
+
+fn within(v: f64, r: (f64, f64)) -> bool {
+    r.0 <= v && v <= r.1
+}
+
+/// Rejects a zoom window that is not finite or has min >= max.
+pub(crate) fn check_zoom(stem: &Path, zoom: Zoom) -> Result<(), PlotError> {
+    if valid_range(zoom.x_range) && valid_range(zoom.y_range) {
+        Ok(())
+    } else {
+        Err(PlotError::InvalidZoom {
+            stem: stem.to_path_buf(),
+            zoom,
+        })
+    }
+}
+
+/// Human name of a panel's diagram type, used in error messages.
+pub(crate) fn kind_name(panel: &Panel<'_>) -> &'static str {
+    match panel {
+        Panel::Bifurcation { .. } => "bifurcation diagram",
+        Panel::Poincare { .. } => "Poincaré map",
+        Panel::PhasePlane { .. } => "phase plane",
+        Panel::TimeHistory { .. } => "time history",
+        Panel::Spectrum { .. } => "amplitude spectrum",
+    }
+}
+
+/// Validates and cleans the data of one chart. `view` overrides the axes'
+/// ranges (the enlarged view of a zoomed Poincaré map); `figure` names the
+/// chart in errors.
+pub(crate) fn prepare(
+    stem: &Path,
+    figure: &str,
+    panel: &Panel<'_>,
+    view: Option<Zoom>,
+) -> Result<Chart, PlotError> {
+    let (kind, series, axes, peaks, is_spectrum) = match *panel {
+        Panel::Bifurcation { series, axes } | Panel::Poincare { series, axes } => {
+            (Kind::Scatter, series, axes, &[][..], false)
+        }
+        Panel::PhasePlane { series, axes } | Panel::TimeHistory { series, axes } => {
+            (Kind::Line, series, axes, &[][..], false)
+        }
+        Panel::Spectrum {
+            series,
+            peaks,
+            axes,
+        } => (Kind::Line, std::slice::from_ref(series), axes, peaks, true),
+    };
+
+    for (axis, range) in [("x", axes.x_range), ("y", axes.y_range)] {
+        if let Some((min, max)) = range.filter(|r| !valid_range(*r)) {
+            return Err(PlotError::InvalidRange {
+                figure: figure.to_string(),
+                stem: stem.to_path_buf(),
+                axis,
+                min,
+                max,
+            });
+        }
+    }
+
+    // Split each series into runs of finite points; a non-finite point ends a run.
+    let mut non_finite = 0;
+    let mut raw: Vec<Vec<Vec<(f64, f64)>>> = Vec::with_capacity(series.len());
+    for s in series {
+        if s.x.len() != s.y.len() {
+            return Err(PlotError::LengthMismatch {
+                figure: figure.to_string(),
+                stem: stem.to_path_buf(),
+                label: s.label.clone(),
+                x_len: s.x.len(),
+                y_len: s.y.len(),
+            });
+        }
+        let mut runs = Vec::new();
+        let mut run = Vec::new();
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            if x.is_finite() && y.is_finite() {
+                run.push((x, y));
+            } else {
+                non_finite += 1;
+                if !run.is_empty() {
+                    runs.push(std::mem::take(&mut run));
+                }
+            }
+        }
+        if !run.is_empty() {
+            runs.push(run);
+        }
+        raw.push(runs);
+    }
+    if raw.iter().all(|runs| runs.is_empty()) {
+        return Err(PlotError::EmptyData {
+            figure: figure.to_string(),
+            stem: stem.to_path_buf(),
+        });
+    }
+    let mut clean_peaks = Vec::with_capacity(peaks.len());
+    for &(f, a) in peaks {
+        if f.is_finite() && a.is_finite() {
+            clean_peaks.push((f, a));
+        } else {
+            non_finite += 1;
+        }
+    }
+
+    // Ranges: given ones win; an automatic range follows the data visible
+    // within the other axis' range (falling back to all data).
+    let (given_x, given_y) = match view {
+        Some(z) => (Some(z.x_range), Some(z.y_range)),
+        None => (axes.x_range, axes.y_range),
+    };
+    let points = || raw.iter().flatten().flatten().copied();
+    let x_range = match given_x {
+        Some(r) => r,
+        None => data_range(
+            points()
+                .filter(|p| given_y.is_none_or(|r| within(p.1, r)))
+                .map(|p| p.0),
+        )
+        .or_else(|| data_range(points().map(|p| p.0)))
+        .expect("at least one finite point"),
+    };
+    let y_range = match given_y {
+        Some(r) => r,
+        None => {
+            let visible = || {
+                points()
+                    .chain(clean_peaks.iter().copied())
+                    .filter(|p| within(p.0, x_range))
+                    .map(|p| p.1)
+            };
+            let all = || points().map(|p| p.1);
+            if is_spectrum {
+                amplitude_range(visible()).or_else(|| amplitude_range(all()))
+            } else {
+                data_range(visible()).or_else(|| data_range(all()))
+            }
+            .expect("at least one finite point")
+        }
+    };
+
+    let inside = |p: &(f64, f64)| within(p.0, x_range) && within(p.1, y_range);
+    let mut clean = Vec::with_capacity(raw.len());
+    for (s, runs) in series.iter().zip(raw) {
+        let runs = match kind {
+            Kind::Scatter => vec![runs.into_iter().flatten().filter(inside).collect()],
+            Kind::Line => {
+                let mut out = Vec::new();
+                for run in &runs {
+                    clip_run(run, x_range, y_range, &mut out);
+                }
+                out
+            }
+        };
+        clean.push(CleanSeries {
+            label: s.label.clone(),
+            runs,
+        });
+    }
+    clean_peaks.retain(inside);
+
+    let legend = clean
+        .iter()
+        .any(|s| !s.label.is_empty())
+        .then(|| emptiest_corner(&clean, &clean_peaks, x_range, y_range));
+
+    Ok(Chart {
+        title: axes.title.clone(),
+        x_label: axes.x_label.clone(),
+        y_label: axes.y_label.clone(),
+        x_range,
+        y_range,
+        kind,
+        series: clean,
+        peaks: clean_peaks,
+        mark: None,
+        legend,
+        non_finite,
+    })
+}
+
+/// The corner (of four, each about 40 % × 30 % of the plot) holding the
+/// fewest points; ties prefer upper right, upper left, lower right, lower left.
+fn emptiest_corner(
+    series: &[CleanSeries],
+    peaks: &[(f64, f64)],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Corner {
+    let mut counts = [0usize; 4];
+    let all = series
+        .iter()
+        .flat_map(|s| s.runs.iter().flatten())
+        .chain(peaks);
+    for &(x, y) in all {
+        let u = (x - xr.0) / (xr.1 - xr.0);
+        let v = (y - yr.0) / (yr.1 - yr.0);
+        let (right, left, upper, lower) = (u > 0.6, u < 0.4, v > 0.7, v < 0.3);
+        counts[0] += usize::from(right && upper);
+        counts[1] += usize::from(left && upper);
+        counts[2] += usize::from(right && lower);
+        counts[3] += usize::from(left && lower);
+    }
+    let corners = [
+        Corner::UpperRight,
+        Corner::UpperLeft,
+        Corner::LowerRight,
+        Corner::LowerLeft,
+    ];
+    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
+    corners[best]
+}
+
+/// Parameters `(t0, t1)` of the part of segment p→q inside the rectangle
+/// (Liang–Barsky), or `None` when it misses the rectangle.
+fn clip_segment(
+    p: (f64, f64),
+    q: (f64, f64),
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Option<(f64, f64)> {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (den, num) in [
+        (-dx, p.0 - xr.0),
+        (dx, xr.1 - p.0),
+        (-dy, p.1 - yr.0),
+        (dy, yr.1 - p.1),
+    ] {
+        if den == 0.0 {
+            if num < 0.0 {
+                return None;
+            }
+        } else {
+            let t = num / den;
+            if den < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
+/// Appends to `out` the pieces of polyline `run` inside the rectangle.
+/// plotters clamps out-of-range coordinates onto the border instead of
+/// clipping, which would draw false lines along the frame.
+pub(crate) fn clip_run(
+    run: &[(f64, f64)],
+    xr: (f64, f64),
+    yr: (f64, f64),
+    out: &mut Vec<Vec<(f64, f64)>>,
+) {
+    if let [p] = run {
+        if within(p.0, xr) && within(p.1, yr) {
+            out.push(vec![*p]);
+        }
+        return;
+    }
+    // Pieces that shrink to one point (a corner touch) are dropped.
+    let flush = |cur: &mut Vec<(f64, f64)>, out: &mut Vec<Vec<(f64, f64)>>| {
+        if cur.len() >= 2 {
+            out.push(std::mem::take(cur));
+        } else {
+            cur.clear();
+        }
+    };
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for w in run.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let Some((t0, t1)) = clip_segment(p, q, xr, yr) else {
+            flush(&mut cur, out);
+            continue;
+        };
+        let at = |t: f64| (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+        // Keep exact input points where the segment is not cut.
+        let a = if t0 == 0.0 { p } else { at(t0) };
+        let b = if t1 == 1.0 { q } else { at(t1) };
+        if t0 > 0.0 || cur.is_empty() {
+            flush(&mut cur, out);
+            cur.push(a);
+        }
+        cur.push(b);
+        if t1 < 1.0 {
+            flush(&mut cur, out);
+        }
+    }
+    flush(&mut cur, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_with_margin_and_degenerate_cases() {
+        assert_eq!(data_range([1.0, 3.0]), Some((0.9, 3.1)));
+        assert_eq!(data_range([-5.0]), Some((-5.5, -4.5)));
+        assert_eq!(data_range([0.0, 0.0, f64::NAN]), Some((-1.0, 1.0)));
+        assert_eq!(data_range(Vec::<f64>::new()), None);
+        let (a, b) = data_range([1.0, 1.0 + 1e-15]).unwrap();
+        assert!(
+            a < 0.95 && b > 1.05,
+            "near-degenerate data get a usable span"
+        );
+        let (a, b) = data_range([-f64::MAX, f64::MAX]).unwrap();
+        assert!(a.is_finite() && b.is_finite());
+    }
+
+    #[test]
+    fn amplitude_range_starts_at_zero() {
+        assert_eq!(amplitude_range([0.5, 2.0]), Some((0.0, 2.24)));
+        assert_eq!(amplitude_range([0.0]), Some((0.0, 1.0)));
+        assert_eq!(amplitude_range([-1.0, 1.0]), Some((-1.1, 1.1)));
+    }
+
+    #[test]
+    fn clipping_cuts_lines_at_the_border() {
+        let mut out = Vec::new();
+        // Enters at x = 0, leaves at x = 1, comes back and ends inside.
+        let run = [(-1.0, 0.5), (0.5, 0.5), (2.0, 0.5), (0.75, 0.5)];
+        clip_run(&run, (0.0, 1.0), (0.0, 1.0), &mut out);
+        assert_eq!(
+            out,
+            vec![
+                vec![(0.0, 0.5), (0.5, 0.5), (1.0, 0.5)],
+                vec![(1.0, 0.5), (0.75, 0.5)]
+            ]
+        );
+
+        out.clear();
+        clip_run(&[(-1.0, 2.0), (2.0, 2.0)], (0.0, 1.0), (0.0, 1.0), &mut out);
+        assert!(out.is_empty(), "segment above the box is dropped");
+
+        out.clear();
+        clip_run(
+            &[(0.2, 0.2), (0.3, 0.3), (0.4, 0.4)],
+            (0.0, 1.0),
+            (0.0, 1.0),
+            &mut out,
+        );
+        assert_eq!(out, vec![vec![(0.2, 0.2), (0.3, 0.3), (0.4, 0.4)]]);
+    }
+}

@@ -1,0 +1,667 @@
+//! Drawing prepared charts with plotters, and writing the PNG and SVG files.
+
+use std::collections::HashSet;
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::prepare::{Chart, Corner, Kind};
+use crate::{FONT_FAMILY, FigureSize, PALETTE, PlotError, Written};
+
+static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+static FONT_ONCE: Once = Once::new();
+
+/// Colour of the spectrum peak markers; distinct from the first series colour.
+const PEAK_COLOR: RGBColor = RGBColor(214, 39, 40);
+const GRID_COLOR: RGBColor = RGBColor(228, 228, 228);
+
+/// Arrangement of the charts in a figure.
+pub(crate) enum Layout {
+    Single(Chart),
+    /// Side by side, equal widths.
+    Row(Vec<Chart>),
+    /// A grid under a common title, filled row by row.
+    Grid {
+        title: String,
+        rows: usize,
+        cols: usize,
+        charts: Vec<Chart>,
+    },
+}
+
+impl Layout {
+    fn charts(&self) -> &[Chart] {
+        match self {
+            Layout::Single(c) => std::slice::from_ref(c),
+            Layout::Row(cs) | Layout::Grid { charts: cs, .. } => cs,
+        }
+    }
+}
+
+/// Draws `layout` to `<stem>.png` and `<stem>.svg` via temporary files.
+pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Written, PlotError> {
+    if stem.file_name().is_none() {
+        return Err(PlotError::InvalidStem {
+            stem: stem.to_path_buf(),
+        });
+    }
+    let sides = FigureSize::MIN..=FigureSize::MAX;
+    if !sides.contains(&size.width) || !sides.contains(&size.height) {
+        return Err(PlotError::InvalidSize {
+            stem: stem.to_path_buf(),
+            width: size.width,
+            height: size.height,
+        });
+    }
+    // register_font only fails on unparsable font data; the embedded font is
+    // fixed, and a failure would surface as a drawing error anyway.
+    FONT_ONCE.call_once(|| {
+        let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES);
+    });
+
+    // Unique per process and call, so concurrent writers never share a temporary file.
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let tag = format!(
+        ".{}-{}.tmp",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    );
+    let png = with_suffix(stem, ".png");
+    let svg = with_suffix(stem, ".svg");
+    let png_tmp = with_suffix(stem, &format!("{tag}.png"));
+    let svg_tmp = with_suffix(stem, &format!("{tag}.svg"));
+
+    let result = render_png(&png_tmp, size, layout)
+        .and_then(|()| render_svg(&svg_tmp, size, layout))
+        .and_then(|()| rename(&png_tmp, &png))
+        .and_then(|()| rename(&svg_tmp, &svg));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&png_tmp);
+        let _ = std::fs::remove_file(&svg_tmp);
+        return Err(e);
+    }
+    Ok(Written {
+        png,
+        svg,
+        non_finite: layout.charts().iter().map(|c| c.non_finite).sum(),
+    })
+}
+
+/// `stem` with `suffix` appended to its file name (not replacing an extension).
+fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
+    let mut s = OsString::from(stem.as_os_str());
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+fn rename(from: &Path, to: &Path) -> Result<(), PlotError> {
+    std::fs::rename(from, to).map_err(|source| PlotError::Io {
+        path: to.to_path_buf(),
+        source,
+    })
+}
+
+fn draw_error<E: std::error::Error + Send + Sync>(
+    path: &Path,
+    e: DrawingAreaErrorKind<E>,
+) -> PlotError {
+    PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+fn render_png(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), PlotError> {
+    // Creating the file first reports a missing directory or lacking
+    // permission as a plain I/O error rather than an opaque encoder error.
+    std::fs::File::create(path).map_err(|source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let root = BitMapBackend::new(path, (size.width, size.height)).into_drawing_area();
+    draw_layout(&root, layout, true).map_err(|e| draw_error(path, e))?;
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+fn render_svg(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), PlotError> {
+    // Drawing into memory keeps file I/O (and its errors) in our hands.
+    let mut doc = String::new();
+    {
+        let root = SVGBackend::with_string(&mut doc, (size.width, size.height)).into_drawing_area();
+        draw_layout(&root, layout, false).map_err(|e| draw_error(path, e))?;
+        root.present().map_err(|e| draw_error(path, e))?;
+    }
+    std::fs::write(path, doc).map_err(|source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn font(size: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::Name(FONT_FAMILY), size, FontStyle::Normal)
+}
+
+/// Text and line scale of an area: 1 at 1000 × 750 pixels, growing like the
+/// square root of the size so small panels keep readable text.
+fn scale_of(w: u32, h: u32) -> f64 {
+    (f64::from(w) / 1000.0)
+        .min(f64::from(h) / 750.0)
+        .sqrt()
+        .clamp(0.6, 3.0)
+}
+
+/// `raster` selects our own line rasteriser (bitmaps) over backend paths (SVG).
+fn draw_layout<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+    raster: bool,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    match layout {
+        Layout::Single(chart) => draw_chart(root, chart, raster),
+        Layout::Row(charts) => {
+            for (area, chart) in root.split_evenly((1, charts.len())).iter().zip(charts) {
+                draw_chart(area, chart, raster)?;
+            }
+            Ok(())
+        }
+        Layout::Grid {
+            title,
+            rows,
+            cols,
+            charts,
+        } => {
+            let area = if title.is_empty() {
+                root.clone()
+            } else {
+                let (w, h) = root.dim_in_pixel();
+                let s = scale_of(w, h);
+                // titled() puts the text flush with the top edge; leave a gap.
+                let top = (12.0 * s).round() as u32;
+                root.margin(top, 0, 0, 0).titled(title, font(30.0 * s))?
+            };
+            for (cell, chart) in area.split_evenly((*rows, *cols)).iter().zip(charts) {
+                draw_chart(cell, chart, raster)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// At most `max + 1` ticks at multiples of 1, 2 or 5 × 10^k inside `range`.
+fn nice_ticks((lo, hi): (f64, f64), max: usize) -> Vec<f64> {
+    let raw = (hi - lo) / max as f64;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|&step| step >= raw)
+        .unwrap_or(10.0 * magnitude);
+    // Tolerance keeps ticks that sit on the range ends despite rounding.
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Tick label format chosen from the tick spacing, so that all ticks of an
+/// axis have the same, minimal number of decimals.
+#[derive(Clone, Copy)]
+struct TickFormat {
+    scientific: bool,
+    decimals: usize,
+    step: f64,
+}
+
+/// Smallest number of decimals (at most `max`) that writes `v` exactly
+/// enough (relative 10⁻⁶).
+fn decimals_for(v: f64, max: usize) -> usize {
+    (0..=max)
+        .find(|&d| {
+            let s = v * 10f64.powi(d as i32);
+            (s - s.round()).abs() <= 1e-6 * s.abs().max(1.0)
+        })
+        .unwrap_or(max)
+}
+
+impl TickFormat {
+    fn new(ticks: &[f64], range: (f64, f64)) -> Self {
+        let step = match ticks {
+            [a, b, ..] => (b - a).abs(),
+            _ => (range.1 - range.0).abs(),
+        };
+        let mag = ticks.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scientific = mag >= 1e5 || (mag > 0.0 && mag < 1e-3);
+        let decimals = if scientific {
+            let exponent = mag.log10().floor() as i32;
+            decimals_for(step / 10f64.powi(exponent), 6)
+        } else {
+            decimals_for(step, 10)
+        };
+        Self {
+            scientific,
+            decimals,
+            step,
+        }
+    }
+
+    fn format(&self, v: f64) -> String {
+        // Ticks at zero come out as ±1e-17 from floating-point steps.
+        let v = if v.abs() < 1e-9 * self.step { 0.0 } else { v };
+        if self.scientific && v == 0.0 {
+            "0".to_string()
+        } else if self.scientific {
+            format!("{:.*e}", self.decimals, v)
+        } else {
+            format!("{:.*}", self.decimals, v)
+        }
+    }
+}
+
+/// A peak's frequency with 4 significant digits, trailing zeros trimmed.
+fn peak_label(f: f64) -> String {
+    if f == 0.0 {
+        return "0".to_string();
+    }
+    let exponent = f.abs().log10().floor() as i32;
+    if !(-3..5).contains(&exponent) {
+        return format!("{f:.3e}");
+    }
+    let s = format!("{:.*}", (3 - exponent).max(0) as usize, f);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn series_color(i: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+fn legend_position(corner: Corner) -> SeriesLabelPosition {
+    match corner {
+        Corner::UpperRight => SeriesLabelPosition::UpperRight,
+        Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+        Corner::LowerRight => SeriesLabelPosition::LowerRight,
+        Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+    }
+}
+
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    raster: bool,
+) -> DrawResult<DB> {
+    let (w, h) = area.dim_in_pixel();
+    let s = scale_of(w, h);
+    let px = |v: f64| (v * s).round().max(1.0) as u32;
+    // Text sizes in pixels, with floors that keep small panels legible.
+    let tick_size = (16.0 * s).max(12.0);
+    let desc_size = (21.0 * s).max(14.0);
+    let tick_font = font(tick_size);
+    let desc_font = font(desc_size);
+
+    // Ticks known up front also size the label area.
+    let nx = (f64::from(w) / (120.0 * s)).clamp(3.0, 10.0) as usize;
+    let ny = (f64::from(h) / (75.0 * s)).clamp(3.0, 10.0) as usize;
+    let x_ticks = nice_ticks(c.x_range, nx);
+    let y_ticks = nice_ticks(c.y_range, ny);
+    let xf = TickFormat::new(&x_ticks, c.x_range);
+    let yf = TickFormat::new(&y_ticks, c.y_range);
+    let mut y_tick_width = 0;
+    for v in &y_ticks {
+        y_tick_width = y_tick_width.max(
+            area.estimate_text_size(&yf.format(*v), &TextStyle::from(tick_font.clone()))?
+                .0,
+        );
+    }
+
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin(px(12.0))
+        .margin_right(px(28.0))
+        .x_label_area_size((tick_size + desc_size + 26.0 * s).round() as u32)
+        .y_label_area_size(y_tick_width + (desc_size + 28.0 * s).round() as u32);
+    if !c.title.is_empty() {
+        builder.caption(&c.title, font((26.0 * s).max(15.0)));
+    }
+    let mut chart = builder.build_cartesian_2d(
+        TickedAxis::new(c.x_range, x_ticks, xf),
+        TickedAxis::new(c.y_range, y_ticks, yf),
+    )?;
+    chart
+        .configure_mesh()
+        .x_desc(c.x_label.as_str())
+        .y_desc(c.y_label.as_str())
+        .label_style(tick_font.clone())
+        .axis_desc_style(desc_font)
+        .bold_line_style(GRID_COLOR)
+        .axis_style(BLACK)
+        .draw()?;
+
+    match c.kind {
+        Kind::Scatter => draw_scatter(&mut chart, c, s)?,
+        Kind::Line => draw_lines(&mut chart, c, s, raster)?,
+    }
+
+    if !c.peaks.is_empty() {
+        let r = px(4.0);
+        let label_style =
+            TextStyle::from(font((15.0 * s).max(11.0))).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let lift = -((r + px(3.0)) as i32);
+        chart.draw_series(c.peaks.iter().map(|&(f, a)| {
+            EmptyElement::at((f, a))
+                + Circle::new((0, 0), r, PEAK_COLOR.filled())
+                + Text::new(peak_label(f), (0, lift), label_style.clone())
+        }))?;
+    }
+
+    if let Some(z) = c.mark {
+        let corners = [(z.x_range.0, z.y_range.0), (z.x_range.1, z.y_range.1)];
+        chart.draw_series(std::iter::once(Rectangle::new(
+            corners,
+            BLACK.stroke_width(px(1.5)),
+        )))?;
+    }
+
+    // Frame the plot on all four sides (the mesh draws only the left and bottom axes).
+    let frame = [(c.x_range.0, c.y_range.0), (c.x_range.1, c.y_range.1)];
+    chart.draw_series(std::iter::once(Rectangle::new(
+        frame,
+        BLACK.stroke_width(1),
+    )))?;
+
+    if let Some(corner) = c.legend {
+        chart
+            .configure_series_labels()
+            .position(legend_position(corner))
+            .margin(px(12.0))
+            .label_font(font((17.0 * s).max(12.0)))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// Anti-aliased pixels `(x, y, coverage)` of the segment `a`–`b` (Wu's
+/// algorithm on integer end points): every column (or row, for steep
+/// segments) from `a` to `b` gets its pixel pair, so joined segments leave no gap.
+fn line_pixels(a: BackendPixel, b: BackendPixel, mut put: impl FnMut(i32, i32, f64)) {
+    let steep = (b.1 - a.1).abs() > (b.0 - a.0).abs();
+    // Work along the major axis u, with the minor axis v.
+    let (mut a, mut b) = if steep {
+        ((a.1, a.0), (b.1, b.0))
+    } else {
+        (a, b)
+    };
+    if a.0 > b.0 {
+        std::mem::swap(&mut a, &mut b);
+    }
+    let grad = if b.0 == a.0 {
+        0.0
+    } else {
+        f64::from(b.1 - a.1) / f64::from(b.0 - a.0)
+    };
+    for u in a.0..=b.0 {
+        let v = f64::from(a.1) + grad * f64::from(u - a.0);
+        let (v0, frac) = (v.floor(), v - v.floor());
+        for (v, coverage) in [(v0 as i32, 1.0 - frac), (v0 as i32 + 1, frac)] {
+            // Faint pixels would not change an 8-bit colour.
+            if coverage > 1.0 / 512.0 {
+                if steep {
+                    put(v, u, coverage)
+                } else {
+                    put(u, v, coverage)
+                }
+            }
+        }
+    }
+}
+
+/// Absolute pixel position, as plotters maps data points.
+type BackendPixel = (i32, i32);
+type Chart2d<'a, DB> = ChartContext<'a, DB, Cartesian2d<TickedAxis, TickedAxis>>;
+
+/// A linear f64 axis with our ticks and tick labels, and no minor grid lines.
+/// (plotters' own key points lose the last tick to rounding, e.g. 4.0 in
+/// 2.74..4.06, and print all ticks with at least one decimal.)
+#[derive(Clone)]
+struct TickedAxis {
+    inner: RangedCoordf64,
+    ticks: Vec<f64>,
+    format: TickFormat,
+}
+
+impl TickedAxis {
+    fn new(range: (f64, f64), ticks: Vec<f64>, format: TickFormat) -> Self {
+        Self {
+            inner: (range.0..range.1).into(),
+            ticks,
+            format,
+        }
+    }
+}
+
+impl Ranged for TickedAxis {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+impl ValueFormatter<f64> for TickedAxis {
+    fn format_ext(&self, value: &f64) -> String {
+        self.format.format(*value)
+    }
+}
+
+fn draw_scatter<DB: DrawingBackend>(
+    chart: &mut Chart2d<'_, DB>,
+    c: &Chart,
+    s: f64,
+) -> DrawResult<DB> {
+    // Keep the first point per output pixel and series (see the crate docs).
+    let kept: Vec<Vec<(f64, f64)>> = c
+        .series
+        .iter()
+        .map(|series| {
+            let mut seen = HashSet::new();
+            series
+                .runs
+                .iter()
+                .flatten()
+                .filter(|p| seen.insert(chart.backend_coord(p)))
+                .copied()
+                .collect()
+        })
+        .collect();
+    // A few points (a periodic orbit's section) need big markers to be seen;
+    // dense clouds need small ones to show structure.
+    let total: usize = kept.iter().map(Vec::len).sum();
+    let base = match total {
+        0..=64 => 4.0,
+        65..=4000 => 2.0,
+        _ => 1.0,
+    };
+    let r = (base * s).round().max(1.0) as u32;
+    for (i, (series, points)) in c.series.iter().zip(kept).enumerate() {
+        let color = series_color(i);
+        let anno = chart.draw_series(
+            points
+                .into_iter()
+                .map(|p| Circle::new(p, r, color.filled())),
+        )?;
+        if !series.label.is_empty() {
+            let lr = (4.0 * s).round() as u32;
+            let dx = (10.0 * s).round() as i32;
+            anno.label(series.label.as_str())
+                .legend(move |(x, y)| Circle::new((x + dx, y), lr, color.filled()));
+        }
+    }
+    Ok(())
+}
+
+fn draw_lines<DB: DrawingBackend>(
+    chart: &mut Chart2d<'_, DB>,
+    c: &Chart,
+    s: f64,
+    raster: bool,
+) -> DrawResult<DB> {
+    for (i, series) in c.series.iter().enumerate() {
+        let color = series_color(i);
+        let mut paths = Vec::new();
+        let mut dots = Vec::new();
+        for run in &series.runs {
+            // Consecutive points on one pixel add nothing to the drawn line.
+            let mut path: Vec<((f64, f64), BackendPixel)> = Vec::with_capacity(run.len());
+            for p in run {
+                let pixel = chart.backend_coord(p);
+                if path.last().is_none_or(|last| last.1 != pixel) {
+                    path.push((*p, pixel));
+                }
+            }
+            match path.len() {
+                0 => {}
+                1 => dots.push(path[0].0),
+                _ => paths.push(path),
+            }
+        }
+        if raster {
+            // plotters' 1-pixel line rasteriser drops the last-but-one pixel
+            // of many shallow segments (a rounded-down step count), which
+            // breaks dense trajectories into dashes; so bitmaps get our own.
+            let area = chart.plotting_area().strip_coord_spec();
+            let (ox, oy) = area.get_base_pixel();
+            let mut result = Ok(());
+            for path in &paths {
+                for w in path.windows(2) {
+                    line_pixels(w[0].1, w[1].1, |x, y, alpha| {
+                        if result.is_ok() {
+                            result = area.draw_pixel((x - ox, y - oy), &color.mix(alpha));
+                        }
+                    });
+                }
+            }
+            result?;
+        }
+        let svg_paths = paths.into_iter().filter(|_| !raster);
+        let anno = chart.draw_series(svg_paths.map(|p| {
+            PathElement::new(
+                p.into_iter().map(|q| q.0).collect::<Vec<_>>(),
+                color.stroke_width(1),
+            )
+        }))?;
+        if !series.label.is_empty() {
+            let (dx, sw) = ((22.0 * s).round() as i32, (2.0 * s).round().max(1.0) as u32);
+            anno.label(series.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + dx, y)], color.stroke_width(sw))
+            });
+        }
+        // A run reduced to one pixel (a single sample) still shows as a dot.
+        let r = (2.0 * s).round().max(1.0) as u32;
+        chart.draw_series(dots.into_iter().map(|p| Circle::new(p, r, color.filled())))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_use_the_step_precision() {
+        let f = TickFormat::new(&[0.0, 0.25, 0.5], (0.0, 0.5));
+        assert_eq!(f.format(0.25), "0.25");
+        assert_eq!(f.format(0.5), "0.50");
+        let f = TickFormat::new(&[-2.0, 0.0, 2.0], (-2.0, 2.0));
+        assert_eq!(f.format(-2.0), "-2");
+        assert_eq!(f.format(1e-18), "0");
+        let f = TickFormat::new(&[1e-5, 2e-5], (0.0, 3e-5));
+        assert_eq!(f.format(2e-5), "2e-5");
+        assert_eq!(f.format(0.0), "0");
+        let f = TickFormat::new(&[0.0, 2.5e5, 5e5], (0.0, 5e5));
+        assert_eq!(f.format(2.5e5), "2.5e5");
+    }
+
+    #[test]
+    fn rasterised_lines_have_no_gaps() {
+        for (a, b) in [
+            ((0, 100), (5, 99)),
+            ((0, 0), (7, 2)),
+            ((3, 3), (3, 9)),
+            ((10, 0), (0, 3)),
+            ((0, 0), (2, 9)),
+        ] {
+            let mut cols = std::collections::BTreeMap::new();
+            let mut rows = std::collections::BTreeMap::new();
+            line_pixels(a, b, |x, y, c| {
+                *cols.entry(x).or_insert(0.0) += c;
+                *rows.entry(y).or_insert(0.0) += c;
+            });
+            let steep = (b.1 - a.1).abs() > (b.0 - a.0).abs();
+            let (map, lo, hi) = if steep {
+                (&rows, a.1.min(b.1), a.1.max(b.1))
+            } else {
+                (&cols, a.0.min(b.0), a.0.max(b.0))
+            };
+            for k in lo..=hi {
+                let total: f64 = map.get(&k).copied().unwrap_or(0.0);
+                assert!(
+                    (total - 1.0).abs() < 1e-9,
+                    "{a:?}-{b:?}: line {k} has coverage {total}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn nice_ticks_keep_the_end_points() {
+        let t = nice_ticks((2.74, 4.06), 8);
+        assert_eq!(t.len(), 7);
+        assert!((t[6] - 4.0).abs() < 1e-12);
+        assert_eq!(nice_ticks((-1.0, 1.0), 4), vec![-1.0, -0.5, 0.0, 0.5, 1.0]);
+        assert!(nice_ticks((1.0, 1.0 + 1e-12), 10).len() <= 11);
+    }
+
+    #[test]
+    fn peak_labels_have_four_significant_digits() {
+        assert_eq!(peak_label(12.5), "12.5");
+        assert_eq!(peak_label(1.234_56), "1.235");
+        assert_eq!(peak_label(1234.56), "1235");
+        assert_eq!(peak_label(0.0), "0");
+        assert_eq!(peak_label(123456.0), "1.235e5");
+    }
+
+    #[test]
+    fn suffix_is_appended_not_substituted() {
+        assert_eq!(
+            with_suffix(Path::new("out/mu0.25"), ".png"),
+            PathBuf::from("out/mu0.25.png")
+        );
+    }
+}

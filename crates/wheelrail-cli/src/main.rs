@@ -1,10 +1,13 @@
 //! `wheelrail`: the command-line front end of the wheel-rail vibro-impact toolkit.
 
 mod config;
+mod figures;
 mod irregularity;
 mod output;
 mod params;
+mod plot;
 mod simulate;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,6 +28,10 @@ enum Command {
     Params(Box<params::ParamsArgs>),
     /// Write a weld-joint irregularity profile (Eq 1) as CSV.
     Irregularity(irregularity::IrregularityArgs),
+    /// Sweep one parameter (bifurcation diagram), in parallel and resumable.
+    Sweep(Box<sweep::SweepArgs>),
+    /// Draw a diagram from the CSV files of simulate or sweep.
+    Plot(Box<plot::PlotArgs>),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +40,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Params(a) => params::run(a),
         Command::Irregularity(a) => irregularity::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Plot(a) => plot::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

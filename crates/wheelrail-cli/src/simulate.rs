@@ -6,8 +6,43 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
+use wheelrail::analysis::spectrum::{
+    FrequencyBasis, FrequencyBasisOptions, Peak, PeakOptions, Spectrum, SpectrumOptions,
+    amplitude_spectrum, base_frequencies, find_peaks,
+};
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
+
+/// Spectra of the four coordinates of the time samples, with the peaks and base
+/// frequencies of x1.
+pub struct Spectra {
+    /// One spectrum per coordinate x1, v1, x2, v2.
+    pub coords: Vec<Spectrum>,
+    /// Peaks of the x1 spectrum.
+    pub peaks: Vec<Peak>,
+    /// Base frequencies of the x1 spectrum.
+    pub basis: FrequencyBasis,
+}
+
+/// Spectra of the samples; `None` with fewer than 8 samples.
+pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
+    if samples.len() < wheelrail::analysis::spectrum::MIN_SAMPLES {
+        return Ok(None);
+    }
+    let opts = SpectrumOptions::default();
+    let mut coords = Vec::new();
+    for c in 0..4 {
+        let x: Vec<f64> = samples.iter().map(|(_, y)| y[c]).collect();
+        coords.push(amplitude_spectrum(&x, dt, &opts)?);
+    }
+    let peaks = find_peaks(&coords[0], &PeakOptions::default());
+    let basis = base_frequencies(&peaks, &FrequencyBasisOptions::for_spectrum(&coords[0]));
+    Ok(Some(Spectra {
+        coords,
+        peaks,
+        basis,
+    }))
+}
 
 /// Options of `wheelrail simulate`.
 #[derive(Debug, Clone, clap::Args)]
@@ -22,6 +57,49 @@ pub struct SimulateArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/simulate")]
     pub out: PathBuf,
+    /// Also draw the Poincaré map, phase planes, time history, spectrum and a 2×2 panel
+    /// (PNG and SVG).
+    #[arg(long)]
+    pub plot: bool,
+    /// Section coordinate on the abscissa of the Poincaré map: phase, t, x1, v1, x2, v2.
+    #[arg(long = "poincare-x", default_value = "phase")]
+    pub poincare_x: String,
+    /// Section coordinate on the ordinate of the Poincaré map.
+    #[arg(long = "poincare-y", default_value = "v1")]
+    pub poincare_y: String,
+    /// Also estimate the largest Lyapunov exponent (two-orbit method, renormalised every
+    /// forcing period) over --record periods, starting from the final state.
+    #[arg(long)]
+    pub lyapunov: bool,
+    /// Separation d0 of the two orbits of the Lyapunov estimate.
+    #[arg(long = "lyapunov-d0", default_value_t = 1e-6)]
+    pub lyapunov_d0: f64,
+}
+
+/// The largest Lyapunov exponent of the motion from the end of `out`, averaged over
+/// `periods` forcing periods (after 20 settling periods), renormalised every period.
+pub fn lyapunov(
+    spec: &wheelrail::run::RunSpec,
+    out: &RunOutput,
+    periods: u64,
+    d0: f64,
+) -> Result<wheelrail::analysis::lyapunov::LyapunovEstimate> {
+    use wheelrail::analysis::lyapunov::{LyapunovOptions, largest_exponent};
+    let sys = wheelrail::WheelRail::new(spec.params, spec.contact)?;
+    let opts = LyapunovOptions {
+        d0,
+        interval: out.period,
+        intervals: periods.max(2),
+        settle_intervals: 20,
+    };
+    // The final time is a whole number of periods: restart at t = 0 with the same phase.
+    Ok(largest_exponent(
+        &sys,
+        0.0,
+        out.final_state,
+        spec.solver,
+        opts,
+    )?)
 }
 
 /// Column header of section-point files.
@@ -40,13 +118,169 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let dt = args.dt.or(resolved.file.dt()).unwrap_or(period / 64.0);
     resolved.spec.sample_dt = Some(dt);
     resolved.spec.validate()?;
+    let px = crate::sweep::ordinate_index(&args.poincare_x)?;
+    let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
     let out = simulate(&resolved.spec).context("integration failed")?;
     let elapsed = started.elapsed().as_secs_f64();
-    write_outputs(args, &resolved, &out, dt, elapsed)?;
-    print_summary(args, &resolved, &out, elapsed);
+    let spectra = spectra(&out.samples, dt)?;
+    let lyap = if args.lyapunov {
+        Some(lyapunov(
+            &resolved.spec,
+            &out,
+            resolved.spec.record_periods,
+            args.lyapunov_d0,
+        )?)
+    } else {
+        None
+    };
+    write_outputs(
+        args,
+        &resolved,
+        &out,
+        dt,
+        elapsed,
+        spectra.as_ref(),
+        lyap.as_ref(),
+    )?;
+    print_summary(args, &resolved, &out, elapsed, spectra.as_ref());
+    if let Some(l) = &lyap {
+        println!(
+            "  largest Lyapunov exponent λ1 = {:.5} per unit time (first half {:.5}, second half {:.5}; d0 = {:e})",
+            l.exponent, l.first_half, l.second_half, args.lyapunov_d0
+        );
+    }
+    if args.plot {
+        let written = draw(args, &resolved, &out, spectra.as_ref(), px, py)?;
+        println!(
+            "  drew {} figures (PNG and SVG) in {}",
+            written,
+            args.out.display()
+        );
+    }
     Ok(())
+}
+
+/// Rows [t, phase, x1, v1, x2, v2] of the time samples.
+pub fn sample_rows(out: &RunOutput, omega: f64, tau: f64) -> Vec<[f64; 6]> {
+    out.samples
+        .iter()
+        .map(|(t, y)| {
+            [
+                *t,
+                (omega * t + tau).rem_euclid(std::f64::consts::TAU),
+                y[0],
+                y[1],
+                y[2],
+                y[3],
+            ]
+        })
+        .collect()
+}
+
+fn draw(
+    args: &SimulateArgs,
+    resolved: &Resolved,
+    out: &RunOutput,
+    spectra: Option<&Spectra>,
+    px: usize,
+    py: usize,
+) -> Result<usize> {
+    use crate::figures::{CaseData, case_panel, label};
+    use wheelrail_plot::{Axes, FigureSize, Series};
+    let p = &resolved.spec.params;
+    let names = ["t", "phase", "x1", "v1", "x2", "v2"];
+    let section: Vec<[f64; 6]> = section_rows(&out.section).collect();
+    let samples = sample_rows(out, p.omega, p.tau);
+    let col = |rows: &[[f64; 6]], c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
+    let size = FigureSize::default();
+    let dir = &args.out;
+    let map_err = |e: wheelrail_plot::PlotError| anyhow::anyhow!("{e}");
+    let title = format!("ω = {}, μk22 = {}, ζ = {}", p.omega, p.mu_k22, p.zeta);
+    let mut count = 0;
+    if !section.is_empty() {
+        wheelrail_plot::poincare(
+            &dir.join("poincare"),
+            &[Series::new("", col(&section, px), col(&section, py))],
+            &Axes::new(
+                format!("Poincaré map, {title}"),
+                label(names[px]),
+                label(names[py]),
+            ),
+            None,
+            size,
+        )
+        .map_err(map_err)?;
+        count += 1;
+    }
+    for (name, (a, b)) in [("phase_x1", (2, 3)), ("phase_x2", (4, 5))] {
+        wheelrail_plot::phase_plane(
+            &dir.join(name),
+            &[Series::new("", col(&samples, a), col(&samples, b))],
+            &Axes::new(
+                format!("Phase plane, {title}"),
+                label(names[a]),
+                label(names[b]),
+            ),
+            size,
+        )
+        .map_err(map_err)?;
+        count += 1;
+    }
+    wheelrail_plot::time_history(
+        &dir.join("time_x1"),
+        &[Series::new("", col(&samples, 0), col(&samples, 2))],
+        &Axes::new(format!("Time history, {title}"), label("t"), label("x1")),
+        size,
+    )
+    .map_err(map_err)?;
+    count += 1;
+    let (omega, amp, peaks): (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) = match spectra {
+        Some(s) => (
+            s.coords[0].omega.clone(),
+            s.coords[0].amplitude.clone(),
+            s.peaks
+                .iter()
+                .take(6)
+                .map(|k| (k.omega, k.amplitude))
+                .collect(),
+        ),
+        None => (Vec::new(), Vec::new(), Vec::new()),
+    };
+    // The paper's frequency-domain diagrams show the low harmonics: up to 6ω.
+    let omega_max = (6.0 * p.omega).min(omega.last().copied().unwrap_or(1.0));
+    if !omega.is_empty() {
+        wheelrail_plot::spectrum(
+            &dir.join("spectrum_x1"),
+            &Series::new("", omega.clone(), amp.clone()),
+            &peaks,
+            &Axes::new(
+                format!("Amplitude spectrum of x₁, {title}"),
+                "angular frequency (rad per unit t)",
+                "amplitude",
+            )
+            .with_x_range(0.0, omega_max),
+            size,
+        )
+        .map_err(map_err)?;
+        count += 1;
+        case_panel(
+            &dir.join("panel"),
+            &title,
+            &CaseData {
+                section: &section,
+                samples: &samples,
+                spectrum: (&omega, &amp),
+                peaks: &peaks,
+                omega_max,
+            },
+            px,
+            py,
+        )?;
+        count += 1;
+    }
+    Ok(count)
 }
 
 fn write_outputs(
@@ -55,6 +289,8 @@ fn write_outputs(
     out: &RunOutput,
     dt: f64,
     elapsed: f64,
+    spectra: Option<&Spectra>,
+    lyap: Option<&wheelrail::analysis::lyapunov::LyapunovEstimate>,
 ) -> Result<()> {
     let dir = &args.out;
     write_csv(
@@ -76,10 +312,39 @@ fn write_outputs(
             .iter()
             .map(|(t, y)| [*t, phase(*t), y[0], y[1], y[2], y[3]]),
     )?;
-    let record = run_record(resolved, out, elapsed);
-    let mut record = record;
+    let mut files = vec!["impacts.csv", "section.csv", "timeseries.csv", "run.json"];
+    let mut record = run_record(resolved, out, elapsed);
     record["sample_dt"] = json!(dt);
-    record["files"] = json!(["impacts.csv", "section.csv", "timeseries.csv", "run.json"]);
+    if let Some(s) = spectra {
+        let c = &s.coords;
+        write_csv(
+            &dir.join("spectrum.csv"),
+            "omega,x1,v1,x2,v2",
+            (0..c[0].omega.len()).map(|k| {
+                [
+                    c[0].omega[k],
+                    c[0].amplitude[k],
+                    c[1].amplitude[k],
+                    c[2].amplitude[k],
+                    c[3].amplitude[k],
+                ]
+            }),
+        )?;
+        files.push("spectrum.csv");
+        record["spectrum"] = json!({
+            "coordinate": "x1",
+            "window": c[0].window.name(),
+            "samples": c[0].len,
+            "d_omega": c[0].d_omega,
+            "normalisation": "one-sided amplitude: a sinusoid A sin(w t) gives a peak of height A at w",
+            "peaks": s.peaks.iter().take(16).collect::<Vec<_>>(),
+            "basis": s.basis,
+        });
+    }
+    if let Some(l) = lyap {
+        record["lyapunov"] = json!({"estimate": l, "d0": args.lyapunov_d0, "method": "two-orbit, renormalised every forcing period"});
+    }
+    record["files"] = json!(files);
     write_json(&dir.join("run.json"), &record)
 }
 
@@ -108,7 +373,13 @@ pub fn run_record(resolved: &Resolved, out: &RunOutput, elapsed: f64) -> serde_j
     })
 }
 
-fn print_summary(args: &SimulateArgs, resolved: &Resolved, out: &RunOutput, elapsed: f64) {
+fn print_summary(
+    args: &SimulateArgs,
+    resolved: &Resolved,
+    out: &RunOutput,
+    elapsed: f64,
+    spectra: Option<&Spectra>,
+) {
     let s = &resolved.spec;
     let p = &s.params;
     let st = &out.stats;
@@ -147,21 +418,52 @@ fn print_summary(args: &SimulateArgs, resolved: &Resolved, out: &RunOutput, elap
         out.impacts.len(),
         100.0 * out.contact_fraction,
     );
+    let mismatch = per
+        .mismatch
+        .map_or("none (record too short)".to_string(), |m| {
+            format!("{m:.2e}")
+        });
     match per.label {
         wheelrail::analysis::MotionLabel::Periodic => println!(
-            "  stroboscopic points repeat after n = {} periods (mismatch {:.2e} <= tol {:.1e}): q = p/n = {} (periodic)",
+            "  stroboscopic points repeat after n = {} periods (mismatch {mismatch} <= tol {:.1e}): q = p/n = {} (periodic)",
             per.n,
-            per.mismatch,
             per.tol_abs,
             per.q()
         ),
         wheelrail::analysis::MotionLabel::Aperiodic => println!(
-            "  no period n <= {} within tol {:.1e} (closest mismatch {:.2e}): aperiodic (quasi-periodic, chaotic or unsettled)",
-            s.periodicity.n_max, per.tol_abs, per.mismatch
+            "  no period n <= {} within tol {:.1e} (closest mismatch {mismatch}): aperiodic (quasi-periodic, chaotic or unsettled)",
+            s.periodicity.n_max, per.tol_abs
         ),
     }
+    if let Some(sp) = spectra {
+        let bases: Vec<String> = sp
+            .basis
+            .bases
+            .iter()
+            .map(|b| {
+                if b.incommensurate {
+                    format!("{:.5} (ratio {:.5}, incommensurate)", b.omega, b.ratio)
+                } else {
+                    format!(
+                        "{:.5} (ratio {}/{})",
+                        b.omega, b.nearest_rational[0], b.nearest_rational[1]
+                    )
+                }
+            })
+            .collect();
+        println!(
+            "  spectrum of x1 (Hann, resolution {:.2e}): base frequencies {}; class {}",
+            sp.coords[0].d_omega,
+            if bases.is_empty() {
+                "none".to_string()
+            } else {
+                bases.join(", ")
+            },
+            sp.basis.class.name()
+        );
+    }
     println!(
-        "  wrote {}/{{impacts.csv, section.csv, timeseries.csv, run.json}}",
+        "  wrote {}/{{impacts.csv, section.csv, timeseries.csv, spectrum.csv, run.json}}",
         args.out.display()
     );
 }

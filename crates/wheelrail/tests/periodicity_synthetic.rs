@@ -106,7 +106,8 @@ fn exactly_periodic_with_small_noise() {
         assert_eq!(r.q(), format!("{p}/{n}"));
         assert_eq!(r.points, k);
         assert!((r.tol_abs - opts.tol * scale(&strobe)).abs() < 1e-18);
-        assert!(r.mismatch <= r.tol_abs && r.mismatch > 0.0, "{r:?}");
+        let m = r.mismatch.unwrap();
+        assert!(m <= r.tol_abs && m > 0.0, "{r:?}");
         let expected_rate = times.len() as f64 / (k - 1) as f64;
         assert!((r.impacts_per_period - expected_rate).abs() < 1e-12);
     }
@@ -120,7 +121,7 @@ fn smallest_period_is_reported() {
     let times = impacts(&[1, 1, 1], 199);
     let r = detect_period(&strobe, T0, PERIOD, &times, PeriodicityOptions::default());
     assert_eq!((r.p, r.n), (3, 3));
-    assert_eq!(r.mismatch, 0.0);
+    assert_eq!(r.mismatch, Some(0.0));
 }
 
 #[test]
@@ -153,7 +154,8 @@ fn golden_mean_invariant_circle_is_aperiodic() {
     assert_eq!(r.q(), "aperiodic");
     // Closest return within n ≤ 64 is at the Fibonacci number 55: |55ρ − 34| ≈ 0.0081 turn,
     // an angle of 0.051 rad, which moves the first component by up to 0.8·0.051.
-    assert!(r.mismatch > 1e-2 && r.mismatch < 0.1, "{r:?}");
+    let m = r.mismatch.unwrap();
+    assert!(m > 1e-2 && m < 0.1, "{r:?}");
 }
 
 #[test]
@@ -165,7 +167,7 @@ fn uniform_random_points_are_aperiodic() {
     let times = impacts(&[1], 499);
     let r = detect_period(&strobe, T0, PERIOD, &times, PeriodicityOptions::default());
     assert_eq!(r.label, MotionLabel::Aperiodic, "{r:?}");
-    assert!(r.mismatch > 0.1);
+    assert!(r.mismatch.unwrap() > 0.1);
 }
 
 #[test]
@@ -178,7 +180,7 @@ fn noise_above_the_tolerance_is_aperiodic() {
         let times = impacts(&[1], 299);
         let r = detect_period(&strobe, T0, PERIOD, &times, opts);
         assert_eq!(r.label, MotionLabel::Aperiodic, "n = {n}: {r:?}");
-        assert!(r.mismatch > r.tol_abs);
+        assert!(r.mismatch.unwrap() > r.tol_abs);
     }
     // The same sequences pass with a looser tolerance.
     let loose = PeriodicityOptions { tol: 1e-3, ..opts };
@@ -201,7 +203,7 @@ fn differing_impact_counts_are_not_accepted() {
     assert_ne!(r.n, 2, "{r:?}");
     assert_eq!(r.label, MotionLabel::Aperiodic, "{r:?}");
     // The states do match at n = 2: the mismatch reported is below the tolerance even so.
-    assert!(r.mismatch <= r.tol_abs);
+    assert!(r.mismatch.unwrap() <= r.tol_abs);
 
     // Counts alternating 1, 2 between the blocks of two periods: rejected at n = 2. (The
     // states are also 4-periodic and blocks of four periods hold 3 impacts each, so the

@@ -1,6 +1,8 @@
 //! Analyses of trajectories: periodicity q = p/n, spectra, sweeps.
 
+pub mod lyapunov;
 pub mod periodicity;
 pub mod spectrum;
+pub mod sweep;
 
 pub use periodicity::{MotionLabel, Periodicity, PeriodicityOptions, detect_period};

@@ -30,7 +30,7 @@ impl Default for PeriodicityOptions {
 }
 
 /// Whether a periodic orbit was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MotionLabel {
     /// n-periodic within the tolerance.
@@ -50,7 +50,7 @@ impl MotionLabel {
 }
 
 /// The result of the detection.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct Periodicity {
     /// Impacts per period of the motion (0 when aperiodic).
     pub p: usize,
@@ -61,9 +61,9 @@ pub struct Periodicity {
     /// Impacts per forcing period over the whole window.
     pub impacts_per_period: f64,
     /// For the detected n, the largest mismatch |S_{k+n} − S_k|∞ over the window; for an
-    /// aperiodic motion, the smallest such mismatch over all n tried (infinite, written as
-    /// `null` in JSON, when no n could be tried).
-    pub mismatch: f64,
+    /// aperiodic motion, the smallest such mismatch over all n tried; `None` when the
+    /// record was too short to try any n.
+    pub mismatch: Option<f64>,
     /// The absolute tolerance it was compared with.
     pub tol_abs: f64,
     /// Stroboscopic points used.
@@ -120,7 +120,7 @@ pub fn detect_period<const N: usize>(
         n: 0,
         label: MotionLabel::Aperiodic,
         impacts_per_period,
-        mismatch,
+        mismatch: mismatch.is_finite().then_some(mismatch),
         tol_abs,
         points: k,
     };
@@ -160,7 +160,7 @@ pub fn detect_period<const N: usize>(
                 n,
                 label: MotionLabel::Periodic,
                 impacts_per_period,
-                mismatch,
+                mismatch: Some(mismatch),
                 tol_abs,
                 points: k,
             };

@@ -176,7 +176,7 @@ impl SolverOptions {
 }
 
 /// Work counters of a [`Solver`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 pub struct Stats {
     /// Accepted steps (a step cut short at a switching event counts as one).
     pub accepted_steps: u64,

@@ -1,0 +1,445 @@
+//! `wheelrail sweep`: a bifurcation diagram over one parameter, in parallel, resumable.
+//!
+//! Finished points are journalled one file each in `DIR/points/` (written atomically) as
+//! they complete; `sweep.csv`, `summary.csv` and `run.json` are assembled at the end, also
+//! atomically. `--resume` reads the journal, checks that it was made with the same
+//! specification, and computes only the missing points.
+
+use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::output::{prepare_dir, write_atomic, write_json, write_row};
+use anyhow::{Context, Result, anyhow, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+use wheelrail::Param;
+use wheelrail::analysis::MotionLabel;
+use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, run_sweep};
+
+/// Options of `wheelrail sweep`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Swept parameter (any name `--set` takes).
+    #[arg(long, value_name = "NAME")]
+    pub param: String,
+    /// First value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: f64,
+    /// Last value (may lie below --from).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Number of values, both ends included.
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: i64,
+    /// Continuation instead of independent runs: up (increasing values), down
+    /// (decreasing), or both (two sweeps, in DIR/up and DIR/down, compared in
+    /// DIR/hysteresis.csv).
+    #[arg(long, value_name = "DIR")]
+    pub follow: Option<String>,
+    /// Continuation blocks run in parallel, each started from the initial state; 1 gives a
+    /// pure continuation. The result depends on this number, never on --threads.
+    #[arg(long, default_value_t = 8)]
+    pub blocks: usize,
+    /// Section coordinate shown on the diagram: v1 (impact velocity x1', the default), x1,
+    /// x2, v2, phase or t.
+    #[arg(long, default_value = "v1")]
+    pub ordinate: String,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Reuse the finished points journalled in DIR/points and compute only the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Also draw the bifurcation diagram (PNG and SVG).
+    #[arg(long)]
+    pub plot: bool,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "out/sweep")]
+    pub out: PathBuf,
+}
+
+/// Columns of sweep.csv.
+pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
+/// Columns of summary.csv.
+pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2";
+
+/// Column index in a section row [t, phase, x1, v1, x2, v2] of an ordinate name.
+pub fn ordinate_index(name: &str) -> Result<usize> {
+    Ok(match name {
+        "t" => 0,
+        "phase" => 1,
+        "x1" => 2,
+        "v1" => 3,
+        "x2" => 4,
+        "v2" => 5,
+        other => bail!("unknown ordinate `{other}`; known: v1, x1, x2, v2, phase, t"),
+    })
+}
+
+/// One direction of a sweep, ready to run.
+pub struct Plan {
+    pub spec: SweepSpec,
+    pub dir: PathBuf,
+    pub label: &'static str,
+}
+
+/// Builds the sweep specification(s) from the options.
+pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
+    let resolved = resolve(&args.model, &args.run)?;
+    let param = Param::parse(&args.param)?;
+    if args.points < 1 {
+        bail!("invalid value {} for `points`: must be >= 1", args.points);
+    }
+    let points = args.points as usize;
+    ordinate_index(&args.ordinate)?;
+    let (lo, hi) = (args.from.min(args.to), args.from.max(args.to));
+    let make = |from: f64, to: f64, mode: SweepMode| SweepSpec {
+        base: resolved.spec,
+        param,
+        from,
+        to,
+        points,
+        mode,
+        blocks: args.blocks,
+    };
+    let out = &args.out;
+    let plans = match args.follow.as_deref() {
+        None => vec![Plan {
+            spec: make(args.from, args.to, SweepMode::Independent),
+            dir: out.clone(),
+            label: "independent",
+        }],
+        Some("up") => vec![Plan {
+            spec: make(lo, hi, SweepMode::Follow),
+            dir: out.clone(),
+            label: "up",
+        }],
+        Some("down") => vec![Plan {
+            spec: make(hi, lo, SweepMode::Follow),
+            dir: out.clone(),
+            label: "down",
+        }],
+        Some("both") => vec![
+            Plan {
+                spec: make(lo, hi, SweepMode::Follow),
+                dir: out.join("up"),
+                label: "up",
+            },
+            Plan {
+                spec: make(hi, lo, SweepMode::Follow),
+                dir: out.join("down"),
+                label: "down",
+            },
+        ],
+        Some(other) => bail!("unknown --follow `{other}`; known: up, down, both"),
+    };
+    for p in &plans {
+        p.spec.validate()?;
+    }
+    Ok((plans, resolved))
+}
+
+fn journal_dir(dir: &Path) -> PathBuf {
+    dir.join("points")
+}
+
+fn point_path(dir: &Path, index: usize) -> PathBuf {
+    journal_dir(dir).join(format!("{index:06}.json"))
+}
+
+/// Reads the journal of `dir` (when resuming) and checks it matches `spec`.
+fn read_journal(
+    dir: &Path,
+    spec_json: &serde_json::Value,
+    resume: bool,
+) -> Result<Vec<Option<PointResult>>> {
+    let jdir = journal_dir(dir);
+    let spec_file = jdir.join("spec.json");
+    let n = spec_json["points"].as_u64().unwrap_or(0) as usize;
+    if !resume {
+        if jdir.exists() {
+            std::fs::remove_dir_all(&jdir)
+                .with_context(|| format!("cannot clear the old journal `{}`", jdir.display()))?;
+        }
+        return Ok(vec![None; n]);
+    }
+    if !spec_file.exists() {
+        bail!(
+            "--resume: no journal in `{}` (nothing to resume; run without --resume)",
+            jdir.display()
+        );
+    }
+    let old: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&spec_file)
+            .with_context(|| format!("cannot read `{}`", spec_file.display()))?,
+    )
+    .with_context(|| format!("`{}` is not valid JSON", spec_file.display()))?;
+    if &old != spec_json {
+        bail!(
+            "--resume: the journal in `{}` was made with a different sweep specification; \
+             rerun without --resume or choose another --out",
+            jdir.display()
+        );
+    }
+    let mut done = vec![None; n];
+    for (i, slot) in done.iter_mut().enumerate() {
+        let p = point_path(dir, i);
+        if p.exists() {
+            let text = std::fs::read_to_string(&p)
+                .with_context(|| format!("cannot read `{}`", p.display()))?;
+            let r: PointResult = serde_json::from_str(&text)
+                .with_context(|| format!("journal file `{}` is damaged", p.display()))?;
+            if r.index != i {
+                bail!(
+                    "journal file `{}` holds point {} instead of {i}",
+                    p.display(),
+                    r.index
+                );
+            }
+            *slot = Some(r);
+        }
+    }
+    Ok(done)
+}
+
+/// Runs one planned direction: journal, compute, assemble. Returns the points.
+pub fn run_plan(
+    plan: &Plan,
+    resume: bool,
+    ordinate: usize,
+    progress: &ProgressBar,
+) -> Result<Vec<PointResult>> {
+    prepare_dir(&plan.dir)?;
+    let spec_json = json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "spec": plan.spec,
+        "points": plan.spec.points,
+    });
+    let done = read_journal(&plan.dir, &spec_json, resume)?;
+    let jdir = journal_dir(&plan.dir);
+    std::fs::create_dir_all(&jdir)
+        .with_context(|| format!("cannot create the journal folder `{}`", jdir.display()))?;
+    write_json(&jdir.join("spec.json"), &spec_json)?;
+    let reused = done.iter().filter(|d| d.is_some()).count();
+    progress.inc(reused as u64);
+    let write_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let on_point = |r: &PointResult| {
+        let path = point_path(&plan.dir, r.index);
+        let res = write_atomic(&path, |w| {
+            serde_json::to_writer(&mut *w, r)?;
+            Ok(())
+        });
+        if let Err(e) = res {
+            let mut slot = write_error.lock().unwrap_or_else(|p| p.into_inner());
+            slot.get_or_insert(e);
+        }
+        progress.inc(1);
+    };
+    let results = run_sweep(&plan.spec, &done, &on_point);
+    if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e.context("cannot journal a finished point"));
+    }
+    write_results(&plan.dir, &results, ordinate)?;
+    Ok(results)
+}
+
+/// Writes sweep.csv and summary.csv for `results`.
+pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Result<()> {
+    write_atomic(&dir.join("sweep.csv"), |w| {
+        writeln!(w, "{SWEEP_HEADER}")?;
+        for r in results {
+            if let Ok(d) = &r.outcome {
+                for p in &d.section {
+                    write_row(
+                        w,
+                        &[
+                            r.value, p.t, p.phase, p.state[0], p.state[1], p.state[2], p.state[3],
+                        ],
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    })?;
+    write_atomic(&dir.join("summary.csv"), |w| {
+        writeln!(w, "{SUMMARY_HEADER}")?;
+        for r in results {
+            let s = r.start;
+            match &r.outcome {
+                Ok(d) => {
+                    let per = d.periodicity;
+                    let ord: Vec<f64> = d
+                        .section
+                        .iter()
+                        .map(|p| {
+                            [p.t, p.phase, p.state[0], p.state[1], p.state[2], p.state[3]][ordinate]
+                        })
+                        .collect();
+                    let (lo, hi) = ord
+                        .iter()
+                        .fold((f64::NAN, f64::NAN), |(a, b), &v| (a.min(v), b.max(v)));
+                    writeln!(
+                        w,
+                        "{},{},{},{},{},{},{},{},{},{},{},{}",
+                        r.value,
+                        per.impacts_per_period,
+                        per.p,
+                        per.n,
+                        per.label.name(),
+                        per.mismatch.map_or(String::new(), |m| m.to_string()),
+                        if lo.is_nan() {
+                            String::new()
+                        } else {
+                            lo.to_string()
+                        },
+                        if hi.is_nan() {
+                            String::new()
+                        } else {
+                            hi.to_string()
+                        },
+                        s[0],
+                        s[1],
+                        s[2],
+                        s[3]
+                    )?;
+                }
+                Err(_) => writeln!(
+                    w,
+                    "{},,0,0,failed,,,,{},{},{},{}",
+                    r.value, s[0], s[1], s[2], s[3]
+                )?,
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Ranges of consecutive values with the same q, for the printed summary.
+pub fn regimes(results: &[PointResult]) -> Vec<(f64, f64, String)> {
+    let mut out: Vec<(f64, f64, String)> = Vec::new();
+    for r in results {
+        let q = match &r.outcome {
+            Ok(d) => d.periodicity.q(),
+            Err(_) => "failed".to_string(),
+        };
+        match out.last_mut() {
+            Some(last) if last.2 == q => last.1 = r.value,
+            _ => out.push((r.value, r.value, q)),
+        }
+    }
+    out
+}
+
+/// Runs the command.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    let (plans, resolved) = plans(args)?;
+    let ordinate = ordinate_index(&args.ordinate)?;
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads < 1 {
+        bail!("invalid value 0 for `threads`: must be >= 1");
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
+    let total: usize = plans.iter().map(|p| p.spec.points).sum();
+    let progress = ProgressBar::new(total as u64);
+    progress.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} points, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    eprintln!(
+        "wheelrail sweep: {} from {} to {} ({} points, {}), {} threads, out {}",
+        args.param,
+        args.from,
+        args.to,
+        args.points,
+        args.follow
+            .as_deref()
+            .map_or("independent runs".to_string(), |f| format!(
+                "continuation {f}, {} blocks",
+                args.blocks
+            )),
+        threads,
+        args.out.display()
+    );
+    let started = Instant::now();
+    let mut all = Vec::new();
+    for plan in &plans {
+        let results = pool.install(|| run_plan(plan, args.resume, ordinate, &progress))?;
+        all.push((plan, results));
+    }
+    progress.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    for (plan, results) in &all {
+        let failed = results.iter().filter(|r| r.outcome.is_err()).count();
+        let periodic = results
+            .iter()
+            .filter(|r| matches!(&r.outcome, Ok(d) if d.periodicity.label == MotionLabel::Periodic))
+            .count();
+        let record = json!({
+            "tool": "wheelrail",
+            "version": env!("CARGO_PKG_VERSION"),
+            "command": "sweep",
+            "direction": plan.label,
+            "preset": resolved.preset,
+            "sweep": plan.spec,
+            "ordinate": args.ordinate,
+            "threads": threads,
+            "elapsed_s": elapsed,
+            "points_periodic": periodic,
+            "points_aperiodic": results.len() - periodic - failed,
+            "points_failed": failed,
+            "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
+            "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
+            "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
+        });
+        write_json(&plan.dir.join("run.json"), &record)?;
+        println!(
+            "{} sweep ({}): {} periodic, {} aperiodic, {} failed; wrote {}/{{sweep.csv, summary.csv, run.json}}",
+            args.param,
+            plan.label,
+            periodic,
+            results.len() - periodic - failed,
+            failed,
+            plan.dir.display()
+        );
+        for (a, b, q) in regimes(results) {
+            println!("  {a:>12.6} … {b:<12.6} {q}");
+        }
+        if args.plot {
+            let w = crate::figures::bifurcation_from_results(
+                &plan.dir.join("bifurcation"),
+                &[(plan.label, results.as_slice())],
+                &args.param,
+                &args.ordinate,
+                ordinate,
+            )?;
+            println!("  drew {} and {}", w.png.display(), w.svg.display());
+        }
+    }
+    if all.len() == 2 {
+        let (up, down) = (&all[0].1, &all[1].1);
+        crate::figures::write_hysteresis(&args.out.join("hysteresis.csv"), up, down)?;
+        if args.plot {
+            let w = crate::figures::bifurcation_from_results(
+                &args.out.join("bifurcation"),
+                &[("sweep up", up.as_slice()), ("sweep down", down.as_slice())],
+                &args.param,
+                &args.ordinate,
+                ordinate,
+            )?;
+            println!("drew {} and {}", w.png.display(), w.svg.display());
+        }
+    }
+    println!("finished in {elapsed:.1} s");
+    Ok(())
+}

@@ -6,6 +6,8 @@ mod irregularity;
 mod output;
 mod params;
 mod plot;
+mod report;
+mod reproduce;
 mod simulate;
 mod sweep;
 
@@ -32,6 +34,8 @@ enum Command {
     Sweep(Box<sweep::SweepArgs>),
     /// Draw a diagram from the CSV files of simulate or sweep.
     Plot(Box<plot::PlotArgs>),
+    /// Regenerate the paper's section 5 (Figs 9–25) and REPORT.md, claim by claim.
+    Reproduce(Box<reproduce::ReproduceArgs>),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +46,7 @@ fn main() -> ExitCode {
         Command::Irregularity(a) => irregularity::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -245,27 +245,54 @@ fn follow_plan(
 }
 
 /// Runs an up sweep from rest, then a down sweep from the up sweep's final state.
-fn up_then_down(
-    base: &RunSpec,
+/// A sweep run up from rest, then down from the up sweep's final state.
+struct UpDown<'a> {
+    base: RunSpec,
     param: Param,
     lo: f64,
     hi: f64,
     points: usize,
-    dir: &Path,
-    resume: bool,
+    dir: PathBuf,
+    /// Section coordinate of the summaries.
     ordinate: usize,
-    progress: &ProgressBar,
-) -> Result<(Vec<PointResult>, Vec<PointResult>)> {
-    let up = follow_plan(base, param, lo, hi, points, dir.join("up"), "up");
-    let up_results = run_plan(&up, resume, ordinate, progress)?;
-    let mut down_base = *base;
-    if let Some(Ok(d)) = up_results.last().map(|r| &r.outcome) {
-        down_base.initial = d.final_state;
+    resume: bool,
+    progress: &'a ProgressBar,
+}
+
+/// The up and the down results of a sweep.
+type Pair = (Vec<PointResult>, Vec<PointResult>);
+
+impl UpDown<'_> {
+    fn run(&self) -> Result<Pair> {
+        let (base, param, lo, hi, points, dir) = (
+            &self.base,
+            self.param,
+            self.lo,
+            self.hi,
+            self.points,
+            &self.dir,
+        );
+        let up = follow_plan(base, param, lo, hi, points, dir.join("up"), "up");
+        let up_results = run_plan(&up, self.resume, self.ordinate, self.progress)?;
+        let mut down_base = *base;
+        if let Some(Ok(d)) = up_results.last().map(|r| &r.outcome) {
+            down_base.initial = d.final_state;
+        }
+        let down = follow_plan(&down_base, param, hi, lo, points, dir.join("down"), "down");
+        let down_results = run_plan(&down, self.resume, self.ordinate, self.progress)?;
+        write_hysteresis(&dir.join("hysteresis.csv"), &up_results, &down_results)?;
+        Ok((up_results, down_results))
     }
-    let down = follow_plan(&down_base, param, hi, lo, points, dir.join("down"), "down");
-    let down_results = run_plan(&down, resume, ordinate, progress)?;
-    write_hysteresis(&dir.join("hysteresis.csv"), &up_results, &down_results)?;
-    Ok((up_results, down_results))
+}
+
+/// What the scan and the μk22 sweeps produce.
+struct MuSweeps {
+    scan52: Vec<ScanRow>,
+    scan53: Vec<ScanRow>,
+    w52: f64,
+    w53: f64,
+    s52: Pair,
+    s53: Pair,
 }
 
 /// The point of `results` nearest to `value`.
@@ -585,7 +612,7 @@ fn scan(
             spec.initial = [0.0; 4];
             let out = simulate(&spec);
             progress.inc(1);
-            Ok(out.map(|o| o.periodicity).map_err(|e| anyhow!("{e}"))?)
+            out.map(|o| o.periodicity).map_err(|e| anyhow!("{e}"))
         })
         .collect();
     let mut rows = Vec::new();
@@ -650,26 +677,38 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let x2 = crate::sweep::ordinate_index("x2")?;
 
     // 1. Fig 9 and 2.–3. the scan and the μk22 sweeps, side by side.
-    type Pair = (Vec<PointResult>, Vec<PointResult>);
-    let (fig9, rest): (
-        Result<Pair>,
-        Result<(Vec<ScanRow>, Vec<ScanRow>, f64, f64, Pair, Pair)>,
-    ) = pool.install(|| {
+    let job = |base: RunSpec,
+               param: Param,
+               lo: f64,
+               hi: f64,
+               points: usize,
+               dir: &str,
+               ordinate: usize| UpDown {
+        base,
+        param,
+        lo,
+        hi,
+        points,
+        dir: out.join(dir),
+        ordinate,
+        resume: args.resume,
+        progress: &progress,
+    };
+    let (fig9, rest): (Result<Pair>, Result<MuSweeps>) = pool.install(|| {
         rayon::join(
             || {
-                up_then_down(
-                    &sweep_base,
+                job(
+                    sweep_base,
                     Param::Omega,
                     1.08,
                     1.15,
                     s.fig9_points,
-                    &out.join("fig09"),
-                    args.resume,
+                    "fig09",
                     v1,
-                    &progress,
                 )
+                .run()
             },
-            || -> Result<_> {
+            || -> Result<MuSweeps> {
                 let (scan52, scan53) = rayon::join(
                     || scan(&base, 0.013, &CLAIMS_52, &s, &progress),
                     || scan(&base, 0.023, &CLAIMS_53, &s, &progress),
@@ -680,39 +719,29 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 let b52 = with(&with(&sweep_base, Param::Zeta, 0.013)?, Param::Omega, w52)?;
                 let b53 = with(&with(&sweep_base, Param::Zeta, 0.023)?, Param::Omega, w53)?;
                 let (s52, s53) = rayon::join(
-                    || {
-                        up_then_down(
-                            &b52,
-                            Param::MuK22,
-                            100.0,
-                            1100.0,
-                            n52,
-                            &out.join("fig20"),
-                            args.resume,
-                            x2,
-                            &progress,
-                        )
-                    },
-                    || {
-                        up_then_down(
-                            &b53,
-                            Param::MuK22,
-                            100.0,
-                            1450.0,
-                            n53,
-                            &out.join("fig23"),
-                            args.resume,
-                            x2,
-                            &progress,
-                        )
-                    },
+                    || job(b52, Param::MuK22, 100.0, 1100.0, n52, "fig20", x2).run(),
+                    || job(b53, Param::MuK22, 100.0, 1450.0, n53, "fig23", x2).run(),
                 );
-                Ok((scan52, scan53, w52, w53, s52?, s53?))
+                Ok(MuSweeps {
+                    scan52,
+                    scan53,
+                    w52,
+                    w53,
+                    s52: s52?,
+                    s53: s53?,
+                })
             },
         )
     });
     let (up9, down9) = fig9?;
-    let (scan52, scan53, w52, w53, (up52, down52), (up53, down53)) = rest?;
+    let MuSweeps {
+        scan52,
+        scan53,
+        w52,
+        w53,
+        s52: (up52, down52),
+        s53: (up53, down53),
+    } = rest?;
     write_scan(&out.join("omega_scan.csv"), &scan52, &scan53)?;
 
     // Bifurcation diagrams.
@@ -1054,10 +1083,12 @@ fn build_cases(
         Param::MuK22,
         "our sudden widening (the paper's crisis)",
     )?;
-    let mk_cases: [(&str, f64, f64, f64, &[PointResult], &'static str); 6] = [
-        ("fig21a", 0.013, w52, 750.0, up52, "2/2, two fixed points"),
-        ("fig21b", 0.013, w52, 900.0, up52, "4/4 by period doubling"),
-        (
+    /// A §5.2/§5.3 case: name, ζ, ω, μk22, the sweep it starts from, the paper's words.
+    struct MkCase<'a>(&'a str, f64, f64, f64, &'a [PointResult], &'static str);
+    let mk_cases = [
+        MkCase("fig21a", 0.013, w52, 750.0, up52, "2/2, two fixed points"),
+        MkCase("fig21b", 0.013, w52, 900.0, up52, "4/4 by period doubling"),
+        MkCase(
             "fig21c",
             0.013,
             w52,
@@ -1065,9 +1096,9 @@ fn build_cases(
             up52,
             "chaos by period doubling",
         ),
-        ("fig24a", 0.023, w53, 400.0, up53, "1/1, one fixed point"),
-        ("fig24b", 0.023, w53, 1091.0, up53, "2/2 by period doubling"),
-        (
+        MkCase("fig24a", 0.023, w53, 400.0, up53, "1/1, one fixed point"),
+        MkCase("fig24b", 0.023, w53, 1091.0, up53, "2/2 by period doubling"),
+        MkCase(
             "fig24c",
             0.023,
             w53,
@@ -1076,7 +1107,7 @@ fn build_cases(
             "chaos after a boundary crisis",
         ),
     ];
-    for (name, zeta, omega, mu, sweep, paper) in mk_cases {
+    for MkCase(name, zeta, omega, mu, sweep, paper) in mk_cases {
         let mut spec = with(
             &with(&with(&case_spec, Param::Zeta, zeta)?, Param::Omega, omega)?,
             Param::MuK22,

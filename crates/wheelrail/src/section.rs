@@ -107,6 +107,7 @@ pub struct Recorder<const N: usize, M> {
     tau: f64,
     record_from: f64,
     impact_surface: Option<usize>,
+    impact_direction: CrossingDirection,
     watch_direction: Option<PlaneDirection>,
     strobe_phase: f64,
     next_strobe: i64,
@@ -135,6 +136,7 @@ impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
             tau,
             record_from,
             impact_surface: None,
+            impact_direction: CrossingDirection::Rising,
             watch_direction: None,
             strobe_phase: 0.0,
             next_strobe: 0,
@@ -155,6 +157,13 @@ impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
     /// Records rising crossings of system surface `k` as impacts.
     pub fn with_impacts(mut self, k: usize) -> Self {
         self.impact_surface = Some(k);
+        self
+    }
+
+    /// Records the crossings of the impact surface in `direction` instead (a falling ball
+    /// meets its table with g = y − z decreasing).
+    pub fn with_impact_direction(mut self, direction: CrossingDirection) -> Self {
+        self.impact_direction = direction;
         self
     }
 
@@ -257,7 +266,7 @@ impl<const N: usize, M: Copy + PartialEq> Observer<N, M> for Recorder<N, M> {
         };
         match c.surface {
             SurfaceId::System(k)
-                if Some(k) == self.impact_surface && c.direction == CrossingDirection::Rising =>
+                if Some(k) == self.impact_surface && c.direction == self.impact_direction =>
             {
                 self.impacts.push(point);
             }

@@ -106,7 +106,8 @@ pub fn largest_exponent<S: PiecewiseSmooth<N>, const N: usize>(
         let ya = a.state();
         let ybn = b.state();
         let d = distance(&ya, &ybn);
-        if !(d > 0.0) || !d.is_finite() {
+        // A zero, NaN or infinite separation means the companion orbit was lost.
+        if d.is_nan() || d <= 0.0 || d.is_infinite() {
             return Err(IntegrationError::NonFinite {
                 t: t_next,
                 state: ybn.to_vec(),

@@ -46,9 +46,7 @@ pub fn bifurcation_from_results(
             if let Ok(d) = &r.outcome {
                 for p in &d.section {
                     x.push(r.value);
-                    y.push(
-                        [p.t, p.phase, p.state[0], p.state[1], p.state[2], p.state[3]][ordinate],
-                    );
+                    y.push(p.row()[ordinate]);
                 }
             }
         }

@@ -19,8 +19,8 @@ use crate::figures::{CaseData, bifurcation_from_results, case_panel, label, writ
 use crate::output::{prepare_dir, write_atomic, write_csv, write_json};
 use crate::simulate::{SECTION_HEADER, lyapunov, sample_rows, spectra};
 use crate::sweep::{Plan, regimes, run_plan};
-use anyhow::{Result, anyhow, bail};
-use indicatif::{ProgressBar, ProgressStyle};
+use anyhow::{Result, anyhow};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -382,12 +382,7 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
     let cdir = dir.join(&c.name);
     prepare_dir(&cdir)?;
     let p = &c.spec.params;
-    let section: Vec<[f64; 6]> = r
-        .out
-        .section
-        .iter()
-        .map(|q| [q.t, q.phase, q.state[0], q.state[1], q.state[2], q.state[3]])
-        .collect();
+    let section: Vec<[f64; 6]> = r.out.section.iter().map(|q| q.row()).collect();
     let samples = sample_rows(&r.out, p.omega, p.tau);
     write_csv(&cdir.join("section.csv"), SECTION_HEADER, section.iter())?;
     write_csv(&cdir.join("timeseries.csv"), SECTION_HEADER, samples.iter())?;
@@ -406,20 +401,7 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
         None => (Vec::new(), Vec::new(), Vec::new()),
     };
     if let Some(s) = &sp {
-        let co = &s.coords;
-        write_csv(
-            &cdir.join("spectrum.csv"),
-            "omega,x1,v1,x2,v2",
-            (0..co[0].omega.len()).map(|k| {
-                [
-                    co[0].omega[k],
-                    co[0].amplitude[k],
-                    co[1].amplitude[k],
-                    co[2].amplitude[k],
-                    co[3].amplitude[k],
-                ]
-            }),
-        )?;
+        crate::simulate::write_spectrum_csv(&cdir.join("spectrum.csv"), s)?;
     }
     write_json(
         &cdir.join("run.json"),
@@ -642,16 +624,7 @@ fn mk_points(lo: f64, hi: f64, step: f64) -> usize {
 pub fn run(args: &ReproduceArgs) -> Result<()> {
     let s = Settings::new(args.quick);
     let base = base_spec(args)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads < 1 {
-        bail!("invalid value 0 for `threads`: must be >= 1");
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
+    let (pool, threads) = crate::sweep::worker_pool(args.threads)?;
     let out = &args.out;
     prepare_dir(out)?;
     let started = Instant::now();
@@ -661,12 +634,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let n52 = mk_points(100.0, 1100.0, s.mk_step);
     let n53 = mk_points(100.0, 1450.0, s.mk_step);
     let total = 2 * s.fig9_points + 6 * s.scan_points + 2 * n52 + 2 * n53 + 20;
-    let progress = ProgressBar::new(total as u64);
-    progress.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    let progress = crate::sweep::progress_bar(total, "runs");
     eprintln!(
         "wheelrail reproduce{}: {} runs on {threads} threads into {}",
         if args.quick { " --quick" } else { "" },
@@ -899,10 +867,7 @@ fn write_case_data_only(dir: &Path, r: &CaseResult) -> Result<()> {
     write_csv(
         &cdir.join("section.csv"),
         SECTION_HEADER,
-        r.out
-            .section
-            .iter()
-            .map(|q| [q.t, q.phase, q.state[0], q.state[1], q.state[2], q.state[3]]),
+        r.out.section.iter().map(|q| q.row()),
     )?;
     write_csv(
         &cdir.join("timeseries.csv"),

@@ -24,6 +24,24 @@ pub struct Spectra {
     pub basis: FrequencyBasis,
 }
 
+/// Writes `omega,x1,v1,x2,v2`: the amplitude spectra of the four coordinates.
+pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
+    let c = &s.coords;
+    write_csv(
+        path,
+        "omega,x1,v1,x2,v2",
+        (0..c[0].omega.len()).map(|k| {
+            [
+                c[0].omega[k],
+                c[0].amplitude[k],
+                c[1].amplitude[k],
+                c[2].amplitude[k],
+                c[3].amplitude[k],
+            ]
+        }),
+    )
+}
+
 /// Spectra of the samples; `None` with fewer than 8 samples.
 pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
     if samples.len() < wheelrail::analysis::spectrum::MIN_SAMPLES {
@@ -106,9 +124,7 @@ pub fn lyapunov(
 pub const SECTION_HEADER: &str = "t,phase,x1,v1,x2,v2";
 
 fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + '_ {
-    points
-        .iter()
-        .map(|p| [p.t, p.phase, p.state[0], p.state[1], p.state[2], p.state[3]])
+    points.iter().map(SectionPoint::row)
 }
 
 /// Runs the command.
@@ -317,19 +333,7 @@ fn write_outputs(
     record["sample_dt"] = json!(dt);
     if let Some(s) = spectra {
         let c = &s.coords;
-        write_csv(
-            &dir.join("spectrum.csv"),
-            "omega,x1,v1,x2,v2",
-            (0..c[0].omega.len()).map(|k| {
-                [
-                    c[0].omega[k],
-                    c[0].amplitude[k],
-                    c[1].amplitude[k],
-                    c[2].amplitude[k],
-                    c[3].amplitude[k],
-                ]
-            }),
-        )?;
+        write_spectrum_csv(&dir.join("spectrum.csv"), s)?;
         files.push("spectrum.csv");
         record["spectrum"] = json!({
             "coordinate": "x1",
@@ -436,23 +440,15 @@ fn print_summary(
         ),
     }
     if let Some(sp) = spectra {
+        let omega = resolved.spec.params.omega;
         let bases: Vec<String> = sp
             .basis
             .bases
             .iter()
-            .map(|b| {
-                if b.incommensurate {
-                    format!("{:.5} (ratio {:.5}, incommensurate)", b.omega, b.ratio)
-                } else {
-                    format!(
-                        "{:.5} (ratio {}/{})",
-                        b.omega, b.nearest_rational[0], b.nearest_rational[1]
-                    )
-                }
-            })
+            .map(|b| format!("{:.5} (= {:.4}·ω)", b.omega, b.omega / omega))
             .collect();
         println!(
-            "  spectrum of x1 (Hann, resolution {:.2e}): base frequencies {}; class {}",
+            "  spectrum of x1 (Hann, resolution {:.2e}): base frequencies {}; spectral class {} (a heuristic: trust q and λ1 first)",
             sp.coords[0].d_omega,
             if bases.is_empty() {
                 "none".to_string()

@@ -273,13 +273,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
             match &r.outcome {
                 Ok(d) => {
                     let per = d.periodicity;
-                    let ord: Vec<f64> = d
-                        .section
-                        .iter()
-                        .map(|p| {
-                            [p.t, p.phase, p.state[0], p.state[1], p.state[2], p.state[3]][ordinate]
-                        })
-                        .collect();
+                    let ord: Vec<f64> = d.section.iter().map(|p| p.row()[ordinate]).collect();
                     let (lo, hi) = ord
                         .iter()
                         .fold((f64::NAN, f64::NAN), |(a, b), &v| (a.min(v), b.max(v)));
@@ -335,13 +329,10 @@ pub fn regimes(results: &[PointResult]) -> Vec<(f64, f64, String)> {
     out
 }
 
-/// Runs the command.
-pub fn run(args: &SweepArgs) -> Result<()> {
-    let (plans, resolved) = plans(args)?;
-    let ordinate = ordinate_index(&args.ordinate)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+/// A rayon pool of `threads` workers (all cores when `None`), and its size.
+pub fn worker_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if threads < 1 {
         bail!("invalid value 0 for `threads`: must be >= 1");
     }
@@ -349,13 +340,29 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .num_threads(threads)
         .build()
         .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
-    let total: usize = plans.iter().map(|p| p.spec.points).sum();
+    Ok((pool, threads))
+}
+
+/// A progress bar over `total` items called `unit`; it draws only on a terminal.
+pub fn progress_bar(total: usize, unit: &str) -> ProgressBar {
     let progress = ProgressBar::new(total as u64);
     progress.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} points, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+        ProgressStyle::with_template(&format!(
+            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {unit}, eta {{eta}}"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
     );
+    progress
+}
+
+/// Runs the command.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    let (plans, resolved) = plans(args)?;
+    let ordinate = ordinate_index(&args.ordinate)?;
+    let (pool, threads) = worker_pool(args.threads)?;
+    let total: usize = plans.iter().map(|p| p.spec.points).sum();
+    let progress = progress_bar(total, "points");
     eprintln!(
         "wheelrail sweep: {} from {} to {} ({} points, {}), {} threads, out {}",
         args.param,

@@ -19,6 +19,20 @@ pub struct SectionPoint<const N: usize> {
     pub state: [f64; N],
 }
 
+impl SectionPoint<4> {
+    /// The point as a row `[t, phase, x1, x1', x2, x2']`, the column order of the CSV files.
+    pub fn row(&self) -> [f64; 6] {
+        [
+            self.t,
+            self.phase,
+            self.state[0],
+            self.state[1],
+            self.state[2],
+            self.state[3],
+        ]
+    }
+}
+
 mod serde_arrays {
     use serde::Serializer;
     use serde::ser::SerializeSeq;

@@ -78,6 +78,20 @@ pub struct SectionPointRecord {
     pub state: [f64; 4],
 }
 
+impl SectionPointRecord {
+    /// The point as a row `[t, phase, x1, x1', x2, x2']`, the column order of the CSV files.
+    pub fn row(&self) -> [f64; 6] {
+        [
+            self.t,
+            self.phase,
+            self.state[0],
+            self.state[1],
+            self.state[2],
+            self.state[3],
+        ]
+    }
+}
+
 impl From<&SectionPoint<4>> for SectionPointRecord {
     fn from(p: &SectionPoint<4>) -> Self {
         SectionPointRecord {

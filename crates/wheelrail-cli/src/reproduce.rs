@@ -137,10 +137,10 @@ struct Case {
 }
 
 /// What a case produced.
-#[derive(Debug, Clone)]
 struct CaseResult {
     case: Case,
     out: RunOutput,
+    spectra: Option<crate::simulate::Spectra>,
     lambda: Option<f64>,
     bases: Vec<(f64, bool)>,
     spectral_class: String,
@@ -331,6 +331,7 @@ fn run_case(case: &Case, s: &Settings) -> Result<CaseResult> {
     Ok(CaseResult {
         case: case.clone(),
         out,
+        spectra: sp,
         lambda,
         bases,
         spectral_class,
@@ -386,21 +387,11 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
     let samples = sample_rows(&r.out, p.omega, p.tau);
     write_csv(&cdir.join("section.csv"), SECTION_HEADER, section.iter())?;
     write_csv(&cdir.join("timeseries.csv"), SECTION_HEADER, samples.iter())?;
-    let dt = c.spec.sample_dt.unwrap_or(r.out.period / 64.0);
-    let sp = spectra(&r.out.samples, dt)?;
-    let (omega, amp, peaks) = match &sp {
-        Some(s) => (
-            s.coords[0].omega.clone(),
-            s.coords[0].amplitude.clone(),
-            s.peaks
-                .iter()
-                .take(6)
-                .map(|k| (k.omega, k.amplitude))
-                .collect::<Vec<_>>(),
-        ),
-        None => (Vec::new(), Vec::new(), Vec::new()),
-    };
-    if let Some(s) = &sp {
+    let (omega, amp, peaks) = r
+        .spectra
+        .as_ref()
+        .map_or_else(Default::default, |s| s.x1_plot_data(6));
+    if let Some(s) = &r.spectra {
         crate::simulate::write_spectrum_csv(&cdir.join("spectrum.csv"), s)?;
     }
     write_json(

@@ -42,6 +42,21 @@ pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
     )
 }
 
+impl Spectra {
+    /// The x1 spectrum as (ω, amplitude) and its `peaks` strongest peaks, for plotting.
+    pub fn x1_plot_data(&self, peaks: usize) -> (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) {
+        (
+            self.coords[0].omega.clone(),
+            self.coords[0].amplitude.clone(),
+            self.peaks
+                .iter()
+                .take(peaks)
+                .map(|k| (k.omega, k.amplitude))
+                .collect(),
+        )
+    }
+}
+
 /// Spectra of the samples; `None` with fewer than 8 samples.
 pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
     if samples.len() < wheelrail::analysis::spectrum::MIN_SAMPLES {
@@ -252,18 +267,7 @@ fn draw(
     )
     .map_err(map_err)?;
     count += 1;
-    let (omega, amp, peaks): (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) = match spectra {
-        Some(s) => (
-            s.coords[0].omega.clone(),
-            s.coords[0].amplitude.clone(),
-            s.peaks
-                .iter()
-                .take(6)
-                .map(|k| (k.omega, k.amplitude))
-                .collect(),
-        ),
-        None => (Vec::new(), Vec::new(), Vec::new()),
-    };
+    let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.x1_plot_data(6));
     // The paper's frequency-domain diagrams show the low harmonics: up to 6ω.
     let omega_max = (6.0 * p.omega).min(omega.last().copied().unwrap_or(1.0));
     if !omega.is_empty() {

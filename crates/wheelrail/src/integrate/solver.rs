@@ -388,14 +388,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             self.stats.rhs_evals += evals;
             let finite = err.is_finite() && self.work.y1.iter().all(|v| v.is_finite());
             if !finite {
-                // Shrink hard; report only if shrinking does not help.
-                self.stats.rejected_steps += 1;
-                non_finite_rejects += 1;
-                if non_finite_rejects > 40 {
-                    return Err(self.non_finite());
-                }
-                self.h = 0.1 * h;
-                self.last_rejected = true;
+                self.reject_non_finite(h, &mut non_finite_rejects)?;
                 continue;
             }
             if err > 1.0 {
@@ -407,13 +400,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             let t1 = if last { t_end } else { self.t + h };
             self.stats.rhs_evals += finish_step(method, self.sys, self.mode, t1, &mut self.work);
             if !self.work.f1.iter().all(|v| v.is_finite()) {
-                self.stats.rejected_steps += 1;
-                non_finite_rejects += 1;
-                if non_finite_rejects > 40 {
-                    return Err(self.non_finite());
-                }
-                self.h = 0.1 * h;
-                self.last_rejected = true;
+                self.reject_non_finite(h, &mut non_finite_rejects)?;
                 continue;
             }
             non_finite_rejects = 0;
@@ -425,6 +412,19 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
                 None => continue,
             }
         }
+    }
+
+    /// Rejects a step whose result is not finite and shrinks hard; fails only when 40
+    /// consecutive shrinks did not help.
+    fn reject_non_finite(&mut self, h: f64, count: &mut u32) -> Result<(), IntegrationError> {
+        self.stats.rejected_steps += 1;
+        *count += 1;
+        if *count > 40 {
+            return Err(self.non_finite());
+        }
+        self.h = 0.1 * h;
+        self.last_rejected = true;
+        Ok(())
     }
 
     fn underflow_error(&self, h: f64) -> IntegrationError {

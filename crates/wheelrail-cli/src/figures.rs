@@ -7,6 +7,12 @@ use std::path::Path;
 use wheelrail::analysis::sweep::PointResult;
 use wheelrail_plot::{Axes, FigureSize, Panel, Series, Written};
 
+/// Upper end of a spectrum's frequency axis: the paper's frequency-domain diagrams show the
+/// low harmonics, up to 6ω of the forcing (or the Nyquist frequency if lower).
+pub fn spectrum_omega_max(forcing_omega: f64, omega: &[f64]) -> f64 {
+    (6.0 * forcing_omega).min(omega.last().copied().unwrap_or(1.0))
+}
+
 /// Axis label of a coordinate or parameter name, in the paper's notation.
 pub fn label(name: &str) -> String {
     match name {
@@ -106,7 +112,7 @@ pub fn case_panel(
     px: usize,
     py: usize,
 ) -> Result<Written> {
-    let names = ["t", "phase", "x1", "v1", "x2", "v2"];
+    let names = crate::sweep::COLUMNS;
     let col = |rows: &[[f64; 6]], c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
     let poincare = [Series::new(
         "",

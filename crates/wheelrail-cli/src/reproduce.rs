@@ -430,7 +430,7 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
         )
     };
     let (px, py) = c.poincare;
-    let omega_max = (6.0 * p.omega).min(omega.last().copied().unwrap_or(1.0));
+    let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
     let mut files = Vec::new();
     let w = case_panel(
         &dir.join(&c.name),
@@ -447,7 +447,7 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
     )?;
     files.push(file_name(&w.png));
     if c.zoom && !section.is_empty() {
-        let names = ["t", "phase", "x1", "v1", "x2", "v2"];
+        let names = crate::sweep::COLUMNS;
         let col = |k: usize| section.iter().map(|s| s[k]).collect::<Vec<f64>>();
         let zoom = zoom_window(&section, px, py);
         let w = wheelrail_plot::poincare(
@@ -705,30 +705,15 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
 
     // Bifurcation diagrams.
     let mut files = Vec::new();
-    let w = bifurcation_from_results(
-        &out.join("fig09_bifurcation"),
-        &[("sweep up", &up9), ("sweep down", &down9)],
-        "omega",
-        "v1",
-        v1,
-    )?;
-    files.push(file_name(&w.png));
-    let w = bifurcation_from_results(
-        &out.join("fig20_bifurcation"),
-        &[("sweep up", &up52), ("sweep down", &down52)],
-        "mu_k22",
-        "x2",
-        x2,
-    )?;
-    files.push(file_name(&w.png));
-    let w = bifurcation_from_results(
-        &out.join("fig23_bifurcation"),
-        &[("sweep up", &up53), ("sweep down", &down53)],
-        "mu_k22",
-        "x2",
-        x2,
-    )?;
-    files.push(file_name(&w.png));
+    for (stem, up, down, param, ordinate, index) in [
+        ("fig09_bifurcation", &up9, &down9, "omega", "v1", v1),
+        ("fig20_bifurcation", &up52, &down52, "mu_k22", "x2", x2),
+        ("fig23_bifurcation", &up53, &down53, "mu_k22", "x2", x2),
+    ] {
+        let series = [("sweep up", up.as_slice()), ("sweep down", down.as_slice())];
+        let w = bifurcation_from_results(&out.join(stem), &series, param, ordinate, index)?;
+        files.push(file_name(&w.png));
+    }
 
     // 4. The cases.
     let cases = build_cases(&base, &s, &down9, &up52, &up53, w52, w53)?;

@@ -221,7 +221,7 @@ fn draw(
     use crate::figures::{CaseData, case_panel, label};
     use wheelrail_plot::{Axes, FigureSize, Series};
     let p = &resolved.spec.params;
-    let names = ["t", "phase", "x1", "v1", "x2", "v2"];
+    let names = crate::sweep::COLUMNS;
     let section: Vec<[f64; 6]> = section_rows(&out.section).collect();
     let samples = sample_rows(out, p.omega, p.tau);
     let col = |rows: &[[f64; 6]], c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
@@ -268,8 +268,7 @@ fn draw(
     .map_err(map_err)?;
     count += 1;
     let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.x1_plot_data(6));
-    // The paper's frequency-domain diagrams show the low harmonics: up to 6ω.
-    let omega_max = (6.0 * p.omega).min(omega.last().copied().unwrap_or(1.0));
+    let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
     if !omega.is_empty() {
         wheelrail_plot::spectrum(
             &dir.join("spectrum_x1"),

@@ -68,17 +68,15 @@ pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
 /// Columns of summary.csv.
 pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2";
 
+/// Names of the columns of a section row, in order.
+pub const COLUMNS: [&str; 6] = ["t", "phase", "x1", "v1", "x2", "v2"];
+
 /// Column index in a section row [t, phase, x1, v1, x2, v2] of an ordinate name.
 pub fn ordinate_index(name: &str) -> Result<usize> {
-    Ok(match name {
-        "t" => 0,
-        "phase" => 1,
-        "x1" => 2,
-        "v1" => 3,
-        "x2" => 4,
-        "v2" => 5,
-        other => bail!("unknown ordinate `{other}`; known: v1, x1, x2, v2, phase, t"),
-    })
+    COLUMNS
+        .iter()
+        .position(|c| *c == name)
+        .ok_or_else(|| anyhow!("unknown ordinate `{name}`; known: v1, x1, x2, v2, phase, t"))
 }
 
 /// One direction of a sweep, ready to run.

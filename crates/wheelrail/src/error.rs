@@ -187,6 +187,24 @@ pub enum IntegrationError {
         /// Tolerances in force.
         tol: Tolerances,
     },
+    /// A crossing was tangential to its surface, where the saltation matrix of the tangent
+    /// dynamics is not defined (a grazing contact).
+    #[error(
+        "grazing crossing of surface {surface} at t = {t}: the normal rate {rate:e} vanishes \
+         against the field, so the saltation matrix is undefined (state {state:?}; {tol})"
+    )]
+    Grazing {
+        /// Time of the crossing.
+        t: f64,
+        /// Index of the surface.
+        surface: usize,
+        /// The normal rate `∂g/∂t + ∇g · f` at the crossing.
+        rate: f64,
+        /// State at `t`.
+        state: Vec<f64>,
+        /// Tolerances in force.
+        tol: Tolerances,
+    },
     /// An input to the integrator was invalid.
     #[error(transparent)]
     Invalid(#[from] ParamError),

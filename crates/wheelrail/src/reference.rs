@@ -1,7 +1,12 @@
 //! Reference systems with known answers, integrated by the same machinery as the wheel-rail
 //! model (see `known-values.md`).
 
-use crate::system::{CrossingAction, CrossingDirection, PiecewiseSmooth};
+use crate::error::{ParamError, check_finite, check_non_negative, check_positive, check_range};
+use crate::system::{
+    CrossingAction, CrossingDirection, Forced, ForcingPhase, PiecewiseSmooth, ResetJacobian,
+    SurfaceGradient,
+};
+use std::fmt;
 
 /// The harmonic oscillator y'' = −y, with an optional recorded level surface y = `level`.
 /// From (0, 1) the solution is y = sin t, which reaches the level at t = asin(level).
@@ -146,6 +151,110 @@ impl PiecewiseSmooth<2> for ImpactOscillator {
             CrossingDirection::Falling => CrossingAction::Record,
         }
     }
+    fn jacobian(&self, _m: (), _t: f64, _y: &[f64; 2], jac: &mut [[f64; 2]; 2]) {
+        *jac = [[0.0, 1.0], [-self.k, -self.c]];
+    }
+    fn surface_gradient(&self, _k: usize, _t: f64, _y: &[f64; 2]) -> SurfaceGradient<2> {
+        SurfaceGradient {
+            dy: [1.0, 0.0],
+            dt: 0.0,
+        }
+    }
+    fn reset_jacobian(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _m: (),
+        _t: f64,
+        _y: &[f64; 2],
+    ) -> Option<ResetJacobian<2>> {
+        (direction == CrossingDirection::Rising).then_some(ResetJacobian {
+            dy: [[0.0, 0.0], [0.0, -self.restitution]],
+            dt: [0.0; 2],
+        })
+    }
+}
+
+/// The parameters of [`ImpactOscillator`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImpactOscillatorParam {
+    /// Damping c (>= 0).
+    C,
+    /// Stiffness k.
+    K,
+    /// Forcing amplitude A.
+    Amplitude,
+    /// Forcing frequency ω (> 0).
+    Omega,
+    /// Stop position d.
+    Stop,
+    /// Restitution r, in [0, 1].
+    Restitution,
+}
+
+impl fmt::Display for ImpactOscillatorParam {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            ImpactOscillatorParam::C => "c",
+            ImpactOscillatorParam::K => "k",
+            ImpactOscillatorParam::Amplitude => "amplitude",
+            ImpactOscillatorParam::Omega => "omega",
+            ImpactOscillatorParam::Stop => "stop",
+            ImpactOscillatorParam::Restitution => "restitution",
+        })
+    }
+}
+
+impl Forced<2> for ImpactOscillator {
+    type Param = ImpactOscillatorParam;
+    fn forcing(&self) -> ForcingPhase {
+        // The phase is ωt, the argument of the cosine.
+        ForcingPhase {
+            omega: self.omega,
+            tau: 0.0,
+        }
+    }
+    fn param(&self, p: ImpactOscillatorParam) -> f64 {
+        match p {
+            ImpactOscillatorParam::C => self.c,
+            ImpactOscillatorParam::K => self.k,
+            ImpactOscillatorParam::Amplitude => self.amplitude,
+            ImpactOscillatorParam::Omega => self.omega,
+            ImpactOscillatorParam::Stop => self.stop,
+            ImpactOscillatorParam::Restitution => self.restitution,
+        }
+    }
+    fn with_param(&self, p: ImpactOscillatorParam, value: f64) -> Result<Self, ParamError> {
+        let name = p.to_string();
+        let mut s = *self;
+        match p {
+            ImpactOscillatorParam::C => {
+                check_non_negative(&name, value)?;
+                s.c = value;
+            }
+            ImpactOscillatorParam::K => {
+                check_finite(&name, value)?;
+                s.k = value;
+            }
+            ImpactOscillatorParam::Amplitude => {
+                check_finite(&name, value)?;
+                s.amplitude = value;
+            }
+            ImpactOscillatorParam::Omega => {
+                check_positive(&name, value)?;
+                s.omega = value;
+            }
+            ImpactOscillatorParam::Stop => {
+                check_finite(&name, value)?;
+                s.stop = value;
+            }
+            ImpactOscillatorParam::Restitution => {
+                check_range(&name, value, 0.0, 1.0)?;
+                s.restitution = value;
+            }
+        }
+        Ok(s)
+    }
 }
 
 /// The exact bouncing-ball model: a ball under unit gravity above a table moving as
@@ -227,6 +336,80 @@ impl PiecewiseSmooth<2> for BouncingBall {
             CrossingDirection::Rising => CrossingAction::Record,
         }
     }
+    fn jacobian(&self, _m: (), _t: f64, _y: &[f64; 2], jac: &mut [[f64; 2]; 2]) {
+        *jac = [[0.0, 1.0], [0.0, 0.0]];
+    }
+    fn surface_gradient(&self, _k: usize, t: f64, _y: &[f64; 2]) -> SurfaceGradient<2> {
+        SurfaceGradient {
+            dy: [1.0, 0.0],
+            dt: -self.table_velocity(t),
+        }
+    }
+    fn reset_jacobian(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _m: (),
+        t: f64,
+        _y: &[f64; 2],
+    ) -> Option<ResetJacobian<2>> {
+        // R = [Γ sin t, (1 + e) Γ cos t − e v]: the table moves, so R depends on t.
+        (direction == CrossingDirection::Falling).then(|| ResetJacobian {
+            dy: [[0.0, 0.0], [0.0, -self.restitution]],
+            dt: [
+                self.table_velocity(t),
+                -(1.0 + self.restitution) * self.table(t),
+            ],
+        })
+    }
+}
+
+/// The parameters of [`BouncingBall`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BouncingBallParam {
+    /// Γ, the table's peak acceleration over g (>= 0).
+    Gamma,
+    /// Restitution e, in [0, 1].
+    Restitution,
+}
+
+impl fmt::Display for BouncingBallParam {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            BouncingBallParam::Gamma => "gamma",
+            BouncingBallParam::Restitution => "restitution",
+        })
+    }
+}
+
+impl Forced<2> for BouncingBall {
+    type Param = BouncingBallParam;
+    fn forcing(&self) -> ForcingPhase {
+        ForcingPhase {
+            omega: 1.0,
+            tau: 0.0,
+        }
+    }
+    fn param(&self, p: BouncingBallParam) -> f64 {
+        match p {
+            BouncingBallParam::Gamma => self.gamma,
+            BouncingBallParam::Restitution => self.restitution,
+        }
+    }
+    fn with_param(&self, p: BouncingBallParam, value: f64) -> Result<Self, ParamError> {
+        let mut s = *self;
+        match p {
+            BouncingBallParam::Gamma => {
+                check_non_negative("gamma", value)?;
+                s.gamma = value;
+            }
+            BouncingBallParam::Restitution => {
+                check_range("restitution", value, 0.0, 1.0)?;
+                s.restitution = value;
+            }
+        }
+        Ok(s)
+    }
 }
 
 /// The forced Duffing oscillator x'' + δx' + αx + βx³ = γ cos ωt. State `[x, x']`.
@@ -266,5 +449,113 @@ impl PiecewiseSmooth<2> for Duffing {
             - self.delta * y[1]
             - self.alpha * y[0]
             - self.beta * y[0].powi(3);
+    }
+    fn jacobian(&self, _m: (), _t: f64, y: &[f64; 2], jac: &mut [[f64; 2]; 2]) {
+        *jac = [
+            [0.0, 1.0],
+            [-self.alpha - 3.0 * self.beta * y[0] * y[0], -self.delta],
+        ];
+    }
+}
+
+/// The parameters of [`Duffing`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DuffingParam {
+    /// Damping δ.
+    Delta,
+    /// Linear stiffness α.
+    Alpha,
+    /// Cubic stiffness β.
+    Beta,
+    /// Forcing amplitude γ.
+    Gamma,
+    /// Forcing frequency ω (> 0).
+    Omega,
+}
+
+impl fmt::Display for DuffingParam {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            DuffingParam::Delta => "delta",
+            DuffingParam::Alpha => "alpha",
+            DuffingParam::Beta => "beta",
+            DuffingParam::Gamma => "gamma",
+            DuffingParam::Omega => "omega",
+        })
+    }
+}
+
+impl Forced<2> for Duffing {
+    type Param = DuffingParam;
+    fn forcing(&self) -> ForcingPhase {
+        ForcingPhase {
+            omega: self.omega,
+            tau: 0.0,
+        }
+    }
+    fn param(&self, p: DuffingParam) -> f64 {
+        match p {
+            DuffingParam::Delta => self.delta,
+            DuffingParam::Alpha => self.alpha,
+            DuffingParam::Beta => self.beta,
+            DuffingParam::Gamma => self.gamma,
+            DuffingParam::Omega => self.omega,
+        }
+    }
+    fn with_param(&self, p: DuffingParam, value: f64) -> Result<Self, ParamError> {
+        let name = p.to_string();
+        check_finite(&name, value)?;
+        let mut s = *self;
+        match p {
+            DuffingParam::Delta => s.delta = value,
+            DuffingParam::Alpha => s.alpha = value,
+            DuffingParam::Beta => s.beta = value,
+            DuffingParam::Gamma => s.gamma = value,
+            DuffingParam::Omega => {
+                check_positive(&name, value)?;
+                s.omega = value;
+            }
+        }
+        Ok(s)
+    }
+}
+
+/// The Lorenz system x' = σ(y − x), y' = x(ρ − z) − y, z' = xy − βz. At σ = 10, ρ = 28,
+/// β = 8/3 its exponents are about (0.906, 0, −14.572), and they sum exactly to
+/// −(σ + 1 + β) (Sprott, "Lyapunov exponent spectrum of the Lorenz system").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lorenz {
+    /// σ.
+    pub sigma: f64,
+    /// ρ.
+    pub rho: f64,
+    /// β.
+    pub beta: f64,
+}
+
+impl Default for Lorenz {
+    fn default() -> Self {
+        Lorenz {
+            sigma: 10.0,
+            rho: 28.0,
+            beta: 8.0 / 3.0,
+        }
+    }
+}
+
+impl PiecewiseSmooth<3> for Lorenz {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 3]) {}
+    fn rhs(&self, _m: (), _t: f64, y: &[f64; 3], dy: &mut [f64; 3]) {
+        dy[0] = self.sigma * (y[1] - y[0]);
+        dy[1] = y[0] * (self.rho - y[2]) - y[1];
+        dy[2] = y[0] * y[1] - self.beta * y[2];
+    }
+    fn jacobian(&self, _m: (), _t: f64, y: &[f64; 3], jac: &mut [[f64; 3]; 3]) {
+        *jac = [
+            [-self.sigma, self.sigma, 0.0],
+            [self.rho - y[2], -1.0, -y[0]],
+            [y[1], y[0], -self.beta],
+        ];
     }
 }

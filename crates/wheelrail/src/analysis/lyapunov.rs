@@ -12,6 +12,7 @@
 //! The estimate converges like 1/sqrt(time) for chaotic motion; `d0` must be large against
 //! the integration error (about rtol) and small against the attractor.
 
+use crate::analysis::classify::ExponentEvidence;
 use crate::error::{IntegrationError, ParamError, check_positive};
 use crate::integrate::{Solver, SolverOptions};
 use crate::system::PiecewiseSmooth;
@@ -41,6 +42,8 @@ pub struct LyapunovEstimate {
     pub second_half: f64,
     /// Time averaged over.
     pub time: f64,
+    /// The estimate with its error evidence, for [`crate::analysis::classify`].
+    pub evidence: ExponentEvidence,
 }
 
 impl LyapunovOptions {
@@ -97,6 +100,7 @@ pub fn largest_exponent<S: PiecewiseSmooth<N>, const N: usize>(
     let total = opts.settle_intervals + opts.intervals;
     let half = opts.settle_intervals + opts.intervals / 2;
     let (mut sum1, mut sum2) = (0.0, 0.0);
+    let mut growths = Vec::with_capacity(opts.intervals as usize);
     for k in 1..=total {
         let t_prev = t0 + (k - 1) as f64 * opts.interval;
         let t_next = t0 + k as f64 * opts.interval;
@@ -116,6 +120,7 @@ pub fn largest_exponent<S: PiecewiseSmooth<N>, const N: usize>(
         }
         let growth = (d / opts.d0).ln();
         if k > opts.settle_intervals {
+            growths.push(growth);
             if k <= half {
                 sum1 += growth;
             } else {
@@ -134,5 +139,6 @@ pub fn largest_exponent<S: PiecewiseSmooth<N>, const N: usize>(
         first_half: sum1 / (n1 * dt),
         second_half: sum2 / (n2 * dt),
         time: (n1 + n2) * dt,
+        evidence: ExponentEvidence::from_growths(&growths, dt),
     })
 }

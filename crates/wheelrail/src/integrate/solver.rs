@@ -161,6 +161,15 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
         opts: SolverOptions,
     ) -> Result<Self, IntegrationError> {
         opts.validate()?;
+        let n_err = sys.error_components();
+        if n_err == 0 || n_err > N {
+            return Err(ParamError::new(
+                "error_components",
+                n_err as f64,
+                format!("must lie in [1, {N}], the state size"),
+            )
+            .into());
+        }
         check_finite("t0", t0)?;
         for (i, v) in y0.iter().enumerate() {
             check_finite(&format!("initial state component {i}"), *v)?;
@@ -229,6 +238,25 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
         self.watch.push(plane);
         self.reset_sides();
         Ok(self.watch.len() - 1)
+    }
+
+    /// Replaces the state at the current time, keeping the mode, the step size and the
+    /// stored side of every surface. Meant for auxiliary components that no surface sees,
+    /// such as tangent vectors re-orthonormalised between intervals of a Lyapunov spectrum;
+    /// the components the surfaces and the error estimate see should not change.
+    pub fn replace_state(&mut self, y: [f64; N]) -> Result<(), IntegrationError> {
+        for (i, v) in y.iter().enumerate() {
+            check_finite(&format!("replaced state component {i}"), *v)?;
+        }
+        self.y = y;
+        let mut f = [0.0; N];
+        self.sys.rhs(self.mode, self.t, &self.y, &mut f);
+        self.stats.rhs_evals += 1;
+        self.f = f;
+        if !f.iter().all(|v| v.is_finite()) {
+            return Err(self.non_finite());
+        }
+        Ok(())
     }
 
     /// Current time.
@@ -549,7 +577,17 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
         let (kind, new_mode, new_state) = match action {
             CrossingAction::Record => (ActionKind::Record, mode, y_star),
             CrossingAction::Switch(m) => (ActionKind::Switch, m, y_star),
+            CrossingAction::SwitchWithJump { mode: m, state } => (ActionKind::Switch, m, state),
             CrossingAction::Reset { mode: m, state } => (ActionKind::Reset, m, state),
+            CrossingAction::Grazing { rate } => {
+                return Err(IntegrationError::Grazing {
+                    t: loc.t,
+                    surface: loc.index,
+                    rate,
+                    state: y_star.to_vec(),
+                    tol: self.opts.tol,
+                });
+            }
         };
         for (i, v) in new_state.iter().enumerate() {
             if !v.is_finite() {

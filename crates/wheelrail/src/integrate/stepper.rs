@@ -36,16 +36,23 @@ impl<const N: usize> Work<N> {
     }
 }
 
-/// Scaled RMS norm of `e`, with scale `atol + rtol * max(|y0|, |y1|)`.
+/// Scaled RMS norm of the first `n` components of `e`, with scale
+/// `atol + rtol * max(|y0|, |y1|)`.
 #[inline]
-fn error_norm<const N: usize>(e: &[f64; N], y0: &[f64; N], y1: &[f64; N], tol: Tolerances) -> f64 {
+fn error_norm<const N: usize>(
+    e: &[f64; N],
+    y0: &[f64; N],
+    y1: &[f64; N],
+    tol: Tolerances,
+    n: usize,
+) -> f64 {
     let mut s = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
         let r = e[i] / sc;
         s += r * r;
     }
-    (s / N as f64).sqrt()
+    (s / n as f64).sqrt()
 }
 
 /// Stages `1..S` of tableau `tab` for a step of size `h` from `(t, y)`, reading and
@@ -120,14 +127,15 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
                 }
                 e[n] = h * s;
             }
-            (error_norm(&e, y, &work.y1, tol), 6)
+            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 6)
         }
         Method::Dop853 => {
             stages(sys, mode, &DOP853, t, y, h, &mut work.k);
             work.y1 = combine(y, h, &DOP853.b, &work.k);
             // Hairer's combined estimate: |h| err5² / sqrt(err5² + 0.01 err3²), scaled RMS.
             let (mut e5, mut e3) = (0.0, 0.0);
-            for n in 0..N {
+            let n_err = sys.error_components();
+            for n in 0..n_err {
                 let sc = tol.atol + tol.rtol * y[n].abs().max(work.y1[n].abs());
                 let (mut s5, mut s3) = (0.0, 0.0);
                 for j in 0..12 {
@@ -139,7 +147,7 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             }
             let deno = e5 + 0.01 * e3;
             let err = if deno > 0.0 {
-                h.abs() * e5 / (deno * N as f64).sqrt()
+                h.abs() * e5 / (deno * n_err as f64).sqrt()
             } else {
                 0.0
             };
@@ -167,7 +175,7 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             for n in 0..N {
                 e[n] = (work.y1[n] - w[n]) / 15.0;
             }
-            (error_norm(&e, y, &work.y1, tol), 10)
+            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 10)
         }
     }
 }
@@ -406,13 +414,14 @@ pub(crate) fn initial_step<Sys: PiecewiseSmooth<N>, const N: usize>(
     tol: Tolerances,
     h_max: f64,
 ) -> (f64, u64) {
+    let n_err = sys.error_components();
     let norm = |v: &[f64; N]| {
         let mut s = 0.0;
-        for i in 0..N {
+        for i in 0..n_err {
             let sc = tol.atol + tol.rtol * y[i].abs();
             s += (v[i] / sc).powi(2);
         }
-        (s / N as f64).sqrt()
+        (s / n_err as f64).sqrt()
     };
     let dnf = norm(f0);
     let dny = norm(y);

@@ -1,8 +1,11 @@
 //! The two-degree-of-freedom wheelset-bogie system of paper Eq 8.
 
-use super::params::{ContactLaw, WheelRailParams};
+use super::params::{ContactLaw, Param, WheelRailParams};
 use crate::error::ParamError;
-use crate::system::{CrossingAction, CrossingDirection, PiecewiseSmooth};
+use crate::system::{
+    CrossingAction, CrossingDirection, Forced, ForcingPhase, PiecewiseSmooth, ResetJacobian,
+    SurfaceGradient,
+};
 
 /// Whether the wheel is in contact with the rail.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -178,6 +181,167 @@ impl PiecewiseSmooth<4> for WheelRail {
                 state: [self.params.b, -self.params.restitution * y[1], y[2], y[3]],
             },
             (ContactLaw::Rigid, CrossingDirection::Falling) => CrossingAction::Record,
+        }
+    }
+
+    /// The closed-form Jacobian of Eq 8; its trace is
+    /// `−2ζ(1 + μc3 H) − 2ζ(1 + μc2)/μm`, independent of the state.
+    fn jacobian(&self, mode: ContactMode, _t: f64, y: &[f64; 4], jac: &mut [[f64; 4]; 4]) {
+        let p = &self.params;
+        let h = self.contact_factor(mode);
+        let two_zeta = 2.0 * p.zeta;
+        let m = self.inv_mu_m;
+        *jac = [
+            [0.0, 1.0, 0.0, 0.0],
+            [
+                -1.0 - p.mu_k3 * h,
+                -two_zeta * (1.0 + p.mu_c3 * h),
+                1.0,
+                two_zeta,
+            ],
+            [0.0, 0.0, 0.0, 1.0],
+            [
+                m,
+                two_zeta * m,
+                -(1.0 + p.mu_k21 + 3.0 * p.mu_k22 * y[2] * y[2]) * m,
+                -two_zeta * (1.0 + p.mu_c2) * m,
+            ],
+        ];
+    }
+
+    fn surface_gradient(&self, _k: usize, _t: f64, _y: &[f64; 4]) -> SurfaceGradient<4> {
+        SurfaceGradient {
+            dy: [1.0, 0.0, 0.0, 0.0],
+            dt: 0.0,
+        }
+    }
+
+    fn reset_jacobian(
+        &self,
+        _k: usize,
+        direction: CrossingDirection,
+        _mode: ContactMode,
+        _t: f64,
+        _y: &[f64; 4],
+    ) -> Option<ResetJacobian<4>> {
+        // The reset [b, −r x1', x2, x2'] of the rigid law.
+        (self.contact == ContactLaw::Rigid && direction == CrossingDirection::Rising).then(|| {
+            let r = self.params.restitution;
+            ResetJacobian {
+                dy: [
+                    [0.0, 0.0, 0.0, 0.0],
+                    [0.0, -r, 0.0, 0.0],
+                    [0.0, 0.0, 1.0, 0.0],
+                    [0.0, 0.0, 0.0, 1.0],
+                ],
+                dt: [0.0; 4],
+            }
+        })
+    }
+}
+
+impl Forced<4> for WheelRail {
+    type Param = Param;
+
+    fn forcing(&self) -> ForcingPhase {
+        ForcingPhase {
+            omega: self.params.omega,
+            tau: self.params.tau,
+        }
+    }
+
+    fn param(&self, p: Param) -> f64 {
+        self.params.get(p)
+    }
+
+    fn with_param(&self, p: Param, value: f64) -> Result<Self, ParamError> {
+        let mut params = self.params;
+        params.set(p, value)?;
+        WheelRail::new(params, self.contact)
+    }
+
+    /// The closed-form `∂f/∂p` of Eq 8 for every parameter.
+    fn rhs_param_derivative(
+        &self,
+        param: Param,
+        mode: ContactMode,
+        t: f64,
+        y: &[f64; 4],
+        out: &mut [f64; 4],
+    ) {
+        let p = &self.params;
+        let h = self.contact_factor(mode);
+        let m = self.inv_mu_m;
+        let [x1, v1, x2, v2] = *y;
+        let arg = p.omega * t + p.tau;
+        // (d(rhs of x1'')/dp, d(rhs of x2'' before the 1/μm)/dp).
+        let (d1, d3) = match param {
+            Param::Omega => {
+                let c = p.forcing * t * arg.cos();
+                ((1.0 - p.p2) * c, p.p2 * c)
+            }
+            Param::Tau => {
+                let c = p.forcing * arg.cos();
+                ((1.0 - p.p2) * c, p.p2 * c)
+            }
+            Param::B => (p.mu_k3 * h, 0.0),
+            Param::Zeta => (
+                -2.0 * (1.0 + p.mu_c3 * h) * v1 + 2.0 * v2,
+                2.0 * v1 - 2.0 * (1.0 + p.mu_c2) * v2,
+            ),
+            Param::MuM => {
+                let mut f = [0.0; 4];
+                self.rhs(mode, t, y, &mut f);
+                // d/dμm of (…)/μm = −f3/μm.
+                *out = [0.0, 0.0, 0.0, -f[3] * m];
+                return;
+            }
+            Param::MuC2 => (0.0, -2.0 * p.zeta * v2),
+            Param::MuC3 => (-2.0 * p.zeta * h * v1, 0.0),
+            Param::MuK21 => (0.0, -x2),
+            Param::MuK22 => (0.0, -x2 * x2 * x2),
+            Param::MuK3 => (-h * (x1 - p.b), 0.0),
+            Param::P2 => {
+                let s = p.forcing * arg.sin();
+                (-s, s)
+            }
+            Param::Restitution => (0.0, 0.0),
+            Param::Forcing => {
+                let s = arg.sin();
+                ((1.0 - p.p2) * s, p.p2 * s)
+            }
+        };
+        *out = [0.0, d1, 0.0, d3 * m];
+    }
+
+    fn surface_param_derivative(&self, p: Param, _k: usize, _t: f64, _y: &[f64; 4]) -> f64 {
+        if p == Param::B { -1.0 } else { 0.0 }
+    }
+
+    fn reset_param_derivative(
+        &self,
+        p: Param,
+        _k: usize,
+        direction: CrossingDirection,
+        _mode: ContactMode,
+        _t: f64,
+        y: &[f64; 4],
+    ) -> [f64; 4] {
+        if self.contact != ContactLaw::Rigid || direction != CrossingDirection::Rising {
+            return [0.0; 4];
+        }
+        match p {
+            Param::B => [1.0, 0.0, 0.0, 0.0],
+            Param::Restitution => [0.0, -y[1], 0.0, 0.0],
+            _ => [0.0; 4],
+        }
+    }
+
+    fn forcing_param_derivative(&self, p: Param) -> (f64, f64) {
+        match p {
+            Param::Omega => (1.0, 0.0),
+            Param::Tau => (0.0, 1.0),
+            _ => (0.0, 0.0),
         }
     }
 }

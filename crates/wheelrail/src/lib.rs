@@ -22,7 +22,9 @@ pub mod model;
 pub mod reference;
 pub mod run;
 pub mod section;
+pub mod stability;
 pub mod system;
+pub mod tangent;
 
 pub use error::{IntegrationError, ParamError, Tolerances};
 pub use integrate::{Method, Solver, SolverOptions};

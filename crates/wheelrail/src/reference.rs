@@ -207,6 +207,9 @@ impl fmt::Display for ImpactOscillatorParam {
 
 impl Forced<2> for ImpactOscillator {
     type Param = ImpactOscillatorParam;
+    fn impact_section(&self) -> Option<(usize, CrossingDirection)> {
+        Some((0, CrossingDirection::Rising))
+    }
     fn forcing(&self) -> ForcingPhase {
         // The phase is ωt, the argument of the cosine.
         ForcingPhase {
@@ -384,6 +387,9 @@ impl fmt::Display for BouncingBallParam {
 
 impl Forced<2> for BouncingBall {
     type Param = BouncingBallParam;
+    fn impact_section(&self) -> Option<(usize, CrossingDirection)> {
+        Some((0, CrossingDirection::Falling))
+    }
     fn forcing(&self) -> ForcingPhase {
         ForcingPhase {
             omega: 1.0,

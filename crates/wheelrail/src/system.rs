@@ -11,7 +11,7 @@ use crate::error::ParamError;
 use std::fmt::{self, Debug};
 
 /// Direction of a crossing of a surface `g(t, y) = 0`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CrossingDirection {
     /// `g` goes from negative to positive.
@@ -180,32 +180,45 @@ pub trait PiecewiseSmooth<const N: usize>: Sync {
         t: f64,
         y: &[f64; N],
     ) -> Option<ResetJacobian<N>> {
-        let reset = |t: f64, y: &[f64; N]| match self.on_crossing(k, direction, mode, t, y) {
-            CrossingAction::Reset { state, .. } => Some(state),
-            _ => None,
-        };
-        reset(t, y)?;
-        let mut jac = ResetJacobian {
-            dy: [[0.0; N]; N],
-            dt: [0.0; N],
-        };
-        for j in 0..N {
-            let h = central_step(y[j]);
-            let (mut yp, mut ym) = (*y, *y);
-            yp[j] += h;
-            ym[j] -= h;
-            let (rp, rm) = (reset(t, &yp)?, reset(t, &ym)?);
-            for i in 0..N {
-                jac.dy[i][j] = (rp[i] - rm[i]) / (yp[j] - ym[j]);
-            }
-        }
-        let h = central_step(t);
-        let (rp, rm) = (reset(t + h, y)?, reset(t - h, y)?);
-        for i in 0..N {
-            jac.dt[i] = (rp[i] - rm[i]) / (2.0 * h);
-        }
-        Some(jac)
+        reset_jacobian_by_differences(self, k, direction, mode, t, y)
     }
+}
+
+/// The central-difference Jacobian of the reset at a crossing (the default of
+/// [`PiecewiseSmooth::reset_jacobian`]); `None` where the crossing does not reset.
+pub fn reset_jacobian_by_differences<S: PiecewiseSmooth<N> + ?Sized, const N: usize>(
+    sys: &S,
+    k: usize,
+    direction: CrossingDirection,
+    mode: S::Mode,
+    t: f64,
+    y: &[f64; N],
+) -> Option<ResetJacobian<N>> {
+    let reset = |t: f64, y: &[f64; N]| match sys.on_crossing(k, direction, mode, t, y) {
+        CrossingAction::Reset { state, .. } => Some(state),
+        _ => None,
+    };
+    reset(t, y)?;
+    let mut jac = ResetJacobian {
+        dy: [[0.0; N]; N],
+        dt: [0.0; N],
+    };
+    for j in 0..N {
+        let h = central_step(y[j]);
+        let (mut yp, mut ym) = (*y, *y);
+        yp[j] += h;
+        ym[j] -= h;
+        let (rp, rm) = (reset(t, &yp)?, reset(t, &ym)?);
+        for i in 0..N {
+            jac.dy[i][j] = (rp[i] - rm[i]) / (yp[j] - ym[j]);
+        }
+    }
+    let h = central_step(t);
+    let (rp, rm) = (reset(t + h, y)?, reset(t - h, y)?);
+    for i in 0..N {
+        jac.dt[i] = (rp[i] - rm[i]) / (2.0 * h);
+    }
+    Some(jac)
 }
 
 /// A user-given hyperplane `normal · y = offset`, watched by the integrator as an extra
@@ -320,6 +333,12 @@ pub trait Forced<const N: usize>: PiecewiseSmooth<N> + Sized + Clone + Send {
             CrossingAction::Reset { state, .. } => state,
             _ => [0.0; N],
         })
+    }
+
+    /// The surface and direction whose crossings count as impacts (the p of q = p/n), if
+    /// any.
+    fn impact_section(&self) -> Option<(usize, CrossingDirection)> {
+        None
     }
 
     /// `(dω/dp, dτ/dp)`: how the forcing phase depends on `p`.

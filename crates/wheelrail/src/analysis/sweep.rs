@@ -253,10 +253,10 @@ pub fn run_sweep(
                         r
                     }
                 };
-                if spec.mode == SweepMode::Follow {
-                    if let Ok(d) = &result.outcome {
-                        start = d.final_state;
-                    }
+                if spec.mode == SweepMode::Follow
+                    && let Ok(d) = &result.outcome
+                {
+                    start = d.final_state;
                 }
                 out.push(result);
             }

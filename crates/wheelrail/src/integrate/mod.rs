@@ -27,6 +27,7 @@ mod solver;
 mod stepper;
 pub mod tableau;
 
+pub(crate) use rootfind::locate_crossing;
 pub use solver::{MAX_INTERIOR_SAMPLES, Solver};
 
 use crate::error::{ParamError, Tolerances, check_positive};

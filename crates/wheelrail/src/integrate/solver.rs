@@ -740,19 +740,19 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
                 hu = hw;
                 du = dw;
             }
-            if let Some(th) = found {
-                if best.is_none_or(|b| th < b.theta) {
-                    best = Some(Located {
-                        theta: th,
-                        t: dense.time_at(th),
-                        index,
-                        direction: if sigma < 0.0 {
-                            CrossingDirection::Rising
-                        } else {
-                            CrossingDirection::Falling
-                        },
-                    });
-                }
+            if let Some(th) = found
+                && best.is_none_or(|b| th < b.theta)
+            {
+                best = Some(Located {
+                    theta: th,
+                    t: dense.time_at(th),
+                    index,
+                    direction: if sigma < 0.0 {
+                        CrossingDirection::Rising
+                    } else {
+                        CrossingDirection::Falling
+                    },
+                });
             }
         }
         best

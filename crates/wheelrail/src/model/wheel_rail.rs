@@ -337,6 +337,10 @@ impl Forced<4> for WheelRail {
         }
     }
 
+    fn impact_section(&self) -> Option<(usize, CrossingDirection)> {
+        Some((CONTACT_SURFACE, CrossingDirection::Rising))
+    }
+
     fn forcing_param_derivative(&self, p: Param) -> (f64, f64) {
         match p {
             Param::Omega => (1.0, 0.0),

@@ -2,9 +2,11 @@
 
 pub mod classify;
 pub mod lyapunov;
+pub mod lyapunov_spectrum;
 pub mod periodicity;
 pub mod spectrum;
 pub mod sweep;
+pub mod zero_one;
 
 pub use classify::{ExponentEvidence, MotionClass, classify};
 pub use periodicity::{MotionLabel, Periodicity, PeriodicityOptions, detect_period};

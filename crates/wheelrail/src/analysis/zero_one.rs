@@ -25,7 +25,7 @@ impl Default for ZeroOneOptions {
     fn default() -> Self {
         ZeroOneOptions {
             frequencies: 100,
-            seed: 0x5eed_0_1,
+            seed: 0x5eed_0001,
         }
     }
 }

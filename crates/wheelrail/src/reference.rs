@@ -285,6 +285,11 @@ impl BouncingBall {
         self.gamma * t.cos()
     }
 
+    /// A copy with Γ set to `gamma`.
+    pub fn with_gamma(&self, gamma: f64) -> BouncingBall {
+        BouncingBall { gamma, ..*self }
+    }
+
     /// Smallest Γ with a period-1 orbit, π(1−e)/(1+e).
     pub fn gamma_period1(e: f64) -> f64 {
         std::f64::consts::PI * (1.0 - e) / (1.0 + e)

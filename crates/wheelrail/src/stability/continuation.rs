@@ -78,7 +78,7 @@ impl Default for ContinuationOptions {
     fn default() -> Self {
         ContinuationOptions {
             step: 0.02,
-            step_min: 1e-7,
+            step_min: 1e-9,
             step_max: 0.05,
             max_points: 2000,
             newton: NewtonOptions {
@@ -202,8 +202,10 @@ pub enum BifurcationKind {
     Grazing {
         /// Impacts per period on the side of the earlier branch point.
         impacts_before: usize,
-        /// Impacts per period on the other side.
-        impacts_after: usize,
+        /// Impacts per period on the other side; `None` when the branch ends at the
+        /// grazing (the corrector cannot cross it, as for a rigid impact, whose map has a
+        /// square-root singularity there).
+        impacts_after: Option<usize>,
     },
 }
 
@@ -471,10 +473,13 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         match result {
             Ok(Some(end)) => end,
             Ok(None) => BranchEnd::MaxPoints,
-            Err((_, err)) => BranchEnd::StepTooSmall {
-                param: last_p.get(),
-                error: err.to_string(),
-            },
+            Err((_, err)) => {
+                bifurcations.extend(grazing_end(points));
+                BranchEnd::StepTooSmall {
+                    param: last_p.get(),
+                    error: err.to_string(),
+                }
+            }
         }
     }
 
@@ -532,7 +537,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         {
             let kind = BifurcationKind::Grazing {
                 impacts_before: before,
-                impacts_after: after,
+                impacts_after: Some(after),
             };
             found.push((s, kind, e, width));
         }
@@ -636,6 +641,37 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         let width = (e.point.p - p_lo).abs();
         Some((e, width, lo))
     }
+}
+
+/// Distance to the impact surface below which a branch that stops is taken to end at a
+/// grazing.
+const GRAZING_TOUCH: f64 = 1e-6;
+
+/// A grazing at which a branch ended: the extremum of the impact surface function nearest
+/// to zero reached [`GRAZING_TOUCH`] at the last point and the corrector could not go on.
+/// The touch distance is smooth on the side of the branch, so its linear extrapolation from
+/// the last two points locates the grazing (to second order in their spacing, which the
+/// step control has shrunk to the smallest step).
+fn grazing_end<const N: usize>(points: &[BranchPoint<N>]) -> Option<Bifurcation<N>> {
+    let [.., a, b] = points else { return None };
+    let (ga, gb) = (a.test.grazing?, b.test.grazing?);
+    if gb.abs() > GRAZING_TOUCH || ga.signum() != gb.signum() || gb.abs() >= ga.abs() {
+        return None;
+    }
+    let w = gb / (ga - gb);
+    let param = b.param + w * (b.param - a.param);
+    Some(Bifurcation {
+        kind: BifurcationKind::Grazing {
+            impacts_before: b.impacts,
+            impacts_after: None,
+        },
+        param,
+        uncertainty: (param - b.param).abs(),
+        state: std::array::from_fn(|i| b.state[i] + w * (b.state[i] - a.state[i])),
+        floquet: b.floquet.clone(),
+        between: (points.len() - 2, points.len() - 1),
+        tangent: b.tangent.clone(),
+    })
 }
 
 /// The test functions of a map image.

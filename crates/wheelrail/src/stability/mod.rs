@@ -11,6 +11,7 @@ mod floquet;
 mod linalg;
 mod map;
 mod orbit;
+mod two_param;
 
 pub use continuation::{
     Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSpec, ContinuationOptions,
@@ -22,6 +23,7 @@ pub use map::{
     impact_map, stroboscopic_map,
 };
 pub use orbit::{NewtonOptions, PeriodicOrbit, find_orbit};
+pub use two_param::{BifurcationCurve, CurveKind, CurvePoint, CurveSpec, continue_bifurcation};
 
 use crate::error::{IntegrationError, ParamError};
 

@@ -1,8 +1,10 @@
 //! `wheelrail`: the command-line front end of the wheel-rail vibro-impact toolkit.
 
 mod config;
+mod continuation;
 mod figures;
 mod irregularity;
+mod orbit;
 mod output;
 mod params;
 mod plot;
@@ -34,6 +36,10 @@ enum Command {
     Sweep(Box<sweep::SweepArgs>),
     /// Draw a diagram from the CSV files of simulate or sweep.
     Plot(Box<plot::PlotArgs>),
+    /// Find a periodic orbit by shooting and print its Floquet multipliers and stability.
+    Orbit(Box<orbit::OrbitCommand>),
+    /// Continue a periodic orbit in one parameter and locate its bifurcations.
+    Continue(Box<continuation::ContinueArgs>),
     /// Regenerate the paper's section 5 (Figs 9–25) and REPORT.md, claim by claim.
     Reproduce(Box<reproduce::ReproduceArgs>),
 }
@@ -47,6 +53,8 @@ fn main() -> ExitCode {
         Command::Sweep(a) => sweep::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Orbit(a) => orbit::run(a),
+        Command::Continue(a) => continuation::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

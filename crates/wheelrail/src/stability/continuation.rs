@@ -166,6 +166,9 @@ pub struct BranchPoint<const N: usize> {
     pub floquet: Floquet,
     /// Impacts in one period of the orbit (the p of q = p/n).
     pub impacts: usize,
+    /// The state at each of those impacts (at the surface, before the crossing's action),
+    /// in time order: the points the orbit leaves on the impact section.
+    pub impact_states: Vec<Vec<f64>>,
     /// Test functions.
     pub test: TestFunctions,
     /// The unit tangent in scaled coordinates (N state components, then p/σ).
@@ -401,6 +404,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             state: e.point.x,
             floquet: e.point.floquet.clone(),
             impacts: e.point.image.impacts,
+            impact_states: impact_states(self.sys, &e.point.image),
             test: e.point.test,
             tangent: tangent.iter().map(|x| sign * x).collect(),
             arclength: sign * arclength,
@@ -672,6 +676,22 @@ fn grazing_end<const N: usize>(points: &[BranchPoint<N>]) -> Option<Bifurcation<
         between: (points.len() - 2, points.len() - 1),
         tangent: b.tangent.clone(),
     })
+}
+
+/// The states at the impacts of a map image.
+fn impact_states<S: Forced<N>, const N: usize>(
+    sys: &S,
+    image: &MapImage<N, S::Mode>,
+) -> Vec<Vec<f64>> {
+    let Some((k, d)) = sys.impact_section() else {
+        return Vec::new();
+    };
+    image
+        .crossings
+        .iter()
+        .filter(|c| c.surface == k && c.direction == d)
+        .map(|c| c.state_before.to_vec())
+        .collect()
 }
 
 /// The test functions of a map image.

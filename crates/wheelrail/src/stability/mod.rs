@@ -8,6 +8,7 @@
 mod arclength;
 mod continuation;
 mod floquet;
+mod from_run;
 mod linalg;
 mod map;
 mod orbit;
@@ -18,6 +19,7 @@ pub use continuation::{
     Direction, TestFunctions, continue_orbit, switch_at_period_doubling,
 };
 pub use floquet::{Floquet, Multiplier, MultiplierKind, REAL_TOL, floquet_multipliers};
+pub use from_run::{orbit_from_run, stability_map_options};
 pub use map::{
     ImpactPoint, ImpactSection, MapImage, MapOptions, eliminated_component, impact_coords,
     impact_map, stroboscopic_map,

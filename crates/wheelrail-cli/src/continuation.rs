@@ -1,0 +1,395 @@
+//! `wheelrail continue`: pseudo-arclength continuation of a periodic orbit in one parameter,
+//! with its bifurcation points located, optional branch switching at period doublings and
+//! two-parameter curves of the located points.
+
+use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::orbit::{OrbitArgs, describe_multiplier, start_orbit};
+use crate::output::{prepare_dir, write_atomic, write_json, write_row};
+use anyhow::{Context, Result, bail};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wheelrail::Param;
+use wheelrail::model::WheelRail;
+use wheelrail::stability::{
+    Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchSpec, ContinuationOptions,
+    CurveKind, CurveSpec, Direction, continue_bifurcation, continue_orbit,
+    switch_at_period_doubling,
+};
+
+/// Options of `wheelrail continue`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ContinueArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+    #[command(flatten)]
+    pub orbit: OrbitArgs,
+    /// The continuation parameter.
+    #[arg(long, value_name = "NAME")]
+    pub param: String,
+    /// Start value: the start orbit is found there.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: f64,
+    /// End value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: f64,
+    /// forward (toward --to, the default) or both (also away from it, within the range).
+    #[arg(long, default_value = "forward")]
+    pub direction: String,
+    /// First arclength step, in units of the range width [default: 0.02].
+    #[arg(long, allow_hyphen_values = true)]
+    pub step: Option<f64>,
+    /// Smallest step [default: 1e-9].
+    #[arg(long = "step-min", allow_hyphen_values = true)]
+    pub step_min: Option<f64>,
+    /// Largest step [default: 0.05].
+    #[arg(long = "step-max", allow_hyphen_values = true)]
+    pub step_max: Option<f64>,
+    /// Most points per branch [default: 2000].
+    #[arg(long = "max-points", value_name = "N")]
+    pub max_points: Option<usize>,
+    /// Switch at every period doubling of the branch onto the branch of twice the period,
+    /// and continue that too.
+    #[arg(long)]
+    pub switch: bool,
+    /// A second parameter: continue every located fold, period doubling and
+    /// Neimark-Sacker point in the plane (--param, --second), with the second starting
+    /// at its model value.
+    #[arg(long, value_name = "NAME")]
+    pub second: Option<String>,
+    /// One end of the second parameter's range.
+    #[arg(long = "second-from", allow_hyphen_values = true)]
+    pub second_from: Option<f64>,
+    /// The other end; curves start toward it.
+    #[arg(long = "second-to", allow_hyphen_values = true)]
+    pub second_to: Option<f64>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "out/continue")]
+    pub out: PathBuf,
+}
+
+impl ContinueArgs {
+    fn options(&self) -> Result<ContinuationOptions> {
+        let mut o = ContinuationOptions {
+            direction: match self.direction.as_str() {
+                "forward" => Direction::Forward,
+                "both" => Direction::Both,
+                other => bail!("invalid direction `{other}`: must be forward or both"),
+            },
+            ..ContinuationOptions::default()
+        };
+        if let Some(s) = self.step {
+            o.step = s;
+        }
+        if let Some(s) = self.step_min {
+            o.step_min = s;
+        }
+        if let Some(s) = self.step_max {
+            o.step_max = s;
+        }
+        if let Some(n) = self.max_points {
+            o.max_points = n;
+        }
+        o.newton.tol = self.orbit.newton()?.tol;
+        o.validate()?;
+        Ok(o)
+    }
+}
+
+/// The header of branch.csv for parameter `param`.
+fn branch_header(param: &str) -> String {
+    let mut h = format!("branch,{param},x1,v1,x2,v2,periods,impacts,stable,unstable");
+    for i in 1..=4 {
+        h.push_str(&format!(",mu{i}_re,mu{i}_im,mu{i}_abs"));
+    }
+    h.push_str(",test_fold,test_pd,test_ns,test_grazing,arclength");
+    h
+}
+
+fn write_branches(path: &Path, param: &str, branches: &[(String, &Branch<4>)]) -> Result<()> {
+    let header = branch_header(param);
+    write_atomic(path, |w| {
+        writeln!(w, "{header}")?;
+        for (name, b) in branches {
+            for p in &b.points {
+                write!(w, "{name},")?;
+                let mut row = vec![p.param];
+                row.extend(p.state);
+                row.extend([
+                    b.periods as f64,
+                    p.impacts as f64,
+                    f64::from(u8::from(p.stable())),
+                    p.floquet.unstable as f64,
+                ]);
+                for m in &p.floquet.multipliers {
+                    row.extend([m.re, m.im, m.modulus]);
+                }
+                row.extend([
+                    p.test.fold,
+                    p.test.period_doubling,
+                    p.test.neimark_sacker,
+                    p.test.grazing.unwrap_or(f64::NAN),
+                    p.arclength,
+                ]);
+                write_row(w, &row)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+fn write_bifurcations(path: &Path, param: &str, rows: &[(String, &Bifurcation<4>)]) -> Result<()> {
+    write_atomic(path, |w| {
+        writeln!(
+            w,
+            "branch,type,{param},uncertainty,x1,v1,x2,v2,argument,rotation_number,impacts_before,impacts_after,multipliers"
+        )?;
+        for (name, b) in rows {
+            let (argument, rotation) = match b.kind {
+                BifurcationKind::NeimarkSacker {
+                    argument,
+                    rotation_number,
+                } => (argument, rotation_number),
+                _ => (f64::NAN, f64::NAN),
+            };
+            let (before, after) = match b.kind {
+                BifurcationKind::Grazing {
+                    impacts_before,
+                    impacts_after,
+                } => (
+                    impacts_before.to_string(),
+                    impacts_after.map_or("end".to_string(), |a| a.to_string()),
+                ),
+                _ => (String::new(), String::new()),
+            };
+            let mults: Vec<String> = b
+                .floquet
+                .multipliers
+                .iter()
+                .map(|m| format!("{}{:+}i", m.re, m.im))
+                .collect();
+            write!(w, "{name},{},", b.kind.name())?;
+            let mut row = vec![b.param, b.uncertainty];
+            row.extend(b.state);
+            row.extend([argument, rotation]);
+            let mut text = String::new();
+            for v in &row {
+                text.push_str(&format!("{v},"));
+            }
+            writeln!(w, "{text}{before},{after},{}", mults.join(" "))?;
+        }
+        Ok(())
+    })
+}
+
+fn write_curves(path: &Path, first: &str, second: &str, curves: &[BifurcationCurve]) -> Result<()> {
+    write_atomic(path, |w| {
+        writeln!(
+            w,
+            "curve,type,{first},{second},x1,v1,x2,v2,impacts,argument"
+        )?;
+        for (k, c) in curves.iter().enumerate() {
+            for p in &c.points {
+                write!(w, "{},{},", k + 1, c.kind.name())?;
+                let mut row = vec![p.first, p.second];
+                row.extend(p.state.iter().copied());
+                row.extend([p.impacts as f64, p.argument.unwrap_or(f64::NAN)]);
+                write_row(w, &row)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+fn describe(b: &Bifurcation<4>, param: &str) -> String {
+    let what = match b.kind {
+        BifurcationKind::Fold => "fold: a real multiplier through +1, the branch turns".to_string(),
+        BifurcationKind::BranchPoint => {
+            "branch point: a real multiplier through +1, the branch goes on".to_string()
+        }
+        BifurcationKind::PeriodDoubling => {
+            "period doubling: a real multiplier through −1".to_string()
+        }
+        BifurcationKind::NeimarkSacker {
+            argument,
+            rotation_number,
+        } => format!(
+            "Neimark-Sacker: a complex pair through the unit circle at arg μ = ±{argument:.6} rad (rotation number {rotation_number:.6})"
+        ),
+        BifurcationKind::Grazing {
+            impacts_before,
+            impacts_after,
+        } => match impacts_after {
+            Some(a) => format!("grazing: impacts per period {impacts_before} → {a}"),
+            None => format!(
+                "grazing: the branch ends touching the surface ({impacts_before} impacts per period before)"
+            ),
+        },
+    };
+    format!(
+        "{param} = {:.10} (± {:.1e}): {what}",
+        b.param, b.uncertainty
+    )
+}
+
+/// Runs the command.
+pub fn run(args: &ContinueArgs) -> Result<()> {
+    let param = Param::parse(&args.param)?;
+    let mut resolved = resolve(&args.model, &args.run)?;
+    resolved.spec.params.set(param, args.from)?;
+    let opts = args.options()?;
+    let map = args.orbit.map_options()?;
+    let second = match (&args.second, args.second_from, args.second_to) {
+        (None, None, None) => None,
+        (Some(name), Some(a), Some(b)) => Some((Param::parse(name)?, a, b)),
+        _ => bail!("--second needs --second-from and --second-to, and they need --second"),
+    };
+    prepare_dir(&args.out)?;
+    let started = Instant::now();
+    let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
+    let sys = WheelRail::new(resolved.spec.params, resolved.spec.contact)?;
+    let spec = BranchSpec {
+        param,
+        from: args.from,
+        to: args.to,
+        phase: orbit.phase,
+        periods: orbit.periods,
+    };
+    let main = continue_orbit(&sys, orbit.state, &spec, &opts, &map)
+        .context("the continuation failed to start")?;
+    let mut doubled: Vec<(String, Branch<4>)> = Vec::new();
+    if args.switch {
+        let pds = main
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == BifurcationKind::PeriodDoubling);
+        for (k, pd) in pds.enumerate() {
+            match switch_at_period_doubling(&sys, pd, &spec, &opts, &map) {
+                Ok(b) => doubled.push((format!("doubled-{}", k + 1), b)),
+                Err(e) => eprintln!(
+                    "warning: no switch at the period doubling at {}: {e}",
+                    pd.param
+                ),
+            }
+        }
+    }
+    let mut curves = Vec::new();
+    if let Some((second, lo, hi)) = second {
+        for b in &main.bifurcations {
+            if CurveKind::of(&b.kind).is_none() {
+                continue;
+            }
+            let curve_spec = CurveSpec {
+                first: param,
+                first_range: (args.from, args.to),
+                second,
+                second_range: (lo, hi),
+                phase: spec.phase,
+                periods: spec.periods,
+            };
+            match continue_bifurcation(&sys, b, &curve_spec, &opts, &map) {
+                Ok(c) => curves.push(c),
+                Err(e) => eprintln!(
+                    "warning: the {} curve from {} failed: {e}",
+                    b.kind.name(),
+                    b.param
+                ),
+            }
+        }
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    let name = param.name();
+    let mut branches: Vec<(String, &Branch<4>)> = vec![("main".to_string(), &main)];
+    branches.extend(doubled.iter().map(|(n, b)| (n.clone(), b)));
+    write_branches(&args.out.join("branch.csv"), name, &branches)?;
+    let bifs: Vec<(String, &Bifurcation<4>)> = branches
+        .iter()
+        .flat_map(|(n, b)| b.bifurcations.iter().map(move |x| (n.clone(), x)))
+        .collect();
+    write_bifurcations(&args.out.join("bifurcations.csv"), name, &bifs)?;
+    if let Some((second, _, _)) = second {
+        write_curves(&args.out.join("curves.csv"), name, second.name(), &curves)?;
+    }
+    write_json(
+        &args.out.join("run.json"),
+        &json!({
+            "tool": "wheelrail",
+            "version": env!("CARGO_PKG_VERSION"),
+            "command": "continue",
+            "preset": resolved.preset,
+            "spec": resolved.spec,
+            "branch_spec": spec,
+            "continuation": opts,
+            "map": map,
+            "start_q": start_q,
+            "start_orbit": { "state": orbit.state, "q": orbit.q(), "residual": orbit.residual },
+            "branches": branches.iter().map(|(n, b)| json!({
+                "name": n, "periods": b.periods, "points": b.points.len(),
+                "end": b.end, "start_end": b.start_end, "bifurcations": b.bifurcations,
+            })).collect::<Vec<_>>(),
+            "curves": curves,
+            "elapsed_s": elapsed,
+        }),
+    )?;
+    let p = &resolved.spec.params;
+    println!(
+        "wheelrail continue: {name} from {} to {}, preset {}, ω = {}, ζ = {}, μk22 = {}, contact {}",
+        args.from,
+        args.to,
+        resolved.preset,
+        p.omega,
+        p.zeta,
+        p.mu_k22,
+        resolved.spec.contact.name()
+    );
+    println!(
+        "  start orbit q = {} (residual {:.1e}){}",
+        orbit.q(),
+        orbit.residual,
+        start_q.map_or(String::new(), |q| format!(", from a run that gave q = {q}"))
+    );
+    for (n, b) in &branches {
+        println!(
+            "  branch {n} (period {}): {} points, ends: {:?}",
+            b.periods,
+            b.points.len(),
+            b.end
+        );
+        for x in &b.bifurcations {
+            println!("    {}", describe(x, name));
+            for (i, m) in x.floquet.multipliers.iter().enumerate() {
+                println!("      μ{} = {}", i + 1, describe_multiplier(m));
+            }
+        }
+    }
+    for (k, c) in curves.iter().enumerate() {
+        let (a, b) = (c.points.first(), c.points.last());
+        if let (Some(a), Some(b)) = (a, b) {
+            println!(
+                "  curve {} ({}) in ({}, {}): {} points from ({:.6}, {:.6}) to ({:.6}, {:.6}); ends: {:?}",
+                k + 1,
+                c.kind.name(),
+                c.first,
+                c.second,
+                c.points.len(),
+                a.first,
+                a.second,
+                b.first,
+                b.second,
+                c.end
+            );
+        }
+    }
+    println!(
+        "  wrote {}/{{branch.csv, bifurcations.csv{}, run.json}} in {elapsed:.2} s",
+        args.out.display(),
+        if curves.is_empty() {
+            ""
+        } else {
+            ", curves.csv"
+        }
+    );
+    Ok(())
+}

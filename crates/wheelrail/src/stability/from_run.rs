@@ -1,0 +1,55 @@
+//! Periodic orbits of the wheel-rail model started from a simulation: what `wheelrail orbit`
+//! and `wheelrail continue` do first.
+
+use super::{MapOptions, NewtonOptions, PeriodicOrbit, StabilityError, find_orbit};
+use crate::analysis::MotionLabel;
+use crate::model::{ContactMode, WheelRail};
+use crate::run::{RunOutput, RunSpec, simulate};
+use crate::{Method, SolverOptions, Tolerances};
+
+/// Map options for stability work on the wheel-rail model: DOP853 at rtol 1e-11,
+/// atol 1e-14. Newton's method on a map resolves the orbit only as far as the map is smooth
+/// in its start point, which the integration tolerance bounds; these settings put the
+/// residual floor near 1e-12 (the tests check quadratic convergence down to it).
+pub fn stability_map_options() -> MapOptions {
+    MapOptions {
+        solver: SolverOptions {
+            method: Method::Dop853,
+            tol: Tolerances {
+                rtol: 1e-11,
+                atol: 1e-14,
+            },
+            ..SolverOptions::default()
+        },
+        ..MapOptions::default()
+    }
+}
+
+/// Runs `spec` and refines the end of the run into a periodic orbit on the stroboscopic
+/// section at phase τ (the run ends after whole forcing periods, on that section). The
+/// period is `periods` when given, else the n the run's periodicity test found, else 1.
+///
+/// ```
+/// use wheelrail::run::RunSpec;
+/// use wheelrail::stability::{NewtonOptions, orbit_from_run, stability_map_options};
+/// let spec = RunSpec { transient_periods: 300, record_periods: 20, ..RunSpec::default() };
+/// let (orbit, run) = orbit_from_run(&spec, None, &NewtonOptions::default(), &stability_map_options()).unwrap();
+/// assert_eq!(run.periodicity.q(), "1/1");
+/// assert_eq!(orbit.q(), "1/1");
+/// assert!(orbit.floquet.is_stable());
+/// ```
+pub fn orbit_from_run(
+    spec: &RunSpec,
+    periods: Option<usize>,
+    newton: &NewtonOptions,
+    map: &MapOptions,
+) -> Result<(PeriodicOrbit<4, ContactMode>, RunOutput), StabilityError> {
+    let run = simulate(spec)?;
+    let n = periods.unwrap_or(match run.periodicity.label {
+        MotionLabel::Periodic => run.periodicity.n,
+        MotionLabel::Aperiodic => 1,
+    });
+    let sys = WheelRail::new(spec.params, spec.contact)?;
+    let orbit = find_orbit(&sys, run.final_state, spec.params.tau, n, newton, map)?;
+    Ok((orbit, run))
+}

@@ -1,19 +1,84 @@
-//! From command-line options and an optional TOML file to a checked run specification.
+//! From command-line options and an optional configuration file to a checked run
+//! specification.
 //!
-//! Precedence, lowest first: the preset; a `[physical]` table (Eq 9 from physical inputs);
-//! a `[params]` table; `--set NAME=VALUE`; `--speed`. Run options (tolerances, method,
-//! periods, section, …) come from the file unless given on the command line.
+//! The configuration file is either TOML (the keys in the README) or the `run.json` that
+//! `simulate` wrote, which gives back that run's complete specification, so a run can be
+//! repeated bit for bit.
+//!
+//! Precedence, lowest first: the defaults (or the recorded run); the preset; a `[physical]`
+//! table (Eq 9 from physical inputs); a `[params]` table; `--set NAME=VALUE`; `--speed`. Run
+//! options (tolerances, method, periods, section, …) come from the file unless given on the
+//! command line.
 
+use crate::output::warn;
 use anyhow::{Context, Result, anyhow, bail};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use wheelrail::analysis::PeriodicityOptions;
 use wheelrail::model::{self, PhysicalInputs, SpeedMapping};
 use wheelrail::run::RunSpec;
 use wheelrail::section::{PlaneDirection, SectionSpec};
-use wheelrail::{ContactLaw, Method, Param, SolverOptions, Tolerances, WheelRailParams};
+use wheelrail::{ContactLaw, Method, Param, Tolerances, WheelRailParams};
 
-/// Options that define the model.
+/// Parses a whole number for an integer option, in plain (`100000000`) or scientific
+/// (`1e8`) notation. The error names the rule broken: not a number, negative, fractional,
+/// or too large for the option.
+pub fn parse_whole<T: TryFrom<u64>>(text: &str) -> Result<T, String> {
+    let t = text.trim();
+    let value: u64 = match t.parse::<u64>() {
+        Ok(v) => v,
+        Err(_) => {
+            let v: f64 = t.parse().map_err(|_| {
+                format!("`{t}` is not a number (a whole number such as 500 or 1e8)")
+            })?;
+            whole_from_f64(v).map_err(|rule| format!("`{t}` {rule}"))?
+        }
+    };
+    T::try_from(value).map_err(|_| format!("`{t}` is too large for this option"))
+}
+
+/// A whole, non-negative `f64` as `u64`, or the rule it breaks.
+fn whole_from_f64(v: f64) -> Result<u64, &'static str> {
+    if !v.is_finite() {
+        Err("must be a finite whole number")
+    } else if v < 0.0 {
+        Err("must be >= 0")
+    } else if v.fract() != 0.0 {
+        Err("must be a whole number")
+    } else if v >= 18446744073709551616.0 {
+        Err("is too large (at most 2^64 - 1)")
+    } else {
+        Ok(v as u64)
+    }
+}
+
+/// Deserializes an optional whole number written as an integer (`100`) or a float (`1e8`).
+fn whole_opt<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: TryFrom<u64>,
+{
+    struct Whole;
+    impl serde::de::Visitor<'_> for Whole {
+        type Value = u64;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a whole number >= 0 (such as 500 or 1e8)")
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<u64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v).map_err(|_| E::custom(format!("{v} must be >= 0")))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<u64, E> {
+            whole_from_f64(v).map_err(|rule| E::custom(format!("{v} {rule}")))
+        }
+    }
+    let v = d.deserialize_any(Whole)?;
+    T::try_from(v)
+        .map(Some)
+        .map_err(|_| serde::de::Error::custom(format!("{v} is too large for this key")))
+}
+
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct ModelArgs {
     /// Parameter preset: paper (default), paper-b0055, table2, table2-recomputed.
@@ -41,10 +106,10 @@ pub struct ModelArgs {
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct RunArgs {
     /// Forcing periods integrated before recording [default: 500].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_whole::<u64>)]
     pub transient: Option<u64>,
     /// Forcing periods recorded [default: 100].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_whole::<u64>)]
     pub record: Option<u64>,
     /// Relative tolerance [default: 1e-9].
     #[arg(long, allow_hyphen_values = true)]
@@ -81,13 +146,17 @@ pub struct RunArgs {
     #[arg(long = "periodicity-tol", allow_hyphen_values = true)]
     pub periodicity_tol: Option<f64>,
     /// Largest period n tried by the periodicity test [default: 64].
-    #[arg(long = "n-max", value_name = "N")]
+    #[arg(long = "n-max", value_name = "N", value_parser = parse_whole::<usize>)]
     pub n_max: Option<usize>,
     /// Most step attempts per integration [default: 1e8].
-    #[arg(long = "max-steps", value_name = "N")]
+    #[arg(long = "max-steps", value_name = "N", value_parser = parse_whole::<u64>)]
     pub max_steps: Option<u64>,
     /// Interior dense-output samples per step for event detection [default: 0].
-    #[arg(long = "interior-samples", value_name = "N")]
+    #[arg(
+        long = "interior-samples",
+        value_name = "N",
+        value_parser = parse_whole::<usize>
+    )]
     pub interior_samples: Option<usize>,
 }
 
@@ -141,7 +210,9 @@ pub struct ConfigFile {
     method: Option<String>,
     rtol: Option<f64>,
     atol: Option<f64>,
+    #[serde(default, deserialize_with = "whole_opt")]
     transient: Option<u64>,
+    #[serde(default, deserialize_with = "whole_opt")]
     record: Option<u64>,
     section: Option<String>,
     strobe_phase: Option<f64>,
@@ -151,24 +222,109 @@ pub struct ConfigFile {
     dt: Option<f64>,
     initial: Option<[f64; 4]>,
     periodicity_tol: Option<f64>,
+    #[serde(default, deserialize_with = "whole_opt")]
     n_max: Option<usize>,
+    #[serde(default, deserialize_with = "whole_opt")]
     max_steps: Option<u64>,
+    #[serde(default, deserialize_with = "whole_opt")]
     interior_samples: Option<usize>,
     params: Option<ParamsTable>,
     physical: Option<PhysicalInputs>,
+    /// The recorded run a `run.json` file gives back (not a TOML key).
+    #[serde(skip)]
+    recorded: Option<RunSpec>,
+}
+
+/// The part of a `run.json` that the configuration loader reads back.
+#[derive(Debug, Deserialize)]
+struct RunRecord {
+    command: String,
+    spec: RunSpec,
+    preset: Option<String>,
 }
 
 impl ConfigFile {
-    /// Reads and parses a TOML file; parse errors name the line and the key.
+    /// Reads a configuration file: a `run.json` written by `simulate` (a `.json` name), or
+    /// TOML. Parse errors name the file, and for TOML the line and the key.
     pub fn read(path: &Path) -> Result<ConfigFile> {
-        let text = std::fs::read_to_string(path)
+        let bytes = std::fs::read(path)
             .with_context(|| format!("cannot read config file `{}`", path.display()))?;
-        toml::from_str(&text).map_err(|e| anyhow!("invalid config file `{}`: {e}", path.display()))
+        let text = String::from_utf8(bytes).map_err(|e| {
+            anyhow!(
+                "invalid config file `{}`: not UTF-8 text ({e})",
+                path.display()
+            )
+        })?;
+        if path.extension().is_some_and(|e| e == "json") {
+            ConfigFile::parse_record(&text, path)
+        } else {
+            ConfigFile::parse_toml(&text, path)
+        }
+    }
+
+    /// Parses TOML text; `path` names the file in errors.
+    pub fn parse_toml(text: &str, path: &Path) -> Result<ConfigFile> {
+        let file: ConfigFile = toml::from_str(text)
+            .map_err(|e| anyhow!("invalid config file `{}`: {e}", path.display()))?;
+        file.warn_irrelevant(path);
+        Ok(file)
+    }
+
+    /// Parses the `run.json` of a `simulate` run: its `spec` becomes the starting point of
+    /// the resolution, so that with no other option the run is repeated exactly.
+    pub fn parse_record(text: &str, path: &Path) -> Result<ConfigFile> {
+        let invalid =
+            |e: &dyn std::fmt::Display| anyhow!("invalid run record `{}`: {e}", path.display());
+        let mut value: serde_json::Value = serde_json::from_str(text).map_err(|e| invalid(&e))?;
+        // JSON has no infinity: serde writes h_max = ∞ (no step-size limit) as null.
+        let h_max = value.pointer_mut("/spec/solver/h_max");
+        let unlimited = h_max.as_ref().is_some_and(|v| v.is_null());
+        if let (Some(slot), true) = (h_max, unlimited) {
+            *slot = serde_json::json!(f64::MAX);
+        }
+        let mut record: RunRecord = serde_json::from_value(value).map_err(|e| invalid(&e))?;
+        if record.command != "simulate" {
+            bail!(invalid(&format!(
+                "it records a `{}` run; only the run.json of `simulate` can be read back (a \
+                 sweep's specification is in its points/spec.json)",
+                record.command
+            )));
+        }
+        if unlimited {
+            record.spec.solver.h_max = f64::INFINITY;
+        }
+        record.spec.validate().map_err(|e| invalid(&e))?;
+        Ok(ConfigFile {
+            preset: record.preset,
+            dt: record.spec.sample_dt,
+            recorded: Some(record.spec),
+            ..ConfigFile::default()
+        })
     }
 
     /// The time-series step, if set.
     pub fn dt(&self) -> Option<f64> {
         self.dt
+    }
+
+    /// Warns about keys that the other keys make irrelevant.
+    fn warn_irrelevant(&self, path: &Path) {
+        let section = self.section.as_deref().unwrap_or("impact");
+        let keys = [
+            ("plane_normal", self.plane_normal.is_some(), "plane"),
+            ("plane_offset", self.plane_offset.is_some(), "plane"),
+            ("plane_direction", self.plane_direction.is_some(), "plane"),
+            ("strobe_phase", self.strobe_phase.is_some(), "strobe"),
+        ];
+        for (key, given, needs) in keys {
+            if given && section != needs {
+                warn(format!(
+                    "`{}`: `{key}` applies only to section = \"{needs}\"; the section is \
+                     \"{section}\", so it is ignored",
+                    path.display()
+                ));
+            }
+        }
     }
 }
 
@@ -220,15 +376,18 @@ pub fn parse_assignment(text: &str) -> Result<(Param, f64)> {
     Ok((param, value))
 }
 
-/// Applies the model options to `params`; returns the preset name and whether a
-/// `[physical]` table was used.
+/// Applies the model options to the starting parameters (the recorded run's, or the
+/// preset's); returns them with the preset name and whether a `[physical]` table was used.
 fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailParams, String, bool)> {
     let preset = model
         .preset
         .clone()
         .or_else(|| file.preset.clone())
         .unwrap_or_else(|| "paper".to_string());
-    let mut params = model::preset(&preset)?;
+    let mut params = match (&file.recorded, &model.preset) {
+        (Some(spec), None) => spec.params,
+        _ => model::preset(&preset)?,
+    };
     let mut from_physical = false;
     if let Some(phys) = &file.physical {
         let d = phys.derive()?;
@@ -238,18 +397,32 @@ fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailPara
         params.tau = tau;
         from_physical = true;
     }
+    let mut restitution_set = false;
     if let Some(table) = &file.params {
         for (p, v) in table.entries() {
             if let Some(v) = v {
                 params.set(p, v)?;
+                restitution_set |= p == Param::Restitution;
             }
         }
     }
     for s in &model.set {
         let (p, v) = parse_assignment(s)?;
         params.set(p, v)?;
+        restitution_set |= p == Param::Restitution;
+    }
+    let contact = model.contact.as_deref().or(file.contact.as_deref());
+    if restitution_set && contact != Some("rigid") {
+        warn(
+            "`restitution` applies only to the rigid contact law (`--contact rigid`); the \
+             contact law is not rigid, so it has no effect",
+        );
     }
     let speed = model.speed.or(file.speed);
+    let speed_map = model.speed_map.clone().or_else(|| file.speed_map.clone());
+    if speed.is_none() && speed_map.is_some() {
+        warn("`--speed-map` applies only with `--speed`; it is ignored");
+    }
     if let Some(v) = speed {
         if model
             .set
@@ -258,12 +431,7 @@ fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailPara
         {
             bail!("give either `--speed` or `--set omega=…`, not both");
         }
-        let map_name = model
-            .speed_map
-            .clone()
-            .or_else(|| file.speed_map.clone())
-            .unwrap_or_else(|| "empirical".to_string());
-        let map = SpeedMapping::parse(&map_name)?;
+        let map = SpeedMapping::parse(speed_map.as_deref().unwrap_or("empirical"))?;
         let phys = file.physical.unwrap_or_default();
         params.omega = map.omega_from_speed(v, phys.m1, phys.k1)?;
         params.validate()?;
@@ -271,100 +439,138 @@ fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailPara
     Ok((params, preset, from_physical))
 }
 
-/// Resolves everything into a checked [`RunSpec`].
+/// The section: the named kind (or the recorded one) with its options. An option of another
+/// kind of section given on the command line is an error (it would be silently ignored).
+fn resolve_section(
+    run: &RunArgs,
+    file: &ConfigFile,
+    base: SectionSpec,
+    tau: f64,
+) -> Result<SectionSpec> {
+    let kind = run
+        .section
+        .as_deref()
+        .or(file.section.as_deref())
+        .unwrap_or(base.name());
+    let options = [
+        ("--plane-normal", run.plane_normal.is_some(), "plane"),
+        ("--plane-offset", run.plane_offset.is_some(), "plane"),
+        ("--plane-direction", run.plane_direction.is_some(), "plane"),
+        ("--strobe-phase", run.strobe_phase.is_some(), "strobe"),
+    ];
+    for (option, given, needs) in options {
+        if given && kind != needs {
+            bail!(
+                "`{option}` applies only to `--section {needs}`, but the section is `{kind}`: \
+                 drop it, or add `--section {needs}`"
+            );
+        }
+    }
+    Ok(match kind {
+        "impact" => SectionSpec::Impact,
+        "strobe" => {
+            let recorded = match base {
+                SectionSpec::Strobe { phase } => Some(phase),
+                _ => None,
+            };
+            SectionSpec::Strobe {
+                phase: run
+                    .strobe_phase
+                    .or(file.strobe_phase)
+                    .or(recorded)
+                    .unwrap_or(tau),
+            }
+        }
+        "plane" => {
+            let recorded = match base {
+                SectionSpec::Plane {
+                    normal,
+                    offset,
+                    direction,
+                } => Some((normal, offset, direction)),
+                _ => None,
+            };
+            let normal = match (&run.plane_normal, file.plane_normal, recorded) {
+                (Some(text), _, _) => parse_four("plane-normal", text)?,
+                (None, Some(n), _) => n,
+                (None, None, Some((n, _, _))) => n,
+                (None, None, None) => bail!("`--section plane` needs `--plane-normal A,B,C,D`"),
+            };
+            let direction = match run
+                .plane_direction
+                .as_deref()
+                .or(file.plane_direction.as_deref())
+            {
+                Some(name) => PlaneDirection::parse(name).ok_or_else(|| {
+                    anyhow!("unknown plane direction `{name}`; known: rising, falling, both")
+                })?,
+                None => recorded.map_or(PlaneDirection::Rising, |r| r.2),
+            };
+            SectionSpec::Plane {
+                normal,
+                offset: run
+                    .plane_offset
+                    .or(file.plane_offset)
+                    .or(recorded.map(|r| r.1))
+                    .unwrap_or(0.0),
+                direction,
+            }
+        }
+        other => bail!("unknown section `{other}`; known: impact, strobe, plane"),
+    })
+}
+
+/// Resolves everything into a checked [`RunSpec`]: each option given on the command line or
+/// in the file replaces the value of the starting specification (the defaults, or the
+/// recorded run of a `run.json`).
 pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
     let file = match &model.config {
         Some(path) => ConfigFile::read(path)?,
         None => ConfigFile::default(),
     };
+    let mut spec = file.recorded.unwrap_or_default();
     let (params, preset, from_physical) = resolve_params(model, &file)?;
-    let contact = ContactLaw::parse(
-        model
-            .contact
-            .as_deref()
-            .or(file.contact.as_deref())
-            .unwrap_or("one-sided"),
-    )?;
-    let method_name = run
-        .method
-        .as_deref()
-        .or(file.method.as_deref())
-        .unwrap_or("dp5");
-    let method = Method::parse(method_name)
-        .ok_or_else(|| anyhow!("unknown method `{method_name}`; known: dp5, dop853, rk4"))?;
-    let tol = Tolerances::new(
-        run.rtol.or(file.rtol).unwrap_or(1e-9),
-        run.atol.or(file.atol).unwrap_or(1e-12),
-    )?;
-    let defaults = SolverOptions::default();
-    let solver = SolverOptions {
-        method,
-        tol,
-        max_steps: run
-            .max_steps
-            .or(file.max_steps)
-            .unwrap_or(defaults.max_steps),
-        interior_samples: run
-            .interior_samples
-            .or(file.interior_samples)
-            .unwrap_or(defaults.interior_samples),
-        ..defaults
-    };
-    let section_name = run
-        .section
-        .as_deref()
-        .or(file.section.as_deref())
-        .unwrap_or("impact");
-    let section = match section_name {
-        "impact" => SectionSpec::Impact,
-        "strobe" => SectionSpec::Strobe {
-            phase: run.strobe_phase.or(file.strobe_phase).unwrap_or(params.tau),
-        },
-        "plane" => {
-            let normal = match (&run.plane_normal, file.plane_normal) {
-                (Some(text), _) => parse_four("plane-normal", text)?,
-                (None, Some(n)) => n,
-                (None, None) => bail!("`--section plane` needs `--plane-normal A,B,C,D`"),
-            };
-            let dir_name = run
-                .plane_direction
-                .as_deref()
-                .or(file.plane_direction.as_deref())
-                .unwrap_or("rising");
-            let direction = PlaneDirection::parse(dir_name).ok_or_else(|| {
-                anyhow!("unknown plane direction `{dir_name}`; known: rising, falling, both")
-            })?;
-            SectionSpec::Plane {
-                normal,
-                offset: run.plane_offset.or(file.plane_offset).unwrap_or(0.0),
-                direction,
-            }
-        }
-        other => bail!("unknown section `{other}`; known: impact, strobe, plane"),
-    };
-    let initial = match (&run.initial, file.initial) {
-        (Some(text), _) => parse_four("initial", text)?,
-        (None, Some(v)) => v,
-        (None, None) => [0.0; 4],
-    };
-    let periodicity = PeriodicityOptions {
-        tol: run.periodicity_tol.or(file.periodicity_tol).unwrap_or(1e-6),
-        n_max: run.n_max.or(file.n_max).unwrap_or(64),
-    };
-    if periodicity.n_max == 0 {
-        bail!("`n-max` must be >= 1");
+    spec.params = params;
+    if let Some(name) = model.contact.as_deref().or(file.contact.as_deref()) {
+        spec.contact = ContactLaw::parse(name)?;
     }
-    let spec = RunSpec {
-        params,
-        contact,
-        solver,
-        transient_periods: run.transient.or(file.transient).unwrap_or(500),
-        record_periods: run.record.or(file.record).unwrap_or(100),
-        section,
-        sample_dt: None,
-        initial,
-        periodicity,
-    };
+    if let Some(name) = run.method.as_deref().or(file.method.as_deref()) {
+        spec.solver.method = Method::parse(name)
+            .ok_or_else(|| anyhow!("unknown method `{name}`; known: dp5, dop853, rk4"))?;
+    }
+    spec.solver.tol = Tolerances::new(
+        run.rtol.or(file.rtol).unwrap_or(spec.solver.tol.rtol),
+        run.atol.or(file.atol).unwrap_or(spec.solver.tol.atol),
+    )?;
+    if let Some(n) = run.max_steps.or(file.max_steps) {
+        spec.solver.max_steps = n;
+    }
+    if let Some(n) = run.interior_samples.or(file.interior_samples) {
+        spec.solver.interior_samples = n;
+    }
+    spec.section = resolve_section(run, &file, spec.section, spec.params.tau)?;
+    match (&run.initial, file.initial) {
+        (Some(text), _) => spec.initial = parse_four("initial", text)?,
+        (None, Some(v)) => spec.initial = v,
+        (None, None) => {}
+    }
+    if let Some(tol) = run.periodicity_tol.or(file.periodicity_tol) {
+        spec.periodicity.tol = tol;
+    }
+    if let Some(n) = run.n_max.or(file.n_max) {
+        spec.periodicity.n_max = n;
+    }
+    if spec.periodicity.n_max == 0 {
+        bail!("invalid value 0 for `n-max`: must be >= 1");
+    }
+    if let Some(n) = run.transient.or(file.transient) {
+        spec.transient_periods = n;
+    }
+    if let Some(n) = run.record.or(file.record) {
+        spec.record_periods = n;
+    }
+    // The time series is the command's business (`simulate --dt`).
+    spec.sample_dt = None;
     spec.validate()?;
     Ok(Resolved {
         spec,

@@ -5,6 +5,9 @@ use anyhow::{Result, bail};
 use std::path::PathBuf;
 use wheelrail::model::{JointProfile, JointShape};
 
+/// The most points a profile may have.
+const MAX_POINTS: usize = 10_000_000;
+
 /// Options of `wheelrail irregularity`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct IrregularityArgs {
@@ -24,7 +27,7 @@ pub struct IrregularityArgs {
     #[arg(long, default_value_t = 1.0)]
     pub length: f64,
     /// Number of points along the joint (both ends included).
-    #[arg(long, default_value_t = 1001)]
+    #[arg(long, default_value_t = 1001, value_parser = crate::config::parse_whole::<usize>)]
     pub points: usize,
     /// Vehicle speed in km/h: adds the time column t_s at which the wheel passes each point.
     #[arg(long, value_name = "KMH")]
@@ -46,6 +49,13 @@ pub fn run(args: &IrregularityArgs) -> Result<()> {
     profile.validate()?;
     if args.points < 2 {
         bail!("invalid value {} for `points`: must be >= 2", args.points);
+    }
+    if args.points > MAX_POINTS {
+        bail!(
+            "invalid value {} for `points`: must be at most {MAX_POINTS} (the profile is \
+             built in memory)",
+            args.points
+        );
     }
     if let Some(v) = args.speed {
         wheelrail::error::check_positive("speed", v)?;

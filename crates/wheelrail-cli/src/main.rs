@@ -8,10 +8,14 @@ mod params;
 mod plot;
 mod report;
 mod reproduce;
+mod rerun;
 mod simulate;
 mod sweep;
 
-use clap::{Parser, Subcommand};
+#[cfg(test)]
+mod proptests;
+
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Nonlinear dynamics of the railway wheel-rail vibro-impact system (Jin, Li & Zhang).
@@ -26,6 +30,8 @@ struct Cli {
 enum Command {
     /// Integrate one trajectory and write its impacts, section, time series and run.json.
     Simulate(Box<simulate::SimulateArgs>),
+    /// Repeat a simulate run from its run.json, bit for bit, and optionally compare.
+    Rerun(rerun::RerunArgs),
     /// Print the dimensionless parameters, their Eq 9 derivation, K3, C3 and speed ↔ ω.
     Params(Box<params::ParamsArgs>),
     /// Write a weld-joint irregularity profile (Eq 1) as CSV.
@@ -38,17 +44,66 @@ enum Command {
     Reproduce(Box<reproduce::ReproduceArgs>),
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match &cli.command {
+/// Whether an option's values are numbers (its parser yields a number type).
+fn is_numeric(arg: &clap::Arg) -> bool {
+    let id = arg.get_value_parser().type_id();
+    let of = |parser: clap::builder::ValueParser| parser.type_id();
+    [
+        of(clap::value_parser!(f64).into()),
+        of(clap::value_parser!(u64).into()),
+        of(clap::value_parser!(usize).into()),
+        of(clap::value_parser!(u32).into()),
+        of(clap::value_parser!(i64).into()),
+    ]
+    .contains(&id)
+}
+
+/// The command line, with one rule for negative numbers on every command: every numeric
+/// option takes a value starting with `-` (`--delta1 -1`, `--rtol -1e-3`), so that the
+/// option's own rule judges it, rather than the parser taking it for an unknown flag.
+fn command() -> clap::Command {
+    Cli::command().mut_subcommands(|sub| {
+        sub.mut_args(|arg| {
+            if arg.get_long().is_some() && is_numeric(&arg) {
+                arg.allow_hyphen_values(true)
+            } else {
+                arg
+            }
+        })
+    })
+}
+
+/// Restores the default action of SIGPIPE (Rust ignores it), so that a closed pipe, as in
+/// `wheelrail params | head -1`, ends the process quietly with the conventional status
+/// (killed by SIGPIPE, 141 in a shell) instead of a "Broken pipe" panic.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread exists; it only resets a signal
+    // disposition to its default.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+fn dispatch(cli: &Cli) -> anyhow::Result<()> {
+    match &cli.command {
         Command::Simulate(a) => simulate::run(a),
+        Command::Rerun(a) => rerun::run(a),
         Command::Params(a) => params::run(a),
         Command::Irregularity(a) => irregularity::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+    }
+}
+
+fn main() -> ExitCode {
+    default_sigpipe();
+    let cli = match Cli::from_arg_matches(&command().get_matches()) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
     };
-    match result {
+    match dispatch(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -57,5 +112,103 @@ fn main() -> ExitCode {
             }
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Parses a command line as `main` does.
+    pub fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
+        let matches = command().try_get_matches_from(args)?;
+        Cli::from_arg_matches(&matches)
+    }
+
+    /// Every numeric option of every command takes a negative value the same way: the
+    /// parser hands it to the option (which may reject it by its own rule), never calls it
+    /// an unknown argument.
+    #[test]
+    fn every_numeric_option_takes_a_negative_value() {
+        let cmd = command();
+        let mut checked = 0;
+        for sub in cmd.get_subcommands() {
+            for arg in sub.get_arguments() {
+                let Some(long) = arg.get_long() else { continue };
+                if !is_numeric(arg) {
+                    continue;
+                }
+                let flag = format!("--{long}");
+                let err = command()
+                    .try_get_matches_from(["wheelrail", sub.get_name(), &flag, "-1"])
+                    .err();
+                if let Some(e) = err {
+                    assert_ne!(
+                        e.kind(),
+                        clap::error::ErrorKind::UnknownArgument,
+                        "{} {flag} -1: {e}",
+                        sub.get_name()
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 30, "only {checked} numeric options found");
+    }
+
+    #[test]
+    fn negative_values_reach_the_options_rule() {
+        // The case: `irregularity --delta1 -1` is parsed, then judged by Eq 1's rule.
+        let cli = parse(&["wheelrail", "irregularity", "--delta1", "-1"]).unwrap();
+        let Command::Irregularity(a) = &cli.command else {
+            panic!()
+        };
+        assert_eq!(a.delta1, -1.0);
+        let cli = parse(&[
+            "wheelrail",
+            "simulate",
+            "--rtol",
+            "-1e-3",
+            "--transient",
+            "1e3",
+        ]);
+        let Command::Simulate(a) = &cli.unwrap().command else {
+            panic!()
+        };
+        assert_eq!((a.run.rtol, a.run.transient), (Some(-1e-3), Some(1000)));
+        // A negative count is a value error that names the rule.
+        let e = parse(&["wheelrail", "simulate", "--record", "-5"]).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::ValueValidation);
+        assert!(e.to_string().contains("must be >= 0"), "{e}");
+    }
+
+    #[test]
+    fn integer_options_accept_scientific_notation() {
+        use crate::config::parse_whole;
+        assert_eq!(parse_whole::<u64>("1e8"), Ok(100_000_000));
+        assert_eq!(parse_whole::<u64>("100000000"), Ok(100_000_000));
+        assert_eq!(parse_whole::<usize>("2.0e1"), Ok(20));
+        assert!(
+            parse_whole::<u64>("1.5")
+                .unwrap_err()
+                .contains("whole number")
+        );
+        assert!(parse_whole::<u64>("-3").unwrap_err().contains(">= 0"));
+        assert!(
+            parse_whole::<u64>("1e30")
+                .unwrap_err()
+                .contains("too large")
+        );
+        assert!(
+            parse_whole::<u32>("1e10")
+                .unwrap_err()
+                .contains("too large")
+        );
+        assert!(parse_whole::<u64>("nan").unwrap_err().contains("finite"));
+        assert!(
+            parse_whole::<u64>("ten")
+                .unwrap_err()
+                .contains("not a number")
+        );
     }
 }

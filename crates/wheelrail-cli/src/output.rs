@@ -17,23 +17,26 @@ pub fn prepare_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Prints a warning: the input is legal but probably not what was meant.
+pub fn warn(message: impl std::fmt::Display) {
+    eprintln!("warning: {message}");
+}
+
 /// Writes `path` through `fill`: into `<path>.tmp` first, renamed over `path` only when
-/// `fill` and the flush succeeded. On failure the temporary file is removed.
+/// `fill` and the flush succeeded. On failure the temporary file is removed. Errors name
+/// `path`, the file the user asked for, not the temporary one.
 pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
     let tmp = tmp_path(path);
     let result = (|| -> Result<()> {
-        let file =
-            File::create(&tmp).with_context(|| format!("cannot create `{}`", tmp.display()))?;
+        let file = File::create(&tmp)?;
         let mut w = BufWriter::new(file);
         fill(&mut w)?;
-        w.flush()
-            .with_context(|| format!("cannot write `{}`", tmp.display()))?;
-        w.get_ref()
-            .sync_all()
-            .with_context(|| format!("cannot sync `{}`", tmp.display()))?;
-        fs::rename(&tmp, path)
-            .with_context(|| format!("cannot rename `{}` to `{}`", tmp.display(), path.display()))
-    })();
+        w.flush()?;
+        w.get_ref().sync_all()?;
+        fs::rename(&tmp, path)?;
+        Ok(())
+    })()
+    .with_context(|| format!("cannot write `{}`", path.display()));
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
@@ -61,14 +64,15 @@ where
     })
 }
 
-/// One CSV row of numbers, each in the shortest form that reads back to the same f64.
+/// One CSV row of numbers, each in the shortest form that reads back to the same f64
+/// (scientific notation for magnitudes outside [1e-5, 1e16)).
 pub fn write_row(w: &mut dyn Write, row: &[f64]) -> Result<()> {
     let mut first = true;
     for v in row {
         if !first {
             w.write_all(b",")?;
         }
-        write!(w, "{v}")?;
+        w.write_all(wheelrail::error::format_number(*v).as_bytes())?;
         first = false;
     }
     w.write_all(b"\n")?;

@@ -7,6 +7,13 @@ use wheelrail::analysis::spectrum::{PeakOptions, Spectrum, Window, find_peaks};
 use wheelrail_plot::{Axes, FigureSize, Series, Zoom};
 
 use crate::figures::label;
+use crate::output::{prepare_dir, warn};
+
+/// The legend labels when none are given.
+const DEFAULT_LABELS: &str = "sweep up,sweep down";
+/// Figure sizes allowed, in pixels (the bitmap is held in memory: 3 bytes a pixel).
+const MIN_SIZE: u32 = 100;
+const MAX_SIZE: u32 = 10_000;
 
 /// Options of `wheelrail plot`.
 #[derive(Debug, Clone, clap::Args)]
@@ -26,7 +33,7 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE")]
     pub overlay: Option<PathBuf>,
     /// Legend labels of the input and the overlay.
-    #[arg(long, value_name = "A,B", default_value = "sweep up,sweep down")]
+    #[arg(long, value_name = "A,B", default_value = DEFAULT_LABELS)]
     pub labels: String,
     /// Zoom window of a Poincaré map: x_min,x_max,y_min,y_max (a partial enlargement).
     #[arg(long, value_name = "X0,X1,Y0,Y1", allow_hyphen_values = true)]
@@ -38,13 +45,13 @@ pub struct PlotArgs {
     #[arg(long, value_name = "STEM")]
     pub out: Option<PathBuf>,
     /// Width in pixels.
-    #[arg(long, default_value_t = 1200)]
+    #[arg(long, default_value_t = 1200, value_parser = crate::config::parse_whole::<u32>)]
     pub width: u32,
     /// Height in pixels.
-    #[arg(long, default_value_t = 900)]
+    #[arg(long, default_value_t = 900, value_parser = crate::config::parse_whole::<u32>)]
     pub height: u32,
     /// Number of spectral peaks marked.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, value_parser = crate::config::parse_whole::<usize>)]
     pub peaks: usize,
 }
 
@@ -53,29 +60,49 @@ pub struct Table {
     path: PathBuf,
     header: Vec<String>,
     rows: Vec<Vec<String>>,
+    /// The line number (from 1) of each row in the file.
+    lines: Vec<usize>,
 }
 
 impl Table {
     /// Reads a CSV file with a header line.
     pub fn read(path: &Path) -> Result<Table> {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read `{}`", path.display()))?;
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read `{}`", path.display()))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| anyhow!("`{}` is not UTF-8 text ({e})", path.display()))?;
+        Table::parse(&text, path)
+    }
+
+    /// Parses CSV text with a header line; `path` names the file in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Table> {
         let mut lines = text.lines();
         let header: Vec<String> = lines
             .next()
+            .filter(|l| !l.trim().is_empty())
             .ok_or_else(|| anyhow!("`{}` is empty: no header line", path.display()))?
             .split(',')
             .map(|s| s.trim().to_string())
             .collect();
-        let rows = lines
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
-            .collect();
+        let mut rows = Vec::new();
+        let mut numbers = Vec::new();
+        for (i, l) in lines.enumerate() {
+            if !l.trim().is_empty() {
+                rows.push(l.split(',').map(|s| s.trim().to_string()).collect());
+                numbers.push(i + 2);
+            }
+        }
         Ok(Table {
             path: path.to_path_buf(),
             header,
             rows,
+            lines: numbers,
         })
+    }
+
+    /// The line number in the file of row `i`.
+    fn line_of(&self, i: usize) -> usize {
+        self.lines[i]
     }
 
     /// The numbers of column `name`.
@@ -95,19 +122,56 @@ impl Table {
                     anyhow!(
                         "`{}` line {}: missing column `{name}`",
                         self.path.display(),
-                        r + 2
+                        self.lines[r]
                     )
                 })?;
                 cell.parse::<f64>().map_err(|_| {
                     anyhow!(
                         "`{}` line {}: `{cell}` in column `{name}` is not a number",
                         self.path.display(),
-                        r + 2
+                        self.lines[r]
                     )
                 })
             })
             .collect()
     }
+}
+
+/// The (x, y) pairs of two columns where both are finite. Rows with NaN or ±∞ cannot be
+/// drawn: they are left out with a warning that counts them (and an error when no row is
+/// left).
+fn finite_pairs(table: &Table, xname: &str, yname: &str) -> Result<(Vec<f64>, Vec<f64>)> {
+    let xs = table.column(xname)?;
+    let ys = table.column(yname)?;
+    let mut bad_lines = Vec::new();
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for (i, (a, b)) in xs.iter().zip(&ys).enumerate() {
+        if a.is_finite() && b.is_finite() {
+            x.push(*a);
+            y.push(*b);
+        } else {
+            bad_lines.push(table.line_of(i));
+        }
+    }
+    if !bad_lines.is_empty() {
+        let shown: Vec<String> = bad_lines.iter().take(5).map(|l| l.to_string()).collect();
+        let more = if bad_lines.len() > 5 { ", …" } else { "" };
+        let message = format!(
+            "`{}`: {} of {} rows have a NaN or infinite value in `{xname}` or `{yname}` (lines {}{more})",
+            table.path.display(),
+            bad_lines.len(),
+            xs.len(),
+            shown.join(", ")
+        );
+        if x.is_empty() {
+            bail!("{message}: nothing left to draw");
+        }
+        warn(format!("{message}; they are not drawn"));
+    }
+    if x.is_empty() {
+        bail!("`{}` has no data rows to draw", table.path.display());
+    }
+    Ok((x, y))
 }
 
 fn parse_zoom(text: &str) -> Result<Zoom> {
@@ -144,10 +208,29 @@ pub fn run(args: &PlotArgs) -> Result<()> {
         .labels
         .split_once(',')
         .unwrap_or((args.labels.as_str(), "overlay"));
+    if args.zoom.is_some() && args.kind != "poincare" {
+        bail!(
+            "`--zoom` applies only to `plot poincare`, not to `plot {}`",
+            args.kind
+        );
+    }
+    if args.overlay.is_none() && args.labels != DEFAULT_LABELS {
+        warn("`--labels` applies only with `--overlay`; it is ignored");
+    }
+    if args.width < MIN_SIZE
+        || args.height < MIN_SIZE
+        || args.width > MAX_SIZE
+        || args.height > MAX_SIZE
+    {
+        bail!(
+            "invalid figure size {}×{}: width and height must lie in [{MIN_SIZE}, {MAX_SIZE}] pixels",
+            args.width,
+            args.height
+        );
+    }
     let mut series = Vec::new();
     let main = Table::read(&args.input)?;
-    let xs = main.column(xname)?;
-    let ys = main.column(yname)?;
+    let (xs, ys) = finite_pairs(&main, xname, yname)?;
     let overlay = args.overlay.is_some();
     series.push(Series::new(
         if overlay { label_a } else { "" },
@@ -156,7 +239,8 @@ pub fn run(args: &PlotArgs) -> Result<()> {
     ));
     if let Some(o) = &args.overlay {
         let t = Table::read(o)?;
-        series.push(Series::new(label_b, t.column(xname)?, t.column(yname)?));
+        let (x, y) = finite_pairs(&t, xname, yname)?;
+        series.push(Series::new(label_b, x, y));
     }
     let stem = args.out.clone().unwrap_or_else(|| {
         let name = args
@@ -166,6 +250,9 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             .unwrap_or_default();
         args.input.with_file_name(format!("{name}-{}", args.kind))
     });
+    if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
+        prepare_dir(dir)?;
+    }
     let title = args
         .title
         .clone()
@@ -177,7 +264,9 @@ pub fn run(args: &PlotArgs) -> Result<()> {
             _ => "Amplitude spectrum".into(),
         });
     let axes = Axes::new(title, label(xname), label(yname));
-    let map_err = |e: wheelrail_plot::PlotError| anyhow!("{e}");
+    let map_err = |e: wheelrail_plot::PlotError| {
+        anyhow!("{e}").context(format!("cannot draw `{}` (.png and .svg)", stem.display()))
+    };
     let written = match args.kind.as_str() {
         "bifurcation" => {
             wheelrail_plot::bifurcation(&stem, &series, &axes, size).map_err(map_err)?

@@ -1,8 +1,8 @@
 //! `wheelrail simulate`: one trajectory, its sections, time series and summary.
 
 use crate::config::{ModelArgs, Resolved, RunArgs, resolve};
-use crate::output::{prepare_dir, write_csv, write_json};
-use anyhow::{Context, Result};
+use crate::output::{prepare_dir, warn, write_csv, write_json};
+use anyhow::{Context, Result, bail};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -10,6 +10,8 @@ use wheelrail::analysis::spectrum::{
     FrequencyBasis, FrequencyBasisOptions, Peak, PeakOptions, Spectrum, SpectrumOptions,
     amplitude_spectrum, base_frequencies, find_peaks,
 };
+use wheelrail::error::format_number as num;
+use wheelrail::run::MAX_SAMPLES;
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
 
@@ -104,9 +106,19 @@ pub struct SimulateArgs {
     /// forcing period) over --record periods, starting from the final state.
     #[arg(long)]
     pub lyapunov: bool,
-    /// Separation d0 of the two orbits of the Lyapunov estimate.
-    #[arg(long = "lyapunov-d0", default_value_t = 1e-6)]
-    pub lyapunov_d0: f64,
+    /// Separation d0 of the two orbits of the Lyapunov estimate [default: 1e-6].
+    #[arg(long = "lyapunov-d0")]
+    pub lyapunov_d0: Option<f64>,
+}
+
+/// The default separation of the two orbits of the Lyapunov estimate.
+pub const LYAPUNOV_D0: f64 = 1e-6;
+
+impl SimulateArgs {
+    /// The separation d0 of the Lyapunov estimate.
+    pub fn d0(&self) -> f64 {
+        self.lyapunov_d0.unwrap_or(LYAPUNOV_D0)
+    }
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out`, averaged over
@@ -146,9 +158,23 @@ fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let mut resolved = resolve(&args.model, &args.run)?;
     let period = resolved.spec.params.forcing_period();
-    let dt = args.dt.or(resolved.file.dt()).unwrap_or(period / 64.0);
+    let given_dt = args.dt.or(resolved.file.dt());
+    let dt = given_dt.unwrap_or(period / 64.0);
+    let samples = resolved.spec.sample_count(dt);
+    if given_dt.is_none() && samples > MAX_SAMPLES {
+        // The default step was not the user's choice: the record length was.
+        bail!(
+            "invalid value {} for `record`: at the default time-series step (period/64) it \
+             gives {samples:.3e} samples; at most {MAX_SAMPLES:e} are allowed: record fewer \
+             periods, or give a larger `--dt`",
+            resolved.spec.record_periods
+        );
+    }
     resolved.spec.sample_dt = Some(dt);
     resolved.spec.validate()?;
+    if args.lyapunov_d0.is_some() && !args.lyapunov {
+        warn("`--lyapunov-d0` applies only with `--lyapunov`; it is ignored");
+    }
     let px = crate::sweep::ordinate_index(&args.poincare_x)?;
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;
@@ -161,7 +187,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             &resolved.spec,
             &out,
             resolved.spec.record_periods,
-            args.lyapunov_d0,
+            args.d0(),
         )?)
     } else {
         None
@@ -175,15 +201,24 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         spectra.as_ref(),
         lyap.as_ref(),
     )?;
+    // Every file is written before the first line is printed, so that a closed pipe
+    // (`simulate | head -1`) cannot cut the work short.
+    let figures = if args.plot {
+        Some(draw(args, &resolved, &out, spectra.as_ref(), px, py)?)
+    } else {
+        None
+    };
     print_summary(args, &resolved, &out, elapsed, spectra.as_ref());
     if let Some(l) = &lyap {
         println!(
             "  largest Lyapunov exponent λ1 = {:.5} per unit time (first half {:.5}, second half {:.5}; d0 = {:e})",
-            l.exponent, l.first_half, l.second_half, args.lyapunov_d0
+            l.exponent,
+            l.first_half,
+            l.second_half,
+            args.d0()
         );
     }
-    if args.plot {
-        let written = draw(args, &resolved, &out, spectra.as_ref(), px, py)?;
+    if let Some(written) = figures {
         println!(
             "  drew {} figures (PNG and SVG) in {}",
             written,
@@ -349,8 +384,16 @@ fn write_outputs(
         });
     }
     if let Some(l) = lyap {
-        record["lyapunov"] = json!({"estimate": l, "d0": args.lyapunov_d0, "method": "two-orbit, renormalised every forcing period"});
+        record["lyapunov"] = json!({"estimate": l, "d0": args.d0(), "method": "two-orbit, renormalised every forcing period"});
     }
+    // The command's own options, so that `rerun` repeats the same outputs.
+    record["options"] = json!({
+        "plot": args.plot,
+        "poincare_x": args.poincare_x,
+        "poincare_y": args.poincare_y,
+        "lyapunov": args.lyapunov,
+        "lyapunov_d0": args.lyapunov_d0,
+    });
     record["files"] = json!(files);
     write_json(&dir.join("run.json"), &record)
 }
@@ -399,17 +442,17 @@ fn print_summary(
         } else {
             ""
         },
-        p.omega,
-        p.b,
-        p.zeta,
-        p.mu_k22,
+        num(p.omega),
+        num(p.b),
+        num(p.zeta),
+        num(p.mu_k22),
         s.contact.name(),
         s.solver.method.name(),
         s.solver.tol,
     );
     println!(
         "  integrated {} forcing periods ({} transient + {} recorded) in {:.3} s: {} steps ({} rejected), {} f-evals, {} switches, {} resets",
-        s.transient_periods + s.record_periods,
+        s.total_periods(),
         s.transient_periods,
         s.record_periods,
         elapsed,

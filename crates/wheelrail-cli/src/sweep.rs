@@ -6,7 +6,7 @@
 //! specification, and computes only the missing points.
 
 use crate::config::{ModelArgs, RunArgs, resolve};
-use crate::output::{prepare_dir, write_atomic, write_json, write_row};
+use crate::output::{prepare_dir, warn, write_atomic, write_json, write_row};
 use anyhow::{Context, Result, anyhow, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -15,7 +15,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::analysis::MotionLabel;
+use wheelrail::analysis::settling::{NEAR_MISS_FACTOR, SettlingEvidence};
 use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, run_sweep};
+use wheelrail::error::format_number as num;
 
 /// Options of `wheelrail sweep`.
 #[derive(Debug, Clone, clap::Args)]
@@ -34,8 +36,8 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub to: f64,
     /// Number of values, both ends included.
-    #[arg(long, allow_hyphen_values = true)]
-    pub points: i64,
+    #[arg(long, value_parser = crate::config::parse_whole::<usize>)]
+    pub points: usize,
     /// Continuation instead of independent runs: up (increasing values), down
     /// (decreasing), or both (two sweeps, in DIR/up and DIR/down, compared in
     /// DIR/hysteresis.csv).
@@ -43,14 +45,14 @@ pub struct SweepArgs {
     pub follow: Option<String>,
     /// Continuation blocks run in parallel, each started from the initial state; 1 gives a
     /// pure continuation. The result depends on this number, never on --threads.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, value_parser = crate::config::parse_whole::<usize>)]
     pub blocks: usize,
     /// Section coordinate shown on the diagram: v1 (impact velocity x1', the default), x1,
     /// x2, v2, phase or t.
     #[arg(long, default_value = "v1")]
     pub ordinate: String,
     /// Worker threads [default: all cores].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::config::parse_whole::<usize>)]
     pub threads: Option<usize>,
     /// Reuse the finished points journalled in DIR/points and compute only the others.
     #[arg(long)]
@@ -81,8 +83,11 @@ pub fn ordinate_index(name: &str) -> Result<usize> {
 
 /// One direction of a sweep, ready to run.
 pub struct Plan {
+    /// The sweep of this direction.
     pub spec: SweepSpec,
+    /// Its output folder.
     pub dir: PathBuf,
+    /// `independent`, `up` or `down`.
     pub label: &'static str,
 }
 
@@ -90,10 +95,7 @@ pub struct Plan {
 pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
     let resolved = resolve(&args.model, &args.run)?;
     let param = Param::parse(&args.param)?;
-    if args.points < 1 {
-        bail!("invalid value {} for `points`: must be >= 1", args.points);
-    }
-    let points = args.points as usize;
+    let points = args.points;
     ordinate_index(&args.ordinate)?;
     let (lo, hi) = (args.from.min(args.to), args.from.max(args.to));
     let make = |from: f64, to: f64, mode: SweepMode| SweepSpec {
@@ -153,12 +155,14 @@ fn point_path(dir: &Path, index: usize) -> PathBuf {
 /// Reads the journal of `dir` (when resuming) and checks it matches `spec`.
 fn read_journal(
     dir: &Path,
+    spec: &SweepSpec,
     spec_json: &serde_json::Value,
     resume: bool,
 ) -> Result<Vec<Option<PointResult>>> {
     let jdir = journal_dir(dir);
     let spec_file = jdir.join("spec.json");
-    let n = spec_json["points"].as_u64().unwrap_or(0) as usize;
+    let values = spec.values();
+    let n = values.len();
     if !resume {
         if jdir.exists() {
             std::fs::remove_dir_all(&jdir)
@@ -199,6 +203,15 @@ fn read_journal(
                     r.index
                 );
             }
+            if r.value.to_bits() != values[i].to_bits() {
+                bail!(
+                    "journal file `{}` holds the value {} for point {i}, but the sweep has {} \
+                     there",
+                    p.display(),
+                    r.value,
+                    values[i]
+                );
+            }
             *slot = Some(r);
         }
     }
@@ -212,18 +225,39 @@ pub fn run_plan(
     ordinate: usize,
     progress: &ProgressBar,
 ) -> Result<Vec<PointResult>> {
+    Ok(run_plan_counted(plan, resume, ordinate, progress)?.0)
+}
+
+/// [`run_plan`], also returning how many points were reused from the journal. When
+/// resuming, says so on stderr.
+pub fn run_plan_counted(
+    plan: &Plan,
+    resume: bool,
+    ordinate: usize,
+    progress: &ProgressBar,
+) -> Result<(Vec<PointResult>, usize)> {
     prepare_dir(&plan.dir)?;
     let spec_json = json!({
         "version": env!("CARGO_PKG_VERSION"),
         "spec": plan.spec,
         "points": plan.spec.points,
     });
-    let done = read_journal(&plan.dir, &spec_json, resume)?;
+    let done = read_journal(&plan.dir, &plan.spec, &spec_json, resume)?;
     let jdir = journal_dir(&plan.dir);
     std::fs::create_dir_all(&jdir)
         .with_context(|| format!("cannot create the journal folder `{}`", jdir.display()))?;
     write_json(&jdir.join("spec.json"), &spec_json)?;
     let reused = done.iter().filter(|d| d.is_some()).count();
+    if resume {
+        progress.suspend(|| {
+            eprintln!(
+                "resuming `{}`: reused {reused} of {} points from the journal, computing {}",
+                plan.dir.display(),
+                done.len(),
+                done.len() - reused
+            )
+        });
+    }
     progress.inc(reused as u64);
     let write_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let on_point = |r: &PointResult| {
@@ -243,7 +277,7 @@ pub fn run_plan(
         return Err(e.context("cannot journal a finished point"));
     }
     write_results(&plan.dir, &results, ordinate)?;
-    Ok(results)
+    Ok((results, reused))
 }
 
 /// Writes sweep.csv and summary.csv for `results`.
@@ -327,12 +361,18 @@ pub fn regimes(results: &[PointResult]) -> Vec<(f64, f64, String)> {
     out
 }
 
+/// The most worker threads (each has its own stack).
+const MAX_THREADS: usize = 1024;
+
 /// A rayon pool of `threads` workers (all cores when `None`), and its size.
 pub fn worker_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if threads < 1 {
         bail!("invalid value 0 for `threads`: must be >= 1");
+    }
+    if threads > MAX_THREADS {
+        bail!("invalid value {threads} for `threads`: must be at most {MAX_THREADS}");
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -354,6 +394,35 @@ pub fn progress_bar(total: usize, unit: &str) -> ProgressBar {
     progress
 }
 
+/// The counts of one direction's points.
+struct Counts {
+    periodic: usize,
+    aperiodic: usize,
+    failed: usize,
+}
+
+fn counts(results: &[PointResult]) -> Counts {
+    let failed = results.iter().filter(|r| r.outcome.is_err()).count();
+    let periodic = results
+        .iter()
+        .filter(|r| matches!(&r.outcome, Ok(d) if d.periodicity.label == MotionLabel::Periodic))
+        .count();
+    Counts {
+        periodic,
+        aperiodic: results.len() - periodic - failed,
+        failed,
+    }
+}
+
+/// The evidence that the transient was too short (see [`SettlingEvidence`]).
+pub fn settling(results: &[PointResult]) -> SettlingEvidence {
+    SettlingEvidence::of(
+        results
+            .iter()
+            .filter_map(|r| r.outcome.as_ref().ok().map(|d| &d.periodicity)),
+    )
+}
+
 /// Runs the command.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let (plans, resolved) = plans(args)?;
@@ -364,8 +433,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     eprintln!(
         "wheelrail sweep: {} from {} to {} ({} points, {}), {} threads, out {}",
         args.param,
-        args.from,
-        args.to,
+        num(args.from),
+        num(args.to),
         args.points,
         args.follow
             .as_deref()
@@ -379,17 +448,17 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let started = Instant::now();
     let mut all = Vec::new();
     for plan in &plans {
-        let results = pool.install(|| run_plan(plan, args.resume, ordinate, &progress))?;
-        all.push((plan, results));
+        let (results, reused) =
+            pool.install(|| run_plan_counted(plan, args.resume, ordinate, &progress))?;
+        all.push((plan, results, reused));
     }
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
-    for (plan, results) in &all {
-        let failed = results.iter().filter(|r| r.outcome.is_err()).count();
-        let periodic = results
-            .iter()
-            .filter(|r| matches!(&r.outcome, Ok(d) if d.periodicity.label == MotionLabel::Periodic))
-            .count();
+    // Every file first, then the summary, so that a closed pipe cannot cut the work short.
+    let mut figures = Vec::new();
+    for (plan, results, reused) in &all {
+        let c = counts(results);
+        let evidence = settling(results);
         let record = json!({
             "tool": "wheelrail",
             "version": env!("CARGO_PKG_VERSION"),
@@ -400,50 +469,71 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             "ordinate": args.ordinate,
             "threads": threads,
             "elapsed_s": elapsed,
-            "points_periodic": periodic,
-            "points_aperiodic": results.len() - periodic - failed,
-            "points_failed": failed,
+            "points_periodic": c.periodic,
+            "points_aperiodic": c.aperiodic,
+            "points_failed": c.failed,
+            "points_reused": reused,
+            "settling": evidence,
+            "looks_unsettled": evidence.looks_unsettled(),
             "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
             "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
             "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
         });
         write_json(&plan.dir.join("run.json"), &record)?;
-        println!(
-            "{} sweep ({}): {} periodic, {} aperiodic, {} failed; wrote {}/{{sweep.csv, summary.csv, run.json}}",
-            args.param,
-            plan.label,
-            periodic,
-            results.len() - periodic - failed,
-            failed,
-            plan.dir.display()
-        );
-        for (a, b, q) in regimes(results) {
-            println!("  {a:>12.6} … {b:<12.6} {q}");
-        }
         if args.plot {
-            let w = crate::figures::bifurcation_from_results(
+            figures.push(crate::figures::bifurcation_from_results(
                 &plan.dir.join("bifurcation"),
                 &[(plan.label, results.as_slice())],
                 &args.param,
                 &args.ordinate,
                 ordinate,
-            )?;
-            println!("  drew {} and {}", w.png.display(), w.svg.display());
+            )?);
         }
     }
     if all.len() == 2 {
         let (up, down) = (&all[0].1, &all[1].1);
         crate::figures::write_hysteresis(&args.out.join("hysteresis.csv"), up, down)?;
         if args.plot {
-            let w = crate::figures::bifurcation_from_results(
+            figures.push(crate::figures::bifurcation_from_results(
                 &args.out.join("bifurcation"),
                 &[("sweep up", up.as_slice()), ("sweep down", down.as_slice())],
                 &args.param,
                 &args.ordinate,
                 ordinate,
-            )?;
-            println!("drew {} and {}", w.png.display(), w.svg.display());
+            )?);
         }
+    }
+    for (plan, results, _) in &all {
+        let c = counts(results);
+        println!(
+            "{} sweep ({}): {} periodic, {} aperiodic, {} failed; wrote {}/{{sweep.csv, summary.csv, run.json}}",
+            args.param,
+            plan.label,
+            c.periodic,
+            c.aperiodic,
+            c.failed,
+            plan.dir.display()
+        );
+        for (a, b, q) in regimes(results) {
+            println!("  {a:>12.6} … {b:<12.6} {q}");
+        }
+        let evidence = settling(results);
+        if evidence.looks_unsettled() {
+            warn(format!(
+                "{} of {} points are aperiodic ({} of them narrowly, within {:e} times the \
+                 periodicity tolerance): the transient of {} periods may be too short for the \
+                 motion to settle (this system has long, even chaotic, transients); rerun with \
+                 a longer `--transient` and compare",
+                evidence.aperiodic,
+                evidence.points,
+                evidence.near_misses,
+                NEAR_MISS_FACTOR,
+                plan.spec.base.transient_periods
+            ));
+        }
+    }
+    for w in &figures {
+        println!("  drew {} and {}", w.png.display(), w.svg.display());
     }
     println!("finished in {elapsed:.1} s");
     Ok(())

@@ -68,7 +68,7 @@ impl fmt::Display for Tolerances {
 /// A value that breaks a rule: a parameter out of its physical range, a non-finite number,
 /// an option out of bounds.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid value {value} for `{name}`: {rule}")]
+#[error("invalid value {} for `{name}`: {rule}", format_number(*value))]
 pub struct ParamError {
     /// The name of the value, as the user spells it.
     pub name: String,
@@ -86,6 +86,28 @@ impl ParamError {
             value,
             rule: rule.into(),
         }
+    }
+}
+
+/// A number in the shortest form that reads back to the same `f64`, in positional notation
+/// for magnitudes in [1e-5, 1e16) and in scientific notation otherwise (so that `1e300` is not
+/// printed with 301 digits).
+///
+/// ```
+/// use wheelrail::error::format_number;
+/// assert_eq!(format_number(1.15), "1.15");
+/// assert_eq!(format_number(1e300), "1e300");
+/// assert_eq!(format_number(-2.5e-9), "-2.5e-9");
+/// assert_eq!(format_number(0.0), "0");
+/// let x = 0.1 + 0.2;
+/// assert_eq!(format_number(x).parse::<f64>().unwrap(), x);
+/// ```
+pub fn format_number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-5..1e16).contains(&magnitude) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
     }
 }
 

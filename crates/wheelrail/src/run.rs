@@ -6,10 +6,10 @@ use crate::error::{IntegrationError, ParamError};
 use crate::integrate::{Solver, SolverOptions, Stats};
 use crate::model::{CONTACT_SURFACE, ContactLaw, ContactMode, WheelRail, WheelRailParams};
 use crate::section::{PlaneDirection, Recorder, SectionPoint, SectionSpec, plane_of};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Everything that defines one run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunSpec {
     /// Model parameters.
     pub params: WheelRailParams,
@@ -82,6 +82,7 @@ impl RunSpec {
         let sys = WheelRail::new(self.params, self.contact)?;
         sys.check_initial_state(&self.initial)?;
         self.solver.validate()?;
+        self.check_feasible()?;
         if self.record_periods == 0 {
             return Err(ParamError::new(
                 "record",
@@ -91,12 +92,16 @@ impl RunSpec {
         }
         if let Some(dt) = self.sample_dt {
             crate::error::check_positive("dt", dt)?;
-            let n = self.record_periods as f64 * self.params.forcing_period() / dt;
-            if n > 5e7 {
+            let n = self.sample_count(dt);
+            if n > MAX_SAMPLES {
                 return Err(ParamError::new(
                     "dt",
                     dt,
-                    format!("gives {n:.3e} samples; at most 5e7 are allowed"),
+                    format!(
+                        "gives {n:.3e} samples over {} recorded periods; at most {MAX_SAMPLES:e} \
+                         are allowed",
+                        self.record_periods
+                    ),
                 ));
             }
         }
@@ -119,6 +124,155 @@ impl RunSpec {
             SectionSpec::Impact => {}
         }
         Ok(sys)
+    }
+}
+
+/// The most uniform time samples a run may hold (each is 40 bytes: 2 GB at the limit).
+pub const MAX_SAMPLES: f64 = 5e7;
+
+/// A bound on the stability region of every method of [`crate::Method`]: an explicit
+/// Runge-Kutta step of size `h` is unstable on a mode with eigenvalue λ once `|hλ|` leaves the
+/// method's stability region (Hairer & Wanner, *Solving ODEs II*, §IV.2). The regions lie
+/// within `|hλ| < 3.0` (RK4), `4.0` (DP5) and `7.1` (DOP853); a step-doubled RK4 attempt of
+/// size `h` is two steps of `h/2`, so within `6.0`. A unit test recomputes these radii from the
+/// tableaux.
+pub const STABILITY_RADIUS_BOUND: f64 = 8.0;
+
+/// A forcing period must span at least this many units of the solver's time resolution
+/// `4ε·max(1, |t|)` (below which an interval counts as already reached).
+pub const MIN_PERIOD_RESOLUTION: f64 = 1e3;
+
+/// The state may overshoot the static response to the forcing scale by this factor
+/// (resonance) in the overflow check of [`RunSpec::check_feasible`].
+pub const OVERFLOW_MARGIN: f64 = 1e3;
+
+impl RunSpec {
+    /// Forcing periods integrated in all, transient and record (in floating point, so that
+    /// huge counts cannot overflow).
+    pub fn total_periods(&self) -> f64 {
+        self.transient_periods as f64 + self.record_periods as f64
+    }
+
+    /// Number of uniform samples over the recorded window at step `dt`.
+    pub fn sample_count(&self, dt: f64) -> f64 {
+        self.record_periods as f64 * self.params.forcing_period() / dt
+    }
+
+    /// A lower bound on the number of step attempts the run needs, from the stability limit
+    /// of explicit Runge-Kutta methods: a step `h` must keep `h·ρ(J)` below
+    /// [`STABILITY_RADIUS_BOUND`], where the spectral radius ρ(J) of the Jacobian is at least
+    /// `|det J|^(1/4)` and `|tr J|/4`. For this model `det J = det(M⁻¹K)` and
+    /// `tr J = −tr(M⁻¹C)`; both are smallest out of contact with the cubic spring at rest:
+    /// `det = μk21/μm`, `tr = −2ζ(1 + (1 + μc2)/μm)`. Zero when the solution is identically
+    /// zero (no forcing, starting at rest), which any step size integrates exactly.
+    ///
+    /// ```
+    /// use wheelrail::run::RunSpec;
+    /// let spec = RunSpec::default();
+    /// // 600 periods of 2π/1.15 at ρ(J) >= 0.9: a few hundred steps at the very least.
+    /// let n = spec.min_steps();
+    /// assert!(n > 300.0 && n < 1000.0);
+    /// ```
+    pub fn min_steps(&self) -> f64 {
+        let p = &self.params;
+        if p.forcing == 0.0 && self.initial.iter().all(|v| *v == 0.0) {
+            return 0.0;
+        }
+        let det = p.mu_k21 / p.mu_m;
+        let trace = 2.0 * p.zeta * (1.0 + (1.0 + p.mu_c2) / p.mu_m);
+        let rho = det.abs().powf(0.25).max(trace.abs() / 4.0);
+        self.total_periods() * p.forcing_period() * rho / STABILITY_RADIUS_BOUND
+    }
+
+    /// Refuses, before any step, a run that cannot be carried out: a state that would
+    /// overflow double precision, a forcing period too short for the solver's time
+    /// resolution, or a run that needs more steps than `solver.max_steps` allows. Each error
+    /// names the value to change and gives the reason. [`RunSpec::validate`] calls it.
+    ///
+    /// ```
+    /// use wheelrail::run::RunSpec;
+    /// let mut spec = RunSpec::default();
+    /// assert!(spec.check_feasible().is_ok());
+    /// spec.params.omega = 1e-300; // a forcing period of 6e300 time units
+    /// let err = spec.check_feasible().unwrap_err();
+    /// assert_eq!(err.name, "omega");
+    /// spec.params.omega = 1.15;
+    /// spec.params.forcing = 1e200; // the cubic spring force overflows
+    /// assert_eq!(spec.check_feasible().unwrap_err().name, "forcing");
+    /// ```
+    pub fn check_feasible(&self) -> Result<(), ParamError> {
+        let p = &self.params;
+        // Overflow: the response is of order max(F, |y0|); the cubic spring force μk22·x2³
+        // at OVERFLOW_MARGIN times that must stay a finite double.
+        let y0 = self.initial.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale_limit = (f64::MAX / p.mu_k22.max(1.0)).cbrt() / OVERFLOW_MARGIN;
+        let (name, value) = if p.forcing >= y0 {
+            ("forcing", p.forcing)
+        } else {
+            ("initial state", y0)
+        };
+        if value > scale_limit {
+            return Err(ParamError::new(
+                name,
+                value,
+                format!(
+                    "the motion would be of order {value:e}, and the cubic spring force \
+                     μk22·x2³ at {OVERFLOW_MARGIN:e} times that overflows double precision; \
+                     it must be at most {scale_limit:.3e}"
+                ),
+            ));
+        }
+        let period = p.forcing_period();
+        let t_end = self.total_periods() * period;
+        let blame_length = || {
+            if self.record_periods >= self.transient_periods {
+                ("record", self.record_periods as f64)
+            } else {
+                ("transient", self.transient_periods as f64)
+            }
+        };
+        // Time resolution: the solver treats an interval below 4ε·max(1, |t|) as reached.
+        let resolution = |t: f64| 4.0 * f64::EPSILON * t.abs().max(1.0);
+        if period < MIN_PERIOD_RESOLUTION * resolution(t_end) {
+            let (name, value) = if period < MIN_PERIOD_RESOLUTION * resolution(period) {
+                ("omega", p.omega)
+            } else {
+                blame_length()
+            };
+            return Err(ParamError::new(
+                name,
+                value,
+                format!(
+                    "the forcing period 2π/ω = {period:.3e} is too short for the time \
+                     resolution 4ε·max(1, t) = {:.3e} at the end of the run (t = {t_end:.3e}); \
+                     a period must span at least {MIN_PERIOD_RESOLUTION:e} of those",
+                    resolution(t_end)
+                ),
+            ));
+        }
+        let needed = self.min_steps();
+        let budget = self.solver.max_steps as f64;
+        if needed > budget {
+            let per_period = needed / self.total_periods();
+            let (name, value) = if per_period > budget {
+                ("omega", p.omega)
+            } else {
+                blame_length()
+            };
+            return Err(ParamError::new(
+                name,
+                value,
+                format!(
+                    "the run of {} forcing periods of 2π/ω = {period:.3e} needs at least \
+                     {needed:.3e} steps (explicit Runge-Kutta steps are limited by stability \
+                     to {:.3e} time units here), more than max_steps = {}",
+                    self.total_periods(),
+                    t_end / needed,
+                    self.solver.max_steps
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -80,7 +80,7 @@ impl PlaneDirection {
 }
 
 /// A Poincaré section of the wheel-rail model.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum SectionSpec {
     /// The impact section x1 = b, x1' > 0 (the paper's Poincaré map T).

@@ -3,6 +3,7 @@
 pub mod classify;
 pub mod lyapunov;
 pub mod periodicity;
+pub mod settling;
 pub mod spectrum;
 pub mod sweep;
 

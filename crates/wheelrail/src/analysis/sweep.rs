@@ -23,6 +23,10 @@ use crate::section::SectionPoint;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// The most points a sweep may have. Each keeps its result, with its section points, in
+/// memory until the sweep is written.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// How the points of a sweep are started.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -34,7 +38,7 @@ pub enum SweepMode {
 }
 
 /// A sweep of one parameter over evenly spaced values.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SweepSpec {
     /// Everything but the swept parameter; `base.initial` is the start state.
     pub base: RunSpec,
@@ -151,6 +155,27 @@ impl SweepSpec {
                 "points",
                 self.points as f64,
                 "must be >= 1",
+            ));
+        }
+        if self.points > MAX_POINTS {
+            return Err(ParamError::new(
+                "points",
+                self.points as f64,
+                format!(
+                    "must be at most {MAX_POINTS}: every point keeps its section points in \
+                     memory"
+                ),
+            ));
+        }
+        if self.points == 1 && self.from != self.to {
+            return Err(ParamError::new(
+                "points",
+                1.0,
+                format!(
+                    "one point runs only `from` = {}, but `to` = {} differs: give at least 2 \
+                     points, or `to` equal to `from`",
+                    self.from, self.to
+                ),
             ));
         }
         if self.points > 1 && self.from == self.to {

@@ -238,7 +238,6 @@ pub struct ConfigFile {
 /// The part of a `run.json` that the configuration loader reads back.
 #[derive(Debug, Deserialize)]
 struct RunRecord {
-    command: String,
     spec: RunSpec,
     preset: Option<String>,
 }
@@ -276,6 +275,11 @@ impl ConfigFile {
         let invalid =
             |e: &dyn std::fmt::Display| anyhow!("invalid run record `{}`: {e}", path.display());
         let mut value: serde_json::Value = serde_json::from_str(text).map_err(|e| invalid(&e))?;
+        if let Some(command) = value["command"].as_str().filter(|c| *c != "simulate") {
+            bail!(invalid(&format!(
+                "it records a `{command}` run; only the run.json of `simulate` can be read back"
+            )));
+        }
         // JSON has no infinity: serde writes h_max = ∞ (no step-size limit) as null.
         let h_max = value.pointer_mut("/spec/solver/h_max");
         let unlimited = h_max.as_ref().is_some_and(|v| v.is_null());
@@ -283,13 +287,6 @@ impl ConfigFile {
             *slot = serde_json::json!(f64::MAX);
         }
         let mut record: RunRecord = serde_json::from_value(value).map_err(|e| invalid(&e))?;
-        if record.command != "simulate" {
-            bail!(invalid(&format!(
-                "it records a `{}` run; only the run.json of `simulate` can be read back (a \
-                 sweep's specification is in its points/spec.json)",
-                record.command
-            )));
-        }
         if unlimited {
             record.spec.solver.h_max = f64::INFINITY;
         }

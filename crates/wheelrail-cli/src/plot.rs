@@ -11,9 +11,6 @@ use crate::output::{prepare_dir, warn};
 
 /// The legend labels when none are given.
 const DEFAULT_LABELS: &str = "sweep up,sweep down";
-/// Figure sizes allowed, in pixels (the bitmap is held in memory: 3 bytes a pixel).
-const MIN_SIZE: u32 = 100;
-const MAX_SIZE: u32 = 10_000;
 
 /// Options of `wheelrail plot`.
 #[derive(Debug, Clone, clap::Args)]
@@ -216,17 +213,6 @@ pub fn run(args: &PlotArgs) -> Result<()> {
     }
     if args.overlay.is_none() && args.labels != DEFAULT_LABELS {
         warn("`--labels` applies only with `--overlay`; it is ignored");
-    }
-    if args.width < MIN_SIZE
-        || args.height < MIN_SIZE
-        || args.width > MAX_SIZE
-        || args.height > MAX_SIZE
-    {
-        bail!(
-            "invalid figure size {}×{}: width and height must lie in [{MIN_SIZE}, {MAX_SIZE}] pixels",
-            args.width,
-            args.height
-        );
     }
     let mut series = Vec::new();
     let main = Table::read(&args.input)?;

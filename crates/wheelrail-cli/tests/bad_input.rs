@@ -94,16 +94,23 @@ fn broken_pipes_end_quietly() {
         ],
     ];
     for args in cases {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        // A pipe whose reading end is closed before the command starts: its first write
+        // to stdout meets a broken pipe, whatever the timing.
+        let mut fds = [0; 2];
+        // SAFETY: `pipe` fills two new descriptors; each is owned exactly once below.
+        assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0);
+        let (read, write) = unsafe {
+            use std::os::fd::{FromRawFd, OwnedFd};
+            (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1]))
+        };
+        drop(read);
+        let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
             .args(args)
             .env("RUST_BACKTRACE", "1")
-            .stdout(Stdio::piped())
+            .stdout(Stdio::from(write))
             .stderr(Stdio::piped())
-            .spawn()
+            .output()
             .unwrap();
-        // Close the reading end before the command writes its first line.
-        drop(child.stdout.take());
-        let out = child.wait_with_output().unwrap();
         let err = stderr(&out);
         assert!(
             !err.contains("panicked") && !err.contains("Broken pipe"),
@@ -111,7 +118,7 @@ fn broken_pipes_end_quietly() {
         );
         assert_eq!(
             out.status.signal(),
-            Some(13),
+            Some(libc::SIGPIPE),
             "{args:?}: {:?} {err}",
             out.status
         );

@@ -15,6 +15,8 @@
 //! assert!(!out.impacts.is_empty());
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod error;
 pub mod integrate;

@@ -30,7 +30,7 @@ pub enum CrossingAction<M, const N: usize> {
     Switch(M),
     /// The vector field switches to `mode`, the components the surfaces see are continuous,
     /// and auxiliary components jump to `state`. The tangent system
-    /// ([`crate::tangent::TangentSystem`]) applies its saltation matrix this way: the state
+    /// (`crate::tangent::TangentSystem`) applies its saltation matrix this way: the state
     /// stays on the surface and the fundamental matrix jumps. The solver treats it as a
     /// switch (the crossed surface's side flips).
     SwitchWithJump {

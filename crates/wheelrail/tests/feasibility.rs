@@ -15,16 +15,16 @@ fn stability<const S: usize>(t: &Tableau<S>, z: (f64, f64)) -> f64 {
     let mut k = [(0.0, 0.0); S];
     for i in 0..S {
         let mut sum = (1.0, 0.0);
-        for j in 0..i {
-            sum.0 += t.a[i][j] * k[j].0;
-            sum.1 += t.a[i][j] * k[j].1;
+        for (a, kj) in t.a[i].iter().zip(&k).take(i) {
+            sum.0 += a * kj.0;
+            sum.1 += a * kj.1;
         }
         k[i] = mul(z, sum);
     }
     let mut r = (1.0, 0.0);
-    for i in 0..S {
-        r.0 += t.b[i] * k[i].0;
-        r.1 += t.b[i] * k[i].1;
+    for (b, ki) in t.b.iter().zip(&k) {
+        r.0 += b * ki.0;
+        r.1 += b * ki.1;
     }
     (r.0 * r.0 + r.1 * r.1).sqrt()
 }

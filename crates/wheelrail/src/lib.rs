@@ -14,6 +14,24 @@
 //! let out = simulate(&spec).unwrap();
 //! assert!(!out.impacts.is_empty());
 //! ```
+//!
+//! Below [`run`], the event-locating [`Solver`] integrates any [`PiecewiseSmooth`] system.
+//! A ball dropped from height 50 onto a floor with restitution 0.5 hits it at
+//! t* = sqrt(100/g) and rebounds at half the impact speed:
+//!
+//! ```
+//! use wheelrail::reference::FreeFall;
+//! use wheelrail::{Solver, SolverOptions};
+//!
+//! let g = 9.8;
+//! let ball = FreeFall { g, floor: 0.0, restitution: 0.5, cubic_surface: false };
+//! let mut solver = Solver::new(&ball, 0.0, [50.0, 0.0], SolverOptions::default()).unwrap();
+//! solver.integrate_to(4.0, &mut ()).unwrap();
+//! let t_hit = (100.0 / g).sqrt();
+//! let (v0, s) = (0.5 * g * t_hit, 4.0 - t_hit);
+//! assert!((solver.state()[0] - (v0 * s - 0.5 * g * s * s)).abs() < 1e-8);
+//! assert_eq!(solver.stats().resets, 1);
+//! ```
 
 #![warn(missing_docs)]
 

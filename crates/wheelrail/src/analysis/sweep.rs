@@ -258,6 +258,19 @@ impl SweepSpec {
 ///
 /// In a continuation, a point whose integration failed passes the start state it was given
 /// on to the next point.
+///
+/// ```
+/// use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep};
+/// use wheelrail::{Param, run::RunSpec};
+/// let base = RunSpec { transient_periods: 10, record_periods: 4, ..RunSpec::default() };
+/// let spec = SweepSpec { base, param: Param::Omega, from: 1.15, to: 1.13, points: 3,
+///                        mode: SweepMode::Follow, blocks: 1 };
+/// let points = run_sweep(&spec, &[], &|_| {});
+/// assert_eq!(points.len(), 3);
+/// // A continuation: each point starts where the one before it ended.
+/// let end = points[0].outcome.as_ref().unwrap().final_state;
+/// assert_eq!(points[1].start, end);
+/// ```
 pub fn run_sweep(
     spec: &SweepSpec,
     done: &[Option<PointResult>],

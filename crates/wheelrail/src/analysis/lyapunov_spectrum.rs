@@ -52,7 +52,7 @@ pub struct LyapunovSpectrum {
     /// The exponents, largest first (per unit time).
     pub exponents: Vec<f64>,
     /// The error evidence of each exponent (same order), for
-    /// [`crate::analysis::classify`].
+    /// [`crate::analysis::classify()`].
     pub evidence: Vec<ExponentEvidence>,
     /// The time averaged over.
     pub time: f64,

@@ -23,6 +23,10 @@ use crate::section::SectionPoint;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// The most points a sweep may have. Each keeps its result, with its section points, in
+/// memory until the sweep is written.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// How the points of a sweep are started.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -34,7 +38,7 @@ pub enum SweepMode {
 }
 
 /// A sweep of one parameter over evenly spaced values.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SweepSpec {
     /// Everything but the swept parameter; `base.initial` is the start state.
     pub base: RunSpec,
@@ -153,6 +157,27 @@ impl SweepSpec {
                 "must be >= 1",
             ));
         }
+        if self.points > MAX_POINTS {
+            return Err(ParamError::new(
+                "points",
+                self.points as f64,
+                format!(
+                    "must be at most {MAX_POINTS}: every point keeps its section points in \
+                     memory"
+                ),
+            ));
+        }
+        if self.points == 1 && self.from != self.to {
+            return Err(ParamError::new(
+                "points",
+                1.0,
+                format!(
+                    "one point runs only `from` = {}, but `to` = {} differs: give at least 2 \
+                     points, or `to` equal to `from`",
+                    self.from, self.to
+                ),
+            ));
+        }
         if self.points > 1 && self.from == self.to {
             return Err(ParamError::new(
                 "to",
@@ -233,6 +258,19 @@ impl SweepSpec {
 ///
 /// In a continuation, a point whose integration failed passes the start state it was given
 /// on to the next point.
+///
+/// ```
+/// use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep};
+/// use wheelrail::{Param, run::RunSpec};
+/// let base = RunSpec { transient_periods: 10, record_periods: 4, ..RunSpec::default() };
+/// let spec = SweepSpec { base, param: Param::Omega, from: 1.15, to: 1.13, points: 3,
+///                        mode: SweepMode::Follow, blocks: 1 };
+/// let points = run_sweep(&spec, &[], &|_| {});
+/// assert_eq!(points.len(), 3);
+/// // A continuation: each point starts where the one before it ended.
+/// let end = points[0].outcome.as_ref().unwrap().final_state;
+/// assert_eq!(points[1].start, end);
+/// ```
 pub fn run_sweep(
     spec: &SweepSpec,
     done: &[Option<PointResult>],

@@ -421,7 +421,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             }
             if err > 1.0 {
                 self.stats.rejected_steps += 1;
-                self.h = self.controller.reject(h, err);
+                self.h = self.controller.reject(h, err * err);
                 self.last_rejected = true;
                 continue;
             }
@@ -433,7 +433,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             }
             non_finite_rejects = 0;
             self.stats.accepted_steps += 1;
-            let h_next = self.controller.accept(h, err, self.last_rejected);
+            let h_next = self.controller.accept(h, err * err, self.last_rejected);
             self.last_rejected = false;
             match self.process_step(t1, h, h_next, observer)? {
                 Some(reason) => return Ok(reason),

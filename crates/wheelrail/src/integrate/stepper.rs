@@ -312,24 +312,33 @@ fn scale<const N: usize>(h: f64, v: &[f64; N]) -> [f64; N] {
 /// log2(1e-4), the floor of the previous error in the PI controller.
 const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
 
-/// log2(x) for finite x > 0, to about 1e-4 absolute. The step-size controller needs its
-/// factor err^(1/(q+1)) only to a few digits (it multiplies it by a safety factor of 0.9),
-/// and libm's `pow` costs as much as one evaluation of the wheel-rail vector field.
-#[inline]
+/// log2(x) for finite x > 0, to about 4e-6 absolute, without a division. The step-size
+/// controller needs its factor err^(−1/(q+1)) only to a few digits (it multiplies it by a
+/// safety factor of 0.9), and libm's `log2` and `pow` each cost as much as an evaluation
+/// of the wheel-rail vector field.
+#[inline(always)]
 fn approx_log2(x: f64) -> f64 {
     let bits = x.to_bits();
-    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    // Mantissa m in [1, 2).
-    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    // log2(m) on [1, 2) through u = (m − 1)/(m + 1): log2 m = (2/ln 2)(u + u³/3 + u⁵/5 + u⁷/7).
-    let u = (m - 1.0) / (m + 1.0);
-    let u2 = u * u;
-    let series = u * (2.0 + u2 * (2.0 / 3.0 + u2 * (2.0 / 5.0 + u2 * (2.0 / 7.0))));
-    exponent as f64 + series * std::f64::consts::LOG2_E
+    let mut exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    // Mantissa m in [1, 2), then folded into [√½, √2) so that the polynomial works near 1.
+    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        exponent += 1;
+    }
+    // log2(1 + u) = u p(u) on [√½ − 1, √2 − 1]: a least-squares fit on Chebyshev nodes of
+    // degree 6, maximum error 3.8e-6.
+    let u = m - 1.0;
+    let p = 1.442_701_804_015_166
+        + u * (-0.721_208_417_520_062_6
+            + u * (0.479_793_394_613_213_4
+                + u * (-0.366_414_180_826_693_86
+                    + u * (0.318_414_028_309_493 + u * -0.206_862_791_736_738_88))));
+    exponent as f64 + u * p
 }
 
 /// 2^x for |x| < 1000, to about 1e-7 relative (see [`approx_log2`]).
-#[inline]
+#[inline(always)]
 fn approx_exp2(x: f64) -> f64 {
     let x = x.clamp(-1000.0, 1000.0);
     // floor(x) without a libm call: truncate, then step down for negative fractions.
@@ -348,23 +357,31 @@ fn approx_exp2(x: f64) -> f64 {
     p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
 }
 
-/// Step-size controller with Gustafsson's PI stabilisation, as in DOPRI5 and DOP853.
+/// Step-size controller with Gustafsson's PI stabilisation, as in DOPRI5 and DOP853
+/// (HNW I, §II.4 and IV.2): after a step with scaled error `err`, the step size is
+/// multiplied by `safety · err^(−expo) · err_old^beta`, clamped to `[fac_min, fac_max]`.
+///
+/// It takes the squared error norm (the steppers never take its square root) and works
+/// in base-2 logarithms, so that one approximate logarithm and one approximate power
+/// replace the chain of divisions and `pow` calls of the Fortran codes.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Controller {
-    expo: f64,
-    beta: f64,
-    safety: f64,
+    /// `expo / 2` and `beta / 2`: the exponents applied to log2 of the squared error.
+    half_expo: f64,
+    half_beta: f64,
+    log2_safety: f64,
     /// Smallest and largest factor by which one step may change the step size.
     fac_min: f64,
     fac_max: f64,
-    /// `err_old^beta` of the last accepted step.
-    err_old_beta: f64,
+    /// `beta · log2 max(err_old, 1e-4)` of the last accepted step.
+    beta_log2_err_old: f64,
 }
 
 impl Controller {
     pub fn new(method: Method) -> Self {
         let (expo, beta, fac_min, fac_max) = match method {
-            // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10.
+            // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10. The
+            // other fifth-order pair (error estimate of order 4) uses the same.
             Method::Dp5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
             // dop853.f: expo1 = 1/8 - 0.2 beta, fac1 = 0.333, fac2 = 6; we use the PI
             // stabilisation beta = 0.04 (Hairer's default is 0), which removes most of the
@@ -374,31 +391,34 @@ impl Controller {
             Method::Rk4 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 5.0),
         };
         Controller {
-            expo,
-            beta,
-            safety: 0.9,
+            half_expo: 0.5 * expo,
+            half_beta: 0.5 * beta,
+            log2_safety: 0.9f64.log2(),
             fac_min,
             fac_max,
-            err_old_beta: 1e-4f64.powf(beta),
+            beta_log2_err_old: beta * LOG2_1E_MINUS_4,
         }
     }
 
-    /// Next step size after an accepted step of size `h` with error `err <= 1`.
-    pub fn accept(&mut self, h: f64, err: f64, after_reject: bool) -> f64 {
-        // err^expo and max(err, 1e-4)^beta from one logarithm.
-        let log_err = approx_log2(err.max(1e-300));
-        let fac11 = approx_exp2(self.expo * log_err);
-        let fac =
-            (fac11 / self.err_old_beta / self.safety).clamp(1.0 / self.fac_max, 1.0 / self.fac_min);
-        self.err_old_beta = approx_exp2(self.beta * log_err.max(LOG2_1E_MINUS_4));
-        let h_new = h / fac;
+    /// Next step size after an accepted step of size `h` with squared error `err_sq <= 1`.
+    #[inline(always)]
+    pub fn accept(&mut self, h: f64, err_sq: f64, after_reject: bool) -> f64 {
+        // log2 err² from one logarithm gives both err^(−expo) and max(err, 1e-4)^beta.
+        let log2_err_sq = approx_log2(err_sq.max(1e-300));
+        let ratio = approx_exp2(
+            self.log2_safety - self.half_expo * log2_err_sq + self.beta_log2_err_old,
+        )
+        .clamp(self.fac_min, self.fac_max);
+        self.beta_log2_err_old = self.half_beta * log2_err_sq.max(2.0 * LOG2_1E_MINUS_4);
+        let h_new = h * ratio;
         if after_reject { h_new.min(h) } else { h_new }
     }
 
-    /// Next step size after a rejected step of size `h` with error `err > 1`.
-    pub fn reject(&mut self, h: f64, err: f64) -> f64 {
-        let fac11 = approx_exp2(self.expo * approx_log2(err));
-        h / (fac11 / self.safety).min(1.0 / self.fac_min)
+    /// Next step size after a rejected step of size `h` with squared error `err_sq > 1`.
+    #[inline(always)]
+    pub fn reject(&mut self, h: f64, err_sq: f64) -> f64 {
+        let ratio = approx_exp2(self.log2_safety - self.half_expo * approx_log2(err_sq));
+        h * ratio.max(self.fac_min)
     }
 }
 

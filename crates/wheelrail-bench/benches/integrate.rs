@@ -1,33 +1,18 @@
 //! The core benchmark: the `paper` preset at ω = 1.15, integrated for 2000 forcing periods
 //! at rtol = 1e-9 (atol = 1e-12) from rest, on one core.
 //!
-//! Run with `cargo bench -p wheelrail --bench integrate`. Criterion reports the time per
+//! Run with `cargo bench -p wheelrail-bench --bench integrate`. Criterion reports the time per
 //! 2000-period run and the throughput in periods per second; the steps per period are
 //! printed before the measurements. BENCHMARKS.md records the figures.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
-use wheelrail::{
-    ContactLaw, Method, Solver, SolverOptions, Tolerances, WheelRail, WheelRailParams,
-};
+use wheelrail::Method;
 
 const PERIODS: u64 = 2000;
 
 fn run(method: Method) -> wheelrail::integrate::Stats {
-    let p = WheelRailParams::paper();
-    let sys = WheelRail::new(p, ContactLaw::OneSided).unwrap();
-    let opts = SolverOptions {
-        method,
-        tol: Tolerances {
-            rtol: 1e-9,
-            atol: 1e-12,
-        },
-        ..SolverOptions::default()
-    };
-    let mut s = Solver::new(&sys, 0.0, [0.0; 4], opts).unwrap();
-    s.integrate_to(PERIODS as f64 * p.forcing_period(), &mut ())
-        .unwrap();
-    s.stats()
+    wheelrail_bench::paper_run(method, 1e-9, PERIODS)
 }
 
 fn bench(c: &mut Criterion) {

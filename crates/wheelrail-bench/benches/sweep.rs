@@ -3,7 +3,7 @@
 //! with 1 and 2 worker threads, for DP5 and DOP853. One timed run each (a full sweep takes
 //! tens of seconds, too long for repeated sampling); the machine's noise is about ±20 %.
 //!
-//! `cargo bench -p wheelrail --bench sweep`; set WHEELRAIL_BENCH_POINTS to use fewer points.
+//! `cargo bench -p wheelrail-bench --bench sweep`; set WHEELRAIL_BENCH_POINTS to use fewer points.
 
 use std::time::Instant;
 use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep};

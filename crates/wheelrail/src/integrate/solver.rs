@@ -403,7 +403,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
                 return Err(self.underflow_error(h));
             }
             self.work.k[0] = self.f;
-            let (err, evals) = attempt(
+            let (err_sq, evals) = attempt(
                 method,
                 self.sys,
                 self.mode,
@@ -414,14 +414,14 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
                 &mut self.work,
             );
             self.stats.rhs_evals += evals;
-            let finite = err.is_finite() && self.work.y1.iter().all(|v| v.is_finite());
+            let finite = err_sq.is_finite() && self.work.y1.iter().all(|v| v.is_finite());
             if !finite {
                 self.reject_non_finite(h, &mut non_finite_rejects)?;
                 continue;
             }
-            if err > 1.0 {
+            if err_sq > 1.0 {
                 self.stats.rejected_steps += 1;
-                self.h = self.controller.reject(h, err * err);
+                self.h = self.controller.reject(h, err_sq);
                 self.last_rejected = true;
                 continue;
             }
@@ -433,7 +433,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             }
             non_finite_rejects = 0;
             self.stats.accepted_steps += 1;
-            let h_next = self.controller.accept(h, err * err, self.last_rejected);
+            let h_next = self.controller.accept(h, err_sq, self.last_rejected);
             self.last_rejected = false;
             match self.process_step(t1, h, h_next, observer)? {
                 Some(reason) => return Ok(reason),

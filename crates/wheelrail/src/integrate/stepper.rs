@@ -36,10 +36,11 @@ impl<const N: usize> Work<N> {
     }
 }
 
-/// Scaled RMS norm of the first `n` components of `e`, with scale
-/// `atol + rtol * max(|y0|, |y1|)`.
-#[inline]
-fn error_norm<const N: usize>(
+/// Square of the scaled RMS norm of the first `n` components of `e`, with scale
+/// `atol + rtol * max(|y0|, |y1|)` (HNW I, §II.4). The controller works with the square,
+/// so no square root is taken.
+#[inline(always)]
+fn error_norm_sq<const N: usize>(
     e: &[f64; N],
     y0: &[f64; N],
     y1: &[f64; N],
@@ -52,7 +53,7 @@ fn error_norm<const N: usize>(
         let r = e[i] / sc;
         s += r * r;
     }
-    (s / n as f64).sqrt()
+    s / n as f64
 }
 
 /// Stages `1..S` of tableau `tab` for a step of size `h` from `(t, y)`, reading and
@@ -101,8 +102,8 @@ fn combine<const N: usize, const S: usize>(
     out
 }
 
-/// Attempts one step; fills `work.y1` and returns the scaled error norm and the number of
-/// vector-field evaluations spent. `work.k[0]` must hold `f(t, y)`.
+/// Attempts one step; fills `work.y1` and returns the square of the scaled error norm and
+/// the number of vector-field evaluations spent. `work.k[0]` must hold `f(t, y)`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     method: Method,
@@ -127,12 +128,13 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
                 }
                 e[n] = h * s;
             }
-            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 6)
+            (error_norm_sq(&e, y, &work.y1, tol, sys.error_components()), 6)
         }
         Method::Dop853 => {
             stages(sys, mode, &DOP853, t, y, h, &mut work.k);
             work.y1 = combine(y, h, &DOP853.b, &work.k);
-            // Hairer's combined estimate: |h| err5² / sqrt(err5² + 0.01 err3²), scaled RMS.
+            // Hairer's combined estimate |h| err5² / sqrt(err5² + 0.01 err3²) (scaled RMS),
+            // squared.
             let (mut e5, mut e3) = (0.0, 0.0);
             let n_err = sys.error_components();
             for n in 0..n_err {
@@ -146,12 +148,12 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
                 e3 += (s3 / sc) * (s3 / sc);
             }
             let deno = e5 + 0.01 * e3;
-            let err = if deno > 0.0 {
-                h.abs() * e5 / (deno * n_err as f64).sqrt()
+            let err_sq = if deno > 0.0 {
+                h * h * e5 * e5 / (deno * n_err as f64)
             } else {
                 0.0
             };
-            (err, 11)
+            (err_sq, 11)
         }
         Method::Rk4 => {
             // One full step.
@@ -175,7 +177,7 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             for n in 0..N {
                 e[n] = (work.y1[n] - w[n]) / 15.0;
             }
-            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 10)
+            (error_norm_sq(&e, y, &work.y1, tol, sys.error_components()), 10)
         }
     }
 }

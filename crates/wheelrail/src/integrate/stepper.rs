@@ -5,7 +5,7 @@ use super::Method;
 use super::dense::{MAX_COEFFS, Polynomial};
 use super::tableau::{
     DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_DENSE,
-    DP5_ERROR, QUINTIC_HERMITE, RK4, Tableau,
+    DP5_ERROR, QUINTIC_HERMITE, RK4,
 };
 use crate::error::Tolerances;
 use crate::system::PiecewiseSmooth;
@@ -56,55 +56,65 @@ fn error_norm_sq<const N: usize>(
     s / n as f64
 }
 
-/// Stages `1..S` of tableau `tab` for a step of size `h` from `(t, y)`, reading and
-/// writing `k` (whose first `S` rows are used); `k[0]` must hold `f(t, y)`.
+/// `y + h Σ_j w_j k_j` over the non-zero weights, in the order of `j`.
+///
+/// Every caller passes a row of a constant tableau with a literal length, so after
+/// inlining the loops unroll and the zero tests fold away: the sparse tableaux (DOP853's
+/// rows have up to four zeros) cost only their non-zero entries. Skipping a zero weight
+/// leaves the sum unchanged bit for bit.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn stages<Sys: PiecewiseSmooth<N>, const N: usize, const S: usize>(
-    sys: &Sys,
-    mode: Sys::Mode,
-    tab: &Tableau<S>,
-    t: f64,
+fn combine<const N: usize, const K: usize>(
     y: &[f64; N],
     h: f64,
-    k: &mut [[f64; N]; 16],
-) {
-    for i in 1..S {
-        let mut yi = *y;
-        // No test for zero coefficients: a multiply is cheaper than a branch here.
-        for j in 0..i {
-            let ha = h * tab.a[i][j];
-            for n in 0..N {
-                yi[n] += ha * k[j][n];
-            }
-        }
-        let mut ki = [0.0; N];
-        sys.rhs(mode, t + tab.c[i] * h, &yi, &mut ki);
-        k[i] = ki;
-    }
-}
-
-/// `y + h Σ w_j k_j`.
-#[inline(always)]
-fn combine<const N: usize, const S: usize>(
-    y: &[f64; N],
-    h: f64,
-    w: &[f64; S],
-    k: &[[f64; N]; 16],
+    w: &[f64],
+    k: &[[f64; N]; K],
 ) -> [f64; N] {
     let mut out = *y;
-    for j in 0..S {
-        let hb = h * w[j];
+    for (j, &wj) in w.iter().enumerate() {
+        if wj == 0.0 {
+            continue;
+        }
+        let hw = h * wj;
         for n in 0..N {
-            out[n] += hb * k[j][n];
+            out[n] += hw * k[j][n];
         }
     }
     out
 }
 
-/// Attempts one step; fills `work.y1` and returns the square of the scaled error norm and
-/// the number of vector-field evaluations spent. `work.k[0]` must hold `f(t, y)`.
+/// `Σ_j w_j k_j[n]` over the non-zero weights (see [`combine`]).
+#[inline(always)]
+fn weighted_sum<const N: usize, const K: usize>(w: &[f64], k: &[[f64; N]; K], n: usize) -> f64 {
+    let mut s = 0.0;
+    for (j, &wj) in w.iter().enumerate() {
+        if wj != 0.0 {
+            s += wj * k[j][n];
+        }
+    }
+    s
+}
+
+/// Evaluates the stages with the listed (literal) indices of tableau `$tab` into the local
+/// stage array `$k`: stage `i` is `f(t + c_i h, y + h Σ_{j<i} a_ij k_j)`.
+///
+/// The stage loop is unrolled by the macro, with the stages in a local array rather than
+/// in the solver's work space: for small states they then stay in registers, and no stage
+/// is written as scalars and read back at once as wider vector loads, which stalls on
+/// store forwarding.
+macro_rules! stages {
+    ($sys:expr, $mode:expr, $tab:expr, $t:expr, $y:expr, $h:expr, $k:expr; $($i:literal)+) => {
+        $(
+            let yi = combine($y, $h, &$tab.a[$i][..$i], &$k);
+            $sys.rhs($mode, $t + $tab.c[$i] * $h, &yi, &mut $k[$i]);
+        )+
+    };
+}
+
+/// Attempts one step; fills `work.y1` and `work.k` and returns the square of the scaled
+/// error norm and the number of vector-field evaluations spent. `work.k[0]` must hold
+/// `f(t, y)`.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     method: Method,
     sys: &Sys,
@@ -115,37 +125,38 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     tol: Tolerances,
     work: &mut Work<N>,
 ) -> (f64, u64) {
+    let n_err = sys.error_components();
     match method {
         Method::Dp5 => {
-            // Stages 1..=6; stage 6 is evaluated at y1 (first same as last).
-            stages(sys, mode, &DP5, t, y, h, &mut work.k);
-            work.y1 = combine(y, h, &DP5.b, &work.k);
-            let mut e = [0.0; N];
-            for n in 0..N {
-                let mut s = 0.0;
-                for j in 0..7 {
-                    s += DP5_ERROR[j] * work.k[j][n];
-                }
-                e[n] = h * s;
+            let mut k = [work.k[0]; 7];
+            stages!(sys, mode, DP5, t, y, h, k; 1 2 3 4 5);
+            // First same as last: row 6 of `a` is `b`, so the input of stage 6 is y1.
+            let y1 = combine(y, h, &DP5.b[..6], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[6]);
+            let mut s = 0.0;
+            for n in 0..n_err {
+                let e = h * weighted_sum(&DP5_ERROR, &k, n);
+                let sc = tol.atol + tol.rtol * y[n].abs().max(y1[n].abs());
+                let r = e / sc;
+                s += r * r;
             }
-            (error_norm_sq(&e, y, &work.y1, tol, sys.error_components()), 6)
+            work.y1 = y1;
+            work.k[..7].copy_from_slice(&k);
+            (s / n_err as f64, 6)
         }
         Method::Dop853 => {
-            stages(sys, mode, &DOP853, t, y, h, &mut work.k);
-            work.y1 = combine(y, h, &DOP853.b, &work.k);
+            let mut k = [work.k[0]; 12];
+            stages!(sys, mode, DOP853, t, y, h, k; 1 2 3 4 5 6 7 8 9 10 11);
+            let y1 = combine(y, h, &DOP853.b, &k);
             // Hairer's combined estimate |h| err5² / sqrt(err5² + 0.01 err3²) (scaled RMS),
             // squared.
             let (mut e5, mut e3) = (0.0, 0.0);
-            let n_err = sys.error_components();
             for n in 0..n_err {
-                let sc = tol.atol + tol.rtol * y[n].abs().max(work.y1[n].abs());
-                let (mut s5, mut s3) = (0.0, 0.0);
-                for j in 0..12 {
-                    s5 += DOP853_E5[j] * work.k[j][n];
-                    s3 += DOP853_E3[j] * work.k[j][n];
-                }
-                e5 += (s5 / sc) * (s5 / sc);
-                e3 += (s3 / sc) * (s3 / sc);
+                let sc = tol.atol + tol.rtol * y[n].abs().max(y1[n].abs());
+                let s5 = weighted_sum(&DOP853_E5, &k, n) / sc;
+                let s3 = weighted_sum(&DOP853_E3, &k, n) / sc;
+                e5 += s5 * s5;
+                e3 += s3 * s3;
             }
             let deno = e5 + 0.01 * e3;
             let err_sq = if deno > 0.0 {
@@ -153,31 +164,33 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             } else {
                 0.0
             };
+            work.y1 = y1;
+            work.k[..12].copy_from_slice(&k);
             (err_sq, 11)
         }
         Method::Rk4 => {
             // One full step.
-            let mut full = [[0.0; N]; 16];
-            full[0] = work.k[0];
-            stages(sys, mode, &RK4, t, y, h, &mut full);
+            let mut full = [work.k[0]; 4];
+            stages!(sys, mode, RK4, t, y, h, full; 1 2 3);
             let w = combine(y, h, &RK4.b, &full);
             // Two half steps; the first keeps its stages in `work.k`.
             let hh = 0.5 * h;
-            stages(sys, mode, &RK4, t, y, hh, &mut work.k);
-            work.y_half = combine(y, hh, &RK4.b, &work.k);
-            let mut fh = [0.0; N];
-            sys.rhs(mode, t + hh, &work.y_half, &mut fh);
-            work.f_half = fh;
-            let mut second = [[0.0; N]; 16];
-            second[0] = fh;
-            let yh = work.y_half;
-            stages(sys, mode, &RK4, t + hh, &yh, hh, &mut second);
-            work.y1 = combine(&yh, hh, &RK4.b, &second);
+            let mut first = [work.k[0]; 4];
+            stages!(sys, mode, RK4, t, y, hh, first; 1 2 3);
+            let y_half = combine(y, hh, &RK4.b, &first);
+            let mut second = [[0.0; N]; 4];
+            sys.rhs(mode, t + hh, &y_half, &mut second[0]);
+            stages!(sys, mode, RK4, t + hh, &y_half, hh, second; 1 2 3);
+            let y1 = combine(&y_half, hh, &RK4.b, &second);
             let mut e = [0.0; N];
             for n in 0..N {
-                e[n] = (work.y1[n] - w[n]) / 15.0;
+                e[n] = (y1[n] - w[n]) / 15.0;
             }
-            (error_norm_sq(&e, y, &work.y1, tol, sys.error_components()), 10)
+            work.k[..4].copy_from_slice(&first);
+            work.y_half = y_half;
+            work.f_half = second[0];
+            work.y1 = y1;
+            (error_norm_sq(&e, y, &y1, tol, n_err), 10)
         }
     }
 }

@@ -40,6 +40,49 @@ pub struct WheelRail {
     contact: ContactLaw,
     /// 1/μm, so that the vector field multiplies instead of dividing.
     inv_mu_m: f64,
+    /// The coefficients of Eq 8 in each contact mode (indexed by `ContactMode as usize`),
+    /// computed once here rather than at every evaluation of the vector field.
+    coeffs: [ModeCoefficients; 2],
+}
+
+/// The accelerations of Eq 8 in one contact mode as linear forms plus the forcing and the
+/// cubic term, with H and 1/μm folded in:
+/// `x1'' = f1 sin(ωt + τ) + a · y + a0` and `x2'' = f3 sin(ωt + τ) + c · y + c3 x2³`.
+/// The vector field and its Jacobian both read these, so they stay consistent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ModeCoefficients {
+    f1: f64,
+    a: [f64; 4],
+    a0: f64,
+    f3: f64,
+    c: [f64; 4],
+    c3: f64,
+}
+
+impl ModeCoefficients {
+    /// The coefficients with contact indicator `h` (0 or 1).
+    fn new(p: &WheelRailParams, h: f64) -> Self {
+        let two_zeta = 2.0 * p.zeta;
+        let m = 1.0 / p.mu_m;
+        ModeCoefficients {
+            f1: (1.0 - p.p2) * p.forcing,
+            a: [
+                -1.0 - p.mu_k3 * h,
+                -two_zeta * (1.0 + p.mu_c3 * h),
+                1.0,
+                two_zeta,
+            ],
+            a0: p.mu_k3 * h * p.b,
+            f3: p.p2 * p.forcing * m,
+            c: [
+                m,
+                two_zeta * m,
+                -(1.0 + p.mu_k21) * m,
+                -two_zeta * (1.0 + p.mu_c2) * m,
+            ],
+            c3: -p.mu_k22 * m,
+        }
+    }
 }
 
 /// Index of the contact surface x1 = b.
@@ -49,11 +92,16 @@ impl WheelRail {
     /// A checked model.
     pub fn new(params: WheelRailParams, contact: ContactLaw) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(WheelRail {
+        let mut wr = WheelRail {
             params,
             contact,
             inv_mu_m: 1.0 / params.mu_m,
-        })
+            coeffs: [ModeCoefficients::new(&params, 0.0); 2],
+        };
+        for mode in [ContactMode::Free, ContactMode::Contact] {
+            wr.coeffs[mode as usize] = ModeCoefficients::new(&params, wr.contact_factor(mode));
+        }
+        Ok(wr)
     }
 
     /// The parameters.
@@ -131,18 +179,15 @@ impl PiecewiseSmooth<4> for WheelRail {
     #[inline(always)]
     fn rhs(&self, mode: ContactMode, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
         let p = &self.params;
-        let h = self.contact_factor(mode);
-        let s = p.forcing * super::fast_sin::fast_sin(p.omega * t + p.tau);
+        let c = &self.coeffs[mode as usize];
+        let s = super::fast_sin::fast_sin(p.omega * t + p.tau);
         let [x1, v1, x2, v2] = *y;
-        let two_zeta = 2.0 * p.zeta;
         dy[0] = v1;
-        dy[1] = (1.0 - p.p2) * s - two_zeta * (1.0 + p.mu_c3 * h) * v1 + two_zeta * v2 - x1 + x2
-            - p.mu_k3 * h * (x1 - p.b);
+        dy[1] = (c.f1 * s + c.a0) + (c.a[0] * x1 + c.a[1] * v1) + (c.a[2] * x2 + c.a[3] * v2);
         dy[2] = v2;
-        dy[3] = (p.p2 * s + two_zeta * v1 - two_zeta * (1.0 + p.mu_c2) * v2 + x1
-            - (1.0 + p.mu_k21) * x2
-            - p.mu_k22 * x2 * x2 * x2)
-            * self.inv_mu_m;
+        dy[3] = (c.f3 * s + c.c3 * (x2 * x2 * x2))
+            + (c.c[0] * x1 + c.c[1] * v1)
+            + (c.c[2] * x2 + c.c[3] * v2);
     }
 
     fn surface_count(&self) -> usize {
@@ -187,25 +232,12 @@ impl PiecewiseSmooth<4> for WheelRail {
     /// The closed-form Jacobian of Eq 8; its trace is
     /// `−2ζ(1 + μc3 H) − 2ζ(1 + μc2)/μm`, independent of the state.
     fn jacobian(&self, mode: ContactMode, _t: f64, y: &[f64; 4], jac: &mut [[f64; 4]; 4]) {
-        let p = &self.params;
-        let h = self.contact_factor(mode);
-        let two_zeta = 2.0 * p.zeta;
-        let m = self.inv_mu_m;
+        let c = &self.coeffs[mode as usize];
         *jac = [
             [0.0, 1.0, 0.0, 0.0],
-            [
-                -1.0 - p.mu_k3 * h,
-                -two_zeta * (1.0 + p.mu_c3 * h),
-                1.0,
-                two_zeta,
-            ],
+            c.a,
             [0.0, 0.0, 0.0, 1.0],
-            [
-                m,
-                two_zeta * m,
-                -(1.0 + p.mu_k21 + 3.0 * p.mu_k22 * y[2] * y[2]) * m,
-                -two_zeta * (1.0 + p.mu_c2) * m,
-            ],
+            [c.c[0], c.c[1], c.c[2] + 3.0 * c.c3 * y[2] * y[2], c.c[3]],
         ];
     }
 

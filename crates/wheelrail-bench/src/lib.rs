@@ -9,7 +9,9 @@
 //!   work-precision diagram (see `scripts/work_precision.py`).
 
 use wheelrail::integrate::Stats;
-use wheelrail::{ContactLaw, Method, Solver, SolverOptions, Tolerances, WheelRail, WheelRailParams};
+use wheelrail::{
+    ContactLaw, Method, Solver, SolverOptions, Tolerances, WheelRail, WheelRailParams,
+};
 
 /// Integrates the `paper` preset at ω = 1.15 from rest for `periods` forcing periods with
 /// `method` at (`rtol`, `atol` = 1e-12), with no observer, and returns the counters.

@@ -19,6 +19,20 @@ fn fall(cubic: bool, e: f64) -> FreeFall {
     }
 }
 
+/// How exactly a method's dense output can place an event when the solution is a
+/// polynomial it integrates exactly: 1e-12 here, except for Verner 6(5), whose interpolant
+/// weighs its twelve stages with coefficients up to 1.2e5 that cancel to O(1): their
+/// rounding (and that of the sums) leaves errors of about 1e-11 · h |f| in the interpolated
+/// state (measured: 2e-11 in x at θ = ½ of a unit step of this fall), so the time is good to
+/// about 1e-11 on the long steps a quadratic allows.
+fn event_time_floor(method: Method) -> f64 {
+    if method == Method::Vern6 {
+        1e-10
+    } else {
+        1e-12
+    }
+}
+
 /// From height 50 with g = 9.8 the first impact is at sqrt(100/9.8) (known-values.md); the
 /// degenerate surface x³ (DiffEqBase issue 671) must give the same time.
 #[test]
@@ -36,7 +50,7 @@ fn free_fall_first_impact_time() {
                 // The solution is a quadratic, which every method integrates exactly, so the
                 // time is limited by root finding and rounding only.
                 assert!(
-                    (c.t - exact).abs() < 1e-12,
+                    (c.t - exact).abs() < event_time_floor(method),
                     "{} cubic={cubic} rtol={rtol:e}: t = {} vs {exact}",
                     method.name(),
                     c.t

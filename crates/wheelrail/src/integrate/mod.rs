@@ -42,6 +42,12 @@ pub enum Method {
     Dp5,
     /// Dormand-Prince 8(5,3) with its seventh-order dense output (Hairer's DOP853).
     Dop853,
+    /// Tsitouras 5(4) (2011), seven stages with first-same-as-last, with his fourth-order
+    /// dense output.
+    Tsit5,
+    /// Verner's 6(5) pair (2010), nine stages with first-same-as-last, with his
+    /// sixth-order dense output (three more stages, evaluated only when needed).
+    Vern6,
     /// Classical RK4 with step doubling (error = (y_{h/2,h/2} − y_h)/15), the paper's
     /// "fourth-order Runge-Kutta with variable step size"; dense output by quintic Hermite
     /// interpolation through the start, the half step and the end (fourth order).
@@ -50,7 +56,13 @@ pub enum Method {
 
 impl Method {
     /// All methods, in the order they are documented.
-    pub const ALL: [Method; 3] = [Method::Dp5, Method::Dop853, Method::Rk4];
+    pub const ALL: [Method; 5] = [
+        Method::Dp5,
+        Method::Dop853,
+        Method::Rk4,
+        Method::Tsit5,
+        Method::Vern6,
+    ];
 
     /// The name used on the command line and in files.
     pub fn name(self) -> &'static str {
@@ -58,10 +70,12 @@ impl Method {
             Method::Dp5 => "dp5",
             Method::Dop853 => "dop853",
             Method::Rk4 => "rk4",
+            Method::Tsit5 => "tsit5",
+            Method::Vern6 => "vern6",
         }
     }
 
-    /// Parses a method name (`dp5`, `dop853`, `rk4`).
+    /// Parses a method name (`dp5`, `dop853`, `rk4`, `tsit5`, `vern6`).
     pub fn parse(name: &str) -> Option<Method> {
         Method::ALL.into_iter().find(|m| m.name() == name)
     }
@@ -69,7 +83,8 @@ impl Method {
     /// Order of the propagated solution.
     pub fn order(self) -> u32 {
         match self {
-            Method::Dp5 => 5,
+            Method::Dp5 | Method::Tsit5 => 5,
+            Method::Vern6 => 6,
             Method::Dop853 => 8,
             Method::Rk4 => 4,
         }
@@ -78,7 +93,8 @@ impl Method {
     /// Order of the dense output (the observed order of interpolated values).
     pub fn dense_order(self) -> u32 {
         match self {
-            Method::Dp5 => 4,
+            Method::Dp5 | Method::Tsit5 => 4,
+            Method::Vern6 => 6,
             Method::Dop853 => 7,
             Method::Rk4 => 4,
         }

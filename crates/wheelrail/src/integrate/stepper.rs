@@ -5,7 +5,8 @@ use super::Method;
 use super::dense::{MAX_COEFFS, Polynomial};
 use super::tableau::{
     DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_DENSE,
-    DP5_ERROR, QUINTIC_HERMITE, RK4,
+    DP5_ERROR, QUINTIC_HERMITE, RK4, TSIT5, TSIT5_DENSE, TSIT5_ERROR, VERN6, VERN6_DENSE,
+    VERN6_DENSE_PAIR_SUMS, VERN6_ERROR, VERN6_EXTRA_A, VERN6_EXTRA_C, VERN6_EXTRA_PAIR_SUMS,
 };
 use crate::error::Tolerances;
 use crate::system::PiecewiseSmooth;
@@ -94,6 +95,28 @@ fn weighted_sum<const N: usize, const K: usize>(w: &[f64], k: &[[f64; N]; K], n:
     s
 }
 
+/// Square of the scaled RMS norm of the error estimate `h Σ_j w_j k_j` over the first
+/// `n_err` components (see [`error_norm_sq`]).
+#[inline(always)]
+fn error_sq<const N: usize, const K: usize>(
+    w: &[f64; K],
+    k: &[[f64; N]; K],
+    h: f64,
+    y0: &[f64; N],
+    y1: &[f64; N],
+    tol: Tolerances,
+    n_err: usize,
+) -> f64 {
+    let mut s = 0.0;
+    for n in 0..n_err {
+        let e = h * weighted_sum(w, k, n);
+        let sc = tol.atol + tol.rtol * y0[n].abs().max(y1[n].abs());
+        let r = e / sc;
+        s += r * r;
+    }
+    s / n_err as f64
+}
+
 /// Evaluates the stages with the listed (literal) indices of tableau `$tab` into the local
 /// stage array `$k`: stage `i` is `f(t + c_i h, y + h Σ_{j<i} a_ij k_j)`.
 ///
@@ -133,16 +156,32 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             // First same as last: row 6 of `a` is `b`, so the input of stage 6 is y1.
             let y1 = combine(y, h, &DP5.b[..6], &k);
             sys.rhs(mode, t + h, &y1, &mut k[6]);
-            let mut s = 0.0;
-            for n in 0..n_err {
-                let e = h * weighted_sum(&DP5_ERROR, &k, n);
-                let sc = tol.atol + tol.rtol * y[n].abs().max(y1[n].abs());
-                let r = e / sc;
-                s += r * r;
-            }
+            let err_sq = error_sq(&DP5_ERROR, &k, h, y, &y1, tol, n_err);
             work.y1 = y1;
             work.k[..7].copy_from_slice(&k);
-            (s / n_err as f64, 6)
+            (err_sq, 6)
+        }
+        Method::Tsit5 => {
+            let mut k = [work.k[0]; 7];
+            stages!(sys, mode, TSIT5, t, y, h, k; 1 2 3 4 5);
+            // First same as last, as for DP5.
+            let y1 = combine(y, h, &TSIT5.b[..6], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[6]);
+            let err_sq = error_sq(&TSIT5_ERROR, &k, h, y, &y1, tol, n_err);
+            work.y1 = y1;
+            work.k[..7].copy_from_slice(&k);
+            (err_sq, 6)
+        }
+        Method::Vern6 => {
+            let mut k = [work.k[0]; 9];
+            stages!(sys, mode, VERN6, t, y, h, k; 1 2 3 4 5 6 7);
+            // First same as last: row 8 of `a` is `b`.
+            let y1 = combine(y, h, &VERN6.b[..8], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[8]);
+            let err_sq = error_sq(&VERN6_ERROR, &k, h, y, &y1, tol, n_err);
+            work.y1 = y1;
+            work.k[..9].copy_from_slice(&k);
+            (err_sq, 8)
         }
         Method::Dop853 => {
             let mut k = [work.k[0]; 12];
@@ -204,8 +243,12 @@ pub(crate) fn finish_step<Sys: PiecewiseSmooth<N>, const N: usize>(
     work: &mut Work<N>,
 ) -> u64 {
     match method {
-        Method::Dp5 => {
+        Method::Dp5 | Method::Tsit5 => {
             work.f1 = work.k[6];
+            0
+        }
+        Method::Vern6 => {
+            work.f1 = work.k[8];
             0
         }
         Method::Dop853 | Method::Rk4 => {
@@ -261,6 +304,53 @@ pub(crate) fn dense_output<Sys: PiecewiseSmooth<N>, const N: usize>(
             p.len = 5;
             (p, 0)
         }
+        Method::Tsit5 => {
+            monomial(&mut p, y, h, &TSIT5_DENSE, &work.k);
+            (p, 0)
+        }
+        Method::Vern6 => {
+            let mut k = work.k;
+            // Stages 6 and 7 enter in the basis (k6 − k7, k7); see VERN6_DENSE_PAIR_SUMS.
+            let mut delta = [0.0; N];
+            for n in 0..N {
+                delta[n] = k[6][n] - k[7][n];
+            }
+            for s in 0..3 {
+                let stage = 9 + s;
+                let row = &VERN6_EXTRA_A[s];
+                let mut yi = *y;
+                for j in 0..stage {
+                    if j == 6 || j == 7 || row[j] == 0.0 {
+                        continue;
+                    }
+                    let hw = h * row[j];
+                    for n in 0..N {
+                        yi[n] += hw * k[j][n];
+                    }
+                }
+                let (hd, hs) = (h * row[6], h * VERN6_EXTRA_PAIR_SUMS[s]);
+                for n in 0..N {
+                    yi[n] += hd * delta[n] + hs * k[7][n];
+                }
+                sys.rhs(mode, t + VERN6_EXTRA_C[s] * h, &yi, &mut k[stage]);
+            }
+            p.alternating = false;
+            p.len = 7;
+            p.r[0] = *y;
+            for j in 0..6 {
+                for n in 0..N {
+                    let mut s = 0.0;
+                    for (i, d) in VERN6_DENSE.iter().enumerate() {
+                        if i != 6 && i != 7 && d[j] != 0.0 {
+                            s += d[j] * k[i][n];
+                        }
+                    }
+                    s += VERN6_DENSE[6][j] * delta[n] + VERN6_DENSE_PAIR_SUMS[j] * k[7][n];
+                    p.r[j + 1][n] = h * s;
+                }
+            }
+            (p, 3)
+        }
         Method::Dop853 => {
             hermite(&mut p);
             let mut k = work.k;
@@ -312,6 +402,31 @@ pub(crate) fn dense_output<Sys: PiecewiseSmooth<N>, const N: usize>(
                 }
             }
             (p, 0)
+        }
+    }
+}
+
+/// Fills `p` with the monomial form `y0 + Σ_j θ^j (h Σ_i d_{i,j−1} k_i)` of an interpolant
+/// whose weights are polynomials without constant term (Tsitouras's and Verner's).
+fn monomial<const N: usize, const D: usize, const S: usize>(
+    p: &mut Polynomial<N>,
+    y: &[f64; N],
+    h: f64,
+    d: &[[f64; D]; S],
+    k: &[[f64; N]; 16],
+) {
+    p.alternating = false;
+    p.len = D + 1;
+    p.r[0] = *y;
+    for j in 0..D {
+        for n in 0..N {
+            let mut s = 0.0;
+            for i in 0..S {
+                if d[i][j] != 0.0 {
+                    s += d[i][j] * k[i][n];
+                }
+            }
+            p.r[j + 1][n] = h * s;
         }
     }
 }
@@ -397,7 +512,9 @@ impl Controller {
         let (expo, beta, fac_min, fac_max) = match method {
             // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10. The
             // other fifth-order pair (error estimate of order 4) uses the same.
-            Method::Dp5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
+            Method::Dp5 | Method::Tsit5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
+            // Verner 6(5): an error estimate of order 5, expo1 = 1/6 − 0.75 beta.
+            Method::Vern6 => (1.0 / 6.0 - 0.04 * 0.75, 0.04, 0.2, 10.0),
             // dop853.f: expo1 = 1/8 - 0.2 beta, fac1 = 0.333, fac2 = 6; we use the PI
             // stabilisation beta = 0.04 (Hairer's default is 0), which removes most of the
             // rejections on the oscillatory free flight of the wheel-rail model.
@@ -420,10 +537,9 @@ impl Controller {
     pub fn accept(&mut self, h: f64, err_sq: f64, after_reject: bool) -> f64 {
         // log2 err² from one logarithm gives both err^(−expo) and max(err, 1e-4)^beta.
         let log2_err_sq = approx_log2(err_sq.max(1e-300));
-        let ratio = approx_exp2(
-            self.log2_safety - self.half_expo * log2_err_sq + self.beta_log2_err_old,
-        )
-        .clamp(self.fac_min, self.fac_max);
+        let ratio =
+            approx_exp2(self.log2_safety - self.half_expo * log2_err_sq + self.beta_log2_err_old)
+                .clamp(self.fac_min, self.fac_max);
         self.beta_log2_err_old = self.half_beta * log2_err_sq.max(2.0 * LOG2_1E_MINUS_4);
         let h_new = h * ratio;
         if after_reject { h_new.min(h) } else { h_new }

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use wheelrail::analysis::PeriodicityOptions;
 use wheelrail::model::{self, PhysicalInputs, SpeedMapping};
-use wheelrail::run::RunSpec;
+use wheelrail::run::{RunSpec, SettleOptions};
 use wheelrail::section::{PlaneDirection, SectionSpec};
 use wheelrail::{ContactLaw, Method, Param, SolverOptions, Tolerances, WheelRailParams};
 
@@ -89,6 +89,16 @@ pub struct RunArgs {
     /// Interior dense-output samples per step for event detection [default: 0].
     #[arg(long = "interior-samples", value_name = "N")]
     pub interior_samples: Option<usize>,
+    /// End the transient early once the stroboscopic points repeat to the periodicity
+    /// tolerance over a window (after a minimum transient).
+    #[arg(long)]
+    pub settle: bool,
+    /// Window of `--settle`, in forcing periods [default: 32].
+    #[arg(long = "settle-window", value_name = "N")]
+    pub settle_window: Option<u64>,
+    /// Periods always integrated before `--settle` may end the transient [default: 100].
+    #[arg(long = "settle-min", value_name = "N")]
+    pub settle_min: Option<u64>,
 }
 
 /// The `[params]` table: any subset of the parameters.
@@ -154,6 +164,9 @@ pub struct ConfigFile {
     n_max: Option<usize>,
     max_steps: Option<u64>,
     interior_samples: Option<usize>,
+    settle: Option<bool>,
+    settle_window: Option<u64>,
+    settle_min: Option<u64>,
     params: Option<ParamsTable>,
     physical: Option<PhysicalInputs>,
 }
@@ -354,6 +367,19 @@ pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
     if periodicity.n_max == 0 {
         bail!("`n-max` must be >= 1");
     }
+    let settle = (run.settle || file.settle == Some(true)).then(|| {
+        let default = SettleOptions::default();
+        SettleOptions {
+            min_transient: run
+                .settle_min
+                .or(file.settle_min)
+                .unwrap_or(default.min_transient),
+            window: run
+                .settle_window
+                .or(file.settle_window)
+                .unwrap_or(default.window),
+        }
+    });
     let spec = RunSpec {
         params,
         contact,
@@ -364,6 +390,7 @@ pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
         sample_dt: None,
         initial,
         periodicity,
+        settle,
     };
     spec.validate()?;
     Ok(Resolved {

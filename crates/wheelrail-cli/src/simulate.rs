@@ -367,6 +367,7 @@ pub fn run_record(resolved: &Resolved, out: &RunOutput, elapsed: f64) -> serde_j
         "spec": resolved.spec,
         "forcing_period": out.period,
         "record_start": out.record_start,
+        "transient_used": out.transient_used,
         "stats": out.stats,
         "impacts_recorded": out.impacts.len(),
         "section_points": out.section.len(),
@@ -409,8 +410,8 @@ fn print_summary(
     );
     println!(
         "  integrated {} forcing periods ({} transient + {} recorded) in {:.3} s: {} steps ({} rejected), {} f-evals, {} switches, {} resets",
-        s.transient_periods + s.record_periods,
-        s.transient_periods,
+        out.transient_used + s.record_periods,
+        out.transient_used,
         s.record_periods,
         elapsed,
         st.accepted_steps,

@@ -66,7 +66,7 @@ pub struct SweepArgs {
 /// Columns of sweep.csv.
 pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
 /// Columns of summary.csv.
-pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2";
+pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used";
 
 /// Names of the columns of a section row, in order.
 pub const COLUMNS: [&str; 6] = ["t", "phase", "x1", "v1", "x2", "v2"];
@@ -277,7 +277,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                         .fold((f64::NAN, f64::NAN), |(a, b), &v| (a.min(v), b.max(v)));
                     writeln!(
                         w,
-                        "{},{},{},{},{},{},{},{},{},{},{},{}",
+                        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         r.value,
                         per.impacts_per_period,
                         per.p,
@@ -297,12 +297,13 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                         s[0],
                         s[1],
                         s[2],
-                        s[3]
+                        s[3],
+                        d.transient_used
                     )?;
                 }
                 Err(_) => writeln!(
                     w,
-                    "{},,0,0,failed,,,,{},{},{},{}",
+                    "{},,0,0,failed,,,,{},{},{},{},",
                     r.value, s[0], s[1], s[2], s[3]
                 )?,
             }
@@ -403,6 +404,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             "points_periodic": periodic,
             "points_aperiodic": results.len() - periodic - failed,
             "points_failed": failed,
+            "transient_periods_used": results.iter().filter_map(|r| r.outcome.as_ref().ok().map(|d| d.transient_used)).sum::<u64>(),
             "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
             "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
             "files": ["sweep.csv", "summary.csv", "run.json", "points/"],

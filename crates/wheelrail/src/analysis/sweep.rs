@@ -65,6 +65,11 @@ pub struct PointData {
     pub stats: Stats,
     /// Fraction of the recorded time in contact.
     pub contact_fraction: f64,
+    /// Forcing periods of transient integrated (fewer than the specification's with early
+    /// exit on settled motion, [`crate::run::SettleOptions`]; 0 in journals written before
+    /// this field existed).
+    #[serde(default)]
+    pub transient_used: u64,
 }
 
 /// A section point as stored in sweep results: t, phase and the state.
@@ -215,6 +220,7 @@ impl SweepSpec {
                 final_state: out.final_state,
                 stats: out.stats,
                 contact_fraction: out.contact_fraction,
+                transient_used: out.transient_used,
             })
             .map_err(|e| e.to_string());
         PointResult {

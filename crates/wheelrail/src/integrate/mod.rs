@@ -283,7 +283,7 @@ pub enum Flow {
 pub enum StopReason {
     /// The end time was reached.
     Reached,
-    /// The observer asked to stop at a crossing.
+    /// The observer asked to stop, at a crossing or after a step.
     Observer,
 }
 
@@ -294,6 +294,13 @@ pub trait Observer<const N: usize, M> {
     /// A located crossing, after the segment that ends at it.
     fn on_crossing(&mut self, _crossing: &Crossing<N, M>) -> Flow {
         Flow::Continue
+    }
+    /// Asked after every accepted step: `true` ends [`Solver::integrate_to`] there with
+    /// [`StopReason::Observer`], at the end of the step, without cutting it (so the
+    /// trajectory so far is the one an uninterrupted integration computes).
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        false
     }
 }
 

@@ -437,6 +437,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             self.last_rejected = false;
             match self.process_step(t1, h, h_next, observer)? {
                 Some(reason) => return Ok(reason),
+                None if observer.stop_requested() => return Ok(StopReason::Observer),
                 None => continue,
             }
         }

@@ -1,6 +1,9 @@
 //! Butcher tableau identities and order conditions (HNW I, §II.2; scipy's tests check the
 //! same identities on its tableaux).
 
+// Index loops mirror the component-wise formulas.
+#![allow(clippy::needless_range_loop)]
+
 use wheelrail::integrate::tableau::{
     DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_DENSE,
     DP5_ERROR, QUINTIC_HERMITE, RK4, TSIT5, TSIT5_DENSE, TSIT5_ERROR, Tableau, VERN6, VERN6_DENSE,

@@ -38,6 +38,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=int, default=351)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--settle-args", default="", help="extra options, e.g. '--settle-min 200'")
     ap.add_argument("--binary", default=os.path.join(os.path.dirname(__file__), "..",
                                                    "target", "release", "wheelrail"))
     a = ap.parse_args()
@@ -46,7 +47,7 @@ def main():
     with tempfile.TemporaryDirectory() as d:
         t_full, full, used_full = sweep(a.binary, os.path.join(d, "full"), a.points, a.threads, [])
         t_early, early, used_early = sweep(a.binary, os.path.join(d, "early"), a.points,
-                                           a.threads, ["--settle"])
+                                           a.threads, ["--settle"] + a.settle_args.split())
     differ = sorted(k for k in full if full[k] != early.get(k))
     n = len(full)
     print(f"Fig 9 sweep, {a.points} points up and down ({n} runs), 300 + 150 periods, "

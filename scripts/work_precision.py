@@ -189,8 +189,10 @@ def plot(rows, outdir):
     ax.set_ylabel("error of the impact point after 20 periods")
     ax.set_title("Wheel-rail impact map, paper preset, ω = 1.15\n"
                  "rtol 1e-6 … 1e-12 (atol = rtol·1e-3); one core")
+    from matplotlib.ticker import NullFormatter
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.grid(True, which="major", alpha=0.4)
-    ax.legend(fontsize=8, ncol=2, loc="lower left")
+    ax.legend(fontsize=8, ncol=2, loc="upper right")
     fig.tight_layout()
     tmp = os.path.join(outdir, "work_precision.tmp.png")
     fig.savefig(tmp)

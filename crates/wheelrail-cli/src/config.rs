@@ -302,7 +302,7 @@ pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
         .method
         .as_deref()
         .or(file.method.as_deref())
-        .unwrap_or("dp5");
+        .unwrap_or(Method::default().name());
     let method = Method::parse(method_name)
         .ok_or_else(|| anyhow!("unknown method `{method_name}`; known: dp5, dop853, rk4"))?;
     let tol = Tolerances::new(

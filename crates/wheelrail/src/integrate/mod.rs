@@ -38,9 +38,11 @@ use serde::Serialize;
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Dormand-Prince 5(4) with Shampine's fourth-order dense output (Hairer's DOPRI5).
-    #[default]
     Dp5,
-    /// Dormand-Prince 8(5,3) with its seventh-order dense output (Hairer's DOP853).
+    /// Dormand-Prince 8(5,3) with its seventh-order dense output (Hairer's DOP853), the
+    /// default: on the wheel-rail impact map it is the fastest method at equal error from
+    /// rtol 1e-6 to 1e-12 (BENCHMARKS.md, work-precision diagram).
+    #[default]
     Dop853,
     /// Tsitouras 5(4) (2011), seven stages with first-same-as-last, with his fourth-order
     /// dense output.
@@ -147,7 +149,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
-            method: Method::Dp5,
+            method: Method::Dop853,
             tol: Tolerances::default(),
             h_max: f64::INFINITY,
             h_init: None,

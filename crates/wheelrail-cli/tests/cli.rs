@@ -62,7 +62,7 @@ fn simulate_writes_all_files() {
     );
     let run: serde_json::Value = serde_json::from_str(&read(&dir.join("run.json"))).unwrap();
     assert_eq!(run["spec"]["params"]["omega"], 1.15);
-    assert_eq!(run["spec"]["solver"]["method"], "dp5");
+    assert_eq!(run["spec"]["solver"]["method"], "dop853");
     assert!(run["stats"]["accepted_steps"].as_u64().unwrap() > 0);
     assert!(run["version"].is_string());
     // No temporary files are left behind.

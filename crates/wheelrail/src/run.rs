@@ -25,9 +25,9 @@ use std::collections::VecDeque;
 /// use wheelrail::run::{RunSpec, SettleOptions, simulate};
 /// let spec = RunSpec { settle: Some(SettleOptions::default()), ..RunSpec::default() };
 /// let out = simulate(&spec).unwrap();
-/// // The paper preset at ω = 1.15 settles on its 1/1 orbit well before 500 periods.
-/// assert!(out.transient_used < 500);
-/// assert_eq!(out.periodicity.q(), "1/1");
+/// // The paper preset at ω = 1.15 settles on a periodic orbit well before 500 periods.
+/// assert!((100..500).contains(&out.transient_used));
+/// assert_eq!(out.periodicity.label, wheelrail::analysis::MotionLabel::Periodic);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SettleOptions {

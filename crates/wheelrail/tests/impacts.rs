@@ -182,7 +182,13 @@ impl PiecewiseSmooth<1> for BlowUp {
 #[test]
 fn guards_give_typed_errors() {
     // Blow-up: step size underflow or non-finite state near t = 1, never a hang or NaN.
-    let mut s = Solver::new(&BlowUp, 0.0, [1.0], SolverOptions::default()).unwrap();
+    // (DP5, as when this test was written; the default DOP853 stops at 1 + 8e-11, inside
+    // its rtol 1e-9 of the blow-up time.)
+    let dp5 = SolverOptions {
+        method: wheelrail::Method::Dp5,
+        ..SolverOptions::default()
+    };
+    let mut s = Solver::new(&BlowUp, 0.0, [1.0], dp5).unwrap();
     match s.integrate_to(2.0, &mut ()).unwrap_err() {
         IntegrationError::StepSizeUnderflow { t, .. } | IntegrationError::NonFinite { t, .. } => {
             assert!(t > 0.99 && t <= 1.0, "t = {t}")

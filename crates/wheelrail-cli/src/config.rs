@@ -15,7 +15,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use wheelrail::model::{self, PhysicalInputs, SpeedMapping};
-use wheelrail::run::RunSpec;
+use wheelrail::run::{RunSpec, SettleOptions};
 use wheelrail::section::{PlaneDirection, SectionSpec};
 use wheelrail::{ContactLaw, Method, Param, Tolerances, WheelRailParams};
 
@@ -158,6 +158,16 @@ pub struct RunArgs {
         value_parser = parse_whole::<usize>
     )]
     pub interior_samples: Option<usize>,
+    /// End the transient early once the stroboscopic points repeat to the periodicity
+    /// tolerance over a window (after a minimum transient).
+    #[arg(long)]
+    pub settle: bool,
+    /// Window of `--settle`, in forcing periods [default: 32].
+    #[arg(long = "settle-window", value_name = "N")]
+    pub settle_window: Option<u64>,
+    /// Periods always integrated before `--settle` may end the transient [default: 100].
+    #[arg(long = "settle-min", value_name = "N")]
+    pub settle_min: Option<u64>,
 }
 
 /// The `[params]` table: any subset of the parameters.
@@ -228,6 +238,9 @@ pub struct ConfigFile {
     max_steps: Option<u64>,
     #[serde(default, deserialize_with = "whole_opt")]
     interior_samples: Option<usize>,
+    settle: Option<bool>,
+    settle_window: Option<u64>,
+    settle_min: Option<u64>,
     params: Option<ParamsTable>,
     physical: Option<PhysicalInputs>,
     /// The recorded run a `run.json` file gives back (not a TOML key).
@@ -532,8 +545,12 @@ pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
         spec.contact = ContactLaw::parse(name)?;
     }
     if let Some(name) = run.method.as_deref().or(file.method.as_deref()) {
-        spec.solver.method = Method::parse(name)
-            .ok_or_else(|| anyhow!("unknown method `{name}`; known: dp5, dop853, rk4"))?;
+        spec.solver.method = Method::parse(name).ok_or_else(|| {
+            anyhow!(
+                "unknown method `{name}`; known: {}",
+                Method::ALL.map(|m| m.name()).join(", ")
+            )
+        })?;
     }
     spec.solver.tol = Tolerances::new(
         run.rtol.or(file.rtol).unwrap_or(spec.solver.tol.rtol),
@@ -565,6 +582,19 @@ pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
     }
     if let Some(n) = run.record.or(file.record) {
         spec.record_periods = n;
+    }
+    if run.settle || file.settle == Some(true) {
+        let default = spec.settle.unwrap_or_default();
+        spec.settle = Some(SettleOptions {
+            min_transient: run
+                .settle_min
+                .or(file.settle_min)
+                .unwrap_or(default.min_transient),
+            window: run
+                .settle_window
+                .or(file.settle_window)
+                .unwrap_or(default.window),
+        });
     }
     // The time series is the command's business (`simulate --dt`).
     spec.sample_dt = None;

@@ -74,11 +74,13 @@ fn max_abs<const N: usize>(a: &[[f64; N]; N]) -> f64 {
 
 /// A state on the paper preset's 1/1 orbit at ω = 1.15 (the end of a run from rest).
 fn wheel_rail_on_orbit() -> (WheelRail, [f64; 4]) {
-    let spec = RunSpec {
+    // DP5 at rtol 1e-9 from rest reaches the 1/1 orbit (DOP853 reaches the coexisting 2/2).
+    let mut spec = RunSpec {
         transient_periods: 400,
-        record_periods: 2,
+        record_periods: 10,
         ..RunSpec::default()
     };
+    spec.solver.method = Method::Dp5;
     let out = simulate(&spec).unwrap();
     assert_eq!(
         out.periodicity.q(),

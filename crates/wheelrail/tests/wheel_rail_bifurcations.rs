@@ -30,7 +30,7 @@ fn map() -> MapOptions {
     }
 }
 
-/// The final state of a run, and its q.
+/// The final state of a DP5 run from rest at tolerance `rtol`, and its q.
 fn settle(params: WheelRailParams, rtol: f64, periods: u64) -> ([f64; 4], String) {
     let mut spec = RunSpec {
         params,
@@ -38,6 +38,7 @@ fn settle(params: WheelRailParams, rtol: f64, periods: u64) -> ([f64; 4], String
         record_periods: 40,
         ..RunSpec::default()
     };
+    spec.solver.method = Method::Dp5;
     spec.solver.tol = Tolerances {
         rtol,
         atol: rtol * 1e-3,

@@ -39,10 +39,18 @@ use serde::Serialize;
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Dormand-Prince 5(4) with Shampine's fourth-order dense output (Hairer's DOPRI5).
-    #[default]
     Dp5,
-    /// Dormand-Prince 8(5,3) with its seventh-order dense output (Hairer's DOP853).
+    /// Dormand-Prince 8(5,3) with its seventh-order dense output (Hairer's DOP853), the
+    /// default: on the wheel-rail impact map it is the fastest method at equal error from
+    /// rtol 1e-6 to 1e-12 (BENCHMARKS.md, work-precision diagram).
+    #[default]
     Dop853,
+    /// Tsitouras 5(4) (2011), seven stages with first-same-as-last, with his fourth-order
+    /// dense output.
+    Tsit5,
+    /// Verner's 6(5) pair (2010), nine stages with first-same-as-last, with his
+    /// sixth-order dense output (three more stages, evaluated only when needed).
+    Vern6,
     /// Classical RK4 with step doubling (error = (y_{h/2,h/2} − y_h)/15), the paper's
     /// "fourth-order Runge-Kutta with variable step size"; dense output by quintic Hermite
     /// interpolation through the start, the half step and the end (fourth order).
@@ -51,7 +59,13 @@ pub enum Method {
 
 impl Method {
     /// All methods, in the order they are documented.
-    pub const ALL: [Method; 3] = [Method::Dp5, Method::Dop853, Method::Rk4];
+    pub const ALL: [Method; 5] = [
+        Method::Dp5,
+        Method::Dop853,
+        Method::Rk4,
+        Method::Tsit5,
+        Method::Vern6,
+    ];
 
     /// The name used on the command line and in files.
     pub fn name(self) -> &'static str {
@@ -59,10 +73,12 @@ impl Method {
             Method::Dp5 => "dp5",
             Method::Dop853 => "dop853",
             Method::Rk4 => "rk4",
+            Method::Tsit5 => "tsit5",
+            Method::Vern6 => "vern6",
         }
     }
 
-    /// Parses a method name (`dp5`, `dop853`, `rk4`).
+    /// Parses a method name (`dp5`, `dop853`, `rk4`, `tsit5`, `vern6`).
     pub fn parse(name: &str) -> Option<Method> {
         Method::ALL.into_iter().find(|m| m.name() == name)
     }
@@ -70,7 +86,8 @@ impl Method {
     /// Order of the propagated solution.
     pub fn order(self) -> u32 {
         match self {
-            Method::Dp5 => 5,
+            Method::Dp5 | Method::Tsit5 => 5,
+            Method::Vern6 => 6,
             Method::Dop853 => 8,
             Method::Rk4 => 4,
         }
@@ -79,7 +96,8 @@ impl Method {
     /// Order of the dense output (the observed order of interpolated values).
     pub fn dense_order(self) -> u32 {
         match self {
-            Method::Dp5 => 4,
+            Method::Dp5 | Method::Tsit5 => 4,
+            Method::Vern6 => 6,
             Method::Dop853 => 7,
             Method::Rk4 => 4,
         }
@@ -132,7 +150,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
-            method: Method::Dp5,
+            method: Method::Dop853,
             tol: Tolerances::default(),
             h_max: f64::INFINITY,
             h_init: None,
@@ -268,7 +286,7 @@ pub enum Flow {
 pub enum StopReason {
     /// The end time was reached.
     Reached,
-    /// The observer asked to stop at a crossing.
+    /// The observer asked to stop, at a crossing or after a step.
     Observer,
 }
 
@@ -279,6 +297,13 @@ pub trait Observer<const N: usize, M> {
     /// A located crossing, after the segment that ends at it.
     fn on_crossing(&mut self, _crossing: &Crossing<N, M>) -> Flow {
         Flow::Continue
+    }
+    /// Asked after every accepted step: `true` ends [`Solver::integrate_to`] there with
+    /// [`StopReason::Observer`], at the end of the step, without cutting it (so the
+    /// trajectory so far is the one an uninterrupted integration computes).
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        false
     }
 }
 

@@ -5,7 +5,8 @@ use super::Method;
 use super::dense::{MAX_COEFFS, Polynomial};
 use super::tableau::{
     DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_DENSE,
-    DP5_ERROR, QUINTIC_HERMITE, RK4, Tableau,
+    DP5_ERROR, QUINTIC_HERMITE, RK4, TSIT5, TSIT5_DENSE, TSIT5_ERROR, VERN6, VERN6_DENSE,
+    VERN6_DENSE_PAIR_SUMS, VERN6_ERROR, VERN6_EXTRA_A, VERN6_EXTRA_C, VERN6_EXTRA_PAIR_SUMS,
 };
 use crate::error::Tolerances;
 use crate::system::PiecewiseSmooth;
@@ -36,10 +37,11 @@ impl<const N: usize> Work<N> {
     }
 }
 
-/// Scaled RMS norm of the first `n` components of `e`, with scale
-/// `atol + rtol * max(|y0|, |y1|)`.
-#[inline]
-fn error_norm<const N: usize>(
+/// Square of the scaled RMS norm of the first `n` components of `e`, with scale
+/// `atol + rtol * max(|y0|, |y1|)` (HNW I, §II.4). The controller works with the square,
+/// so no square root is taken.
+#[inline(always)]
+fn error_norm_sq<const N: usize>(
     e: &[f64; N],
     y0: &[f64; N],
     y1: &[f64; N],
@@ -52,58 +54,90 @@ fn error_norm<const N: usize>(
         let r = e[i] / sc;
         s += r * r;
     }
-    (s / n as f64).sqrt()
+    s / n as f64
 }
 
-/// Stages `1..S` of tableau `tab` for a step of size `h` from `(t, y)`, reading and
-/// writing `k` (whose first `S` rows are used); `k[0]` must hold `f(t, y)`.
+/// `y + h Σ_j w_j k_j` over the non-zero weights, in the order of `j`.
+///
+/// Every caller passes a row of a constant tableau with a literal length, so after
+/// inlining the loops unroll and the zero tests fold away: the sparse tableaux (DOP853's
+/// rows have up to four zeros) cost only their non-zero entries. Skipping a zero weight
+/// leaves the sum unchanged bit for bit.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn stages<Sys: PiecewiseSmooth<N>, const N: usize, const S: usize>(
-    sys: &Sys,
-    mode: Sys::Mode,
-    tab: &Tableau<S>,
-    t: f64,
+fn combine<const N: usize, const K: usize>(
     y: &[f64; N],
     h: f64,
-    k: &mut [[f64; N]; 16],
-) {
-    for i in 1..S {
-        let mut yi = *y;
-        // No test for zero coefficients: a multiply is cheaper than a branch here.
-        for j in 0..i {
-            let ha = h * tab.a[i][j];
-            for n in 0..N {
-                yi[n] += ha * k[j][n];
-            }
-        }
-        let mut ki = [0.0; N];
-        sys.rhs(mode, t + tab.c[i] * h, &yi, &mut ki);
-        k[i] = ki;
-    }
-}
-
-/// `y + h Σ w_j k_j`.
-#[inline(always)]
-fn combine<const N: usize, const S: usize>(
-    y: &[f64; N],
-    h: f64,
-    w: &[f64; S],
-    k: &[[f64; N]; 16],
+    w: &[f64],
+    k: &[[f64; N]; K],
 ) -> [f64; N] {
     let mut out = *y;
-    for j in 0..S {
-        let hb = h * w[j];
+    for (j, &wj) in w.iter().enumerate() {
+        if wj == 0.0 {
+            continue;
+        }
+        let hw = h * wj;
         for n in 0..N {
-            out[n] += hb * k[j][n];
+            out[n] += hw * k[j][n];
         }
     }
     out
 }
 
-/// Attempts one step; fills `work.y1` and returns the scaled error norm and the number of
-/// vector-field evaluations spent. `work.k[0]` must hold `f(t, y)`.
+/// `Σ_j w_j k_j[n]` over the non-zero weights (see [`combine`]).
+#[inline(always)]
+fn weighted_sum<const N: usize, const K: usize>(w: &[f64], k: &[[f64; N]; K], n: usize) -> f64 {
+    let mut s = 0.0;
+    for (j, &wj) in w.iter().enumerate() {
+        if wj != 0.0 {
+            s += wj * k[j][n];
+        }
+    }
+    s
+}
+
+/// Square of the scaled RMS norm of the error estimate `h Σ_j w_j k_j` over the first
+/// `n_err` components (see [`error_norm_sq`]).
+#[inline(always)]
+fn error_sq<const N: usize, const K: usize>(
+    w: &[f64; K],
+    k: &[[f64; N]; K],
+    h: f64,
+    y0: &[f64; N],
+    y1: &[f64; N],
+    tol: Tolerances,
+    n_err: usize,
+) -> f64 {
+    let mut s = 0.0;
+    for n in 0..n_err {
+        let e = h * weighted_sum(w, k, n);
+        let sc = tol.atol + tol.rtol * y0[n].abs().max(y1[n].abs());
+        let r = e / sc;
+        s += r * r;
+    }
+    s / n_err as f64
+}
+
+/// Evaluates the stages with the listed (literal) indices of tableau `$tab` into the local
+/// stage array `$k`: stage `i` is `f(t + c_i h, y + h Σ_{j<i} a_ij k_j)`.
+///
+/// The stage loop is unrolled by the macro, with the stages in a local array rather than
+/// in the solver's work space: for small states they then stay in registers, and no stage
+/// is written as scalars and read back at once as wider vector loads, which stalls on
+/// store forwarding.
+macro_rules! stages {
+    ($sys:expr, $mode:expr, $tab:expr, $t:expr, $y:expr, $h:expr, $k:expr; $($i:literal)+) => {
+        $(
+            let yi = combine($y, $h, &$tab.a[$i][..$i], &$k);
+            $sys.rhs($mode, $t + $tab.c[$i] * $h, &yi, &mut $k[$i]);
+        )+
+    };
+}
+
+/// Attempts one step; fills `work.y1` and `work.k` and returns the square of the scaled
+/// error norm and the number of vector-field evaluations spent. `work.k[0]` must hold
+/// `f(t, y)`.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     method: Method,
     sys: &Sys,
@@ -114,68 +148,88 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     tol: Tolerances,
     work: &mut Work<N>,
 ) -> (f64, u64) {
+    let n_err = sys.error_components();
     match method {
         Method::Dp5 => {
-            // Stages 1..=6; stage 6 is evaluated at y1 (first same as last).
-            stages(sys, mode, &DP5, t, y, h, &mut work.k);
-            work.y1 = combine(y, h, &DP5.b, &work.k);
-            let mut e = [0.0; N];
-            for n in 0..N {
-                let mut s = 0.0;
-                for j in 0..7 {
-                    s += DP5_ERROR[j] * work.k[j][n];
-                }
-                e[n] = h * s;
-            }
-            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 6)
+            let mut k = [work.k[0]; 7];
+            stages!(sys, mode, DP5, t, y, h, k; 1 2 3 4 5);
+            // First same as last: row 6 of `a` is `b`, so the input of stage 6 is y1.
+            let y1 = combine(y, h, &DP5.b[..6], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[6]);
+            let err_sq = error_sq(&DP5_ERROR, &k, h, y, &y1, tol, n_err);
+            work.y1 = y1;
+            work.k[..7].copy_from_slice(&k);
+            (err_sq, 6)
+        }
+        Method::Tsit5 => {
+            let mut k = [work.k[0]; 7];
+            stages!(sys, mode, TSIT5, t, y, h, k; 1 2 3 4 5);
+            // First same as last, as for DP5.
+            let y1 = combine(y, h, &TSIT5.b[..6], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[6]);
+            let err_sq = error_sq(&TSIT5_ERROR, &k, h, y, &y1, tol, n_err);
+            work.y1 = y1;
+            work.k[..7].copy_from_slice(&k);
+            (err_sq, 6)
+        }
+        Method::Vern6 => {
+            let mut k = [work.k[0]; 9];
+            stages!(sys, mode, VERN6, t, y, h, k; 1 2 3 4 5 6 7);
+            // First same as last: row 8 of `a` is `b`.
+            let y1 = combine(y, h, &VERN6.b[..8], &k);
+            sys.rhs(mode, t + h, &y1, &mut k[8]);
+            let err_sq = error_sq(&VERN6_ERROR, &k, h, y, &y1, tol, n_err);
+            work.y1 = y1;
+            work.k[..9].copy_from_slice(&k);
+            (err_sq, 8)
         }
         Method::Dop853 => {
-            stages(sys, mode, &DOP853, t, y, h, &mut work.k);
-            work.y1 = combine(y, h, &DOP853.b, &work.k);
-            // Hairer's combined estimate: |h| err5² / sqrt(err5² + 0.01 err3²), scaled RMS.
+            let mut k = [work.k[0]; 12];
+            stages!(sys, mode, DOP853, t, y, h, k; 1 2 3 4 5 6 7 8 9 10 11);
+            let y1 = combine(y, h, &DOP853.b, &k);
+            // Hairer's combined estimate |h| err5² / sqrt(err5² + 0.01 err3²) (scaled RMS),
+            // squared.
             let (mut e5, mut e3) = (0.0, 0.0);
-            let n_err = sys.error_components();
             for n in 0..n_err {
-                let sc = tol.atol + tol.rtol * y[n].abs().max(work.y1[n].abs());
-                let (mut s5, mut s3) = (0.0, 0.0);
-                for j in 0..12 {
-                    s5 += DOP853_E5[j] * work.k[j][n];
-                    s3 += DOP853_E3[j] * work.k[j][n];
-                }
-                e5 += (s5 / sc) * (s5 / sc);
-                e3 += (s3 / sc) * (s3 / sc);
+                let sc = tol.atol + tol.rtol * y[n].abs().max(y1[n].abs());
+                let s5 = weighted_sum(&DOP853_E5, &k, n) / sc;
+                let s3 = weighted_sum(&DOP853_E3, &k, n) / sc;
+                e5 += s5 * s5;
+                e3 += s3 * s3;
             }
             let deno = e5 + 0.01 * e3;
-            let err = if deno > 0.0 {
-                h.abs() * e5 / (deno * n_err as f64).sqrt()
+            let err_sq = if deno > 0.0 {
+                h * h * e5 * e5 / (deno * n_err as f64)
             } else {
                 0.0
             };
-            (err, 11)
+            work.y1 = y1;
+            work.k[..12].copy_from_slice(&k);
+            (err_sq, 11)
         }
         Method::Rk4 => {
             // One full step.
-            let mut full = [[0.0; N]; 16];
-            full[0] = work.k[0];
-            stages(sys, mode, &RK4, t, y, h, &mut full);
+            let mut full = [work.k[0]; 4];
+            stages!(sys, mode, RK4, t, y, h, full; 1 2 3);
             let w = combine(y, h, &RK4.b, &full);
             // Two half steps; the first keeps its stages in `work.k`.
             let hh = 0.5 * h;
-            stages(sys, mode, &RK4, t, y, hh, &mut work.k);
-            work.y_half = combine(y, hh, &RK4.b, &work.k);
-            let mut fh = [0.0; N];
-            sys.rhs(mode, t + hh, &work.y_half, &mut fh);
-            work.f_half = fh;
-            let mut second = [[0.0; N]; 16];
-            second[0] = fh;
-            let yh = work.y_half;
-            stages(sys, mode, &RK4, t + hh, &yh, hh, &mut second);
-            work.y1 = combine(&yh, hh, &RK4.b, &second);
+            let mut first = [work.k[0]; 4];
+            stages!(sys, mode, RK4, t, y, hh, first; 1 2 3);
+            let y_half = combine(y, hh, &RK4.b, &first);
+            let mut second = [[0.0; N]; 4];
+            sys.rhs(mode, t + hh, &y_half, &mut second[0]);
+            stages!(sys, mode, RK4, t + hh, &y_half, hh, second; 1 2 3);
+            let y1 = combine(&y_half, hh, &RK4.b, &second);
             let mut e = [0.0; N];
             for n in 0..N {
-                e[n] = (work.y1[n] - w[n]) / 15.0;
+                e[n] = (y1[n] - w[n]) / 15.0;
             }
-            (error_norm(&e, y, &work.y1, tol, sys.error_components()), 10)
+            work.k[..4].copy_from_slice(&first);
+            work.y_half = y_half;
+            work.f_half = second[0];
+            work.y1 = y1;
+            (error_norm_sq(&e, y, &y1, tol, n_err), 10)
         }
     }
 }
@@ -189,8 +243,12 @@ pub(crate) fn finish_step<Sys: PiecewiseSmooth<N>, const N: usize>(
     work: &mut Work<N>,
 ) -> u64 {
     match method {
-        Method::Dp5 => {
+        Method::Dp5 | Method::Tsit5 => {
             work.f1 = work.k[6];
+            0
+        }
+        Method::Vern6 => {
+            work.f1 = work.k[8];
             0
         }
         Method::Dop853 | Method::Rk4 => {
@@ -245,6 +303,53 @@ pub(crate) fn dense_output<Sys: PiecewiseSmooth<N>, const N: usize>(
             }
             p.len = 5;
             (p, 0)
+        }
+        Method::Tsit5 => {
+            monomial(&mut p, y, h, &TSIT5_DENSE, &work.k);
+            (p, 0)
+        }
+        Method::Vern6 => {
+            let mut k = work.k;
+            // Stages 6 and 7 enter in the basis (k6 − k7, k7); see VERN6_DENSE_PAIR_SUMS.
+            let mut delta = [0.0; N];
+            for n in 0..N {
+                delta[n] = k[6][n] - k[7][n];
+            }
+            for s in 0..3 {
+                let stage = 9 + s;
+                let row = &VERN6_EXTRA_A[s];
+                let mut yi = *y;
+                for j in 0..stage {
+                    if j == 6 || j == 7 || row[j] == 0.0 {
+                        continue;
+                    }
+                    let hw = h * row[j];
+                    for n in 0..N {
+                        yi[n] += hw * k[j][n];
+                    }
+                }
+                let (hd, hs) = (h * row[6], h * VERN6_EXTRA_PAIR_SUMS[s]);
+                for n in 0..N {
+                    yi[n] += hd * delta[n] + hs * k[7][n];
+                }
+                sys.rhs(mode, t + VERN6_EXTRA_C[s] * h, &yi, &mut k[stage]);
+            }
+            p.alternating = false;
+            p.len = 7;
+            p.r[0] = *y;
+            for j in 0..6 {
+                for n in 0..N {
+                    let mut s = 0.0;
+                    for (i, d) in VERN6_DENSE.iter().enumerate() {
+                        if i != 6 && i != 7 && d[j] != 0.0 {
+                            s += d[j] * k[i][n];
+                        }
+                    }
+                    s += VERN6_DENSE[6][j] * delta[n] + VERN6_DENSE_PAIR_SUMS[j] * k[7][n];
+                    p.r[j + 1][n] = h * s;
+                }
+            }
+            (p, 3)
         }
         Method::Dop853 => {
             hermite(&mut p);
@@ -301,6 +406,31 @@ pub(crate) fn dense_output<Sys: PiecewiseSmooth<N>, const N: usize>(
     }
 }
 
+/// Fills `p` with the monomial form `y0 + Σ_j θ^j (h Σ_i d_{i,j−1} k_i)` of an interpolant
+/// whose weights are polynomials without constant term (Tsitouras's and Verner's).
+fn monomial<const N: usize, const D: usize, const S: usize>(
+    p: &mut Polynomial<N>,
+    y: &[f64; N],
+    h: f64,
+    d: &[[f64; D]; S],
+    k: &[[f64; N]; 16],
+) {
+    p.alternating = false;
+    p.len = D + 1;
+    p.r[0] = *y;
+    for j in 0..D {
+        for n in 0..N {
+            let mut s = 0.0;
+            for i in 0..S {
+                if d[i][j] != 0.0 {
+                    s += d[i][j] * k[i][n];
+                }
+            }
+            p.r[j + 1][n] = h * s;
+        }
+    }
+}
+
 fn scale<const N: usize>(h: f64, v: &[f64; N]) -> [f64; N] {
     let mut out = *v;
     for x in out.iter_mut() {
@@ -312,24 +442,33 @@ fn scale<const N: usize>(h: f64, v: &[f64; N]) -> [f64; N] {
 /// log2(1e-4), the floor of the previous error in the PI controller.
 const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
 
-/// log2(x) for finite x > 0, to about 1e-4 absolute. The step-size controller needs its
-/// factor err^(1/(q+1)) only to a few digits (it multiplies it by a safety factor of 0.9),
-/// and libm's `pow` costs as much as one evaluation of the wheel-rail vector field.
-#[inline]
+/// log2(x) for finite x > 0, to about 4e-6 absolute, without a division. The step-size
+/// controller needs its factor err^(−1/(q+1)) only to a few digits (it multiplies it by a
+/// safety factor of 0.9), and libm's `log2` and `pow` each cost as much as an evaluation
+/// of the wheel-rail vector field.
+#[inline(always)]
 fn approx_log2(x: f64) -> f64 {
     let bits = x.to_bits();
-    let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    // Mantissa m in [1, 2).
-    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    // log2(m) on [1, 2) through u = (m − 1)/(m + 1): log2 m = (2/ln 2)(u + u³/3 + u⁵/5 + u⁷/7).
-    let u = (m - 1.0) / (m + 1.0);
-    let u2 = u * u;
-    let series = u * (2.0 + u2 * (2.0 / 3.0 + u2 * (2.0 / 5.0 + u2 * (2.0 / 7.0))));
-    exponent as f64 + series * std::f64::consts::LOG2_E
+    let mut exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    // Mantissa m in [1, 2), then folded into [√½, √2) so that the polynomial works near 1.
+    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        exponent += 1;
+    }
+    // log2(1 + u) = u p(u) on [√½ − 1, √2 − 1]: a least-squares fit on Chebyshev nodes of
+    // degree 6, maximum error 3.8e-6.
+    let u = m - 1.0;
+    let p = 1.442_701_804_015_166
+        + u * (-0.721_208_417_520_062_6
+            + u * (0.479_793_394_613_213_4
+                + u * (-0.366_414_180_826_693_86
+                    + u * (0.318_414_028_309_493 + u * -0.206_862_791_736_738_88))));
+    exponent as f64 + u * p
 }
 
 /// 2^x for |x| < 1000, to about 1e-7 relative (see [`approx_log2`]).
-#[inline]
+#[inline(always)]
 fn approx_exp2(x: f64) -> f64 {
     let x = x.clamp(-1000.0, 1000.0);
     // floor(x) without a libm call: truncate, then step down for negative fractions.
@@ -348,24 +487,34 @@ fn approx_exp2(x: f64) -> f64 {
     p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
 }
 
-/// Step-size controller with Gustafsson's PI stabilisation, as in DOPRI5 and DOP853.
+/// Step-size controller with Gustafsson's PI stabilisation, as in DOPRI5 and DOP853
+/// (HNW I, §II.4 and IV.2): after a step with scaled error `err`, the step size is
+/// multiplied by `safety · err^(−expo) · err_old^beta`, clamped to `[fac_min, fac_max]`.
+///
+/// It takes the squared error norm (the steppers never take its square root) and works
+/// in base-2 logarithms, so that one approximate logarithm and one approximate power
+/// replace the chain of divisions and `pow` calls of the Fortran codes.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Controller {
-    expo: f64,
-    beta: f64,
-    safety: f64,
+    /// `expo / 2` and `beta / 2`: the exponents applied to log2 of the squared error.
+    half_expo: f64,
+    half_beta: f64,
+    log2_safety: f64,
     /// Smallest and largest factor by which one step may change the step size.
     fac_min: f64,
     fac_max: f64,
-    /// `err_old^beta` of the last accepted step.
-    err_old_beta: f64,
+    /// `beta · log2 max(err_old, 1e-4)` of the last accepted step.
+    beta_log2_err_old: f64,
 }
 
 impl Controller {
     pub fn new(method: Method) -> Self {
         let (expo, beta, fac_min, fac_max) = match method {
-            // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10.
-            Method::Dp5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
+            // dopri5.f: beta = 0.04, expo1 = 0.2 - 0.75 beta, fac1 = 0.2, fac2 = 10. The
+            // other fifth-order pair (error estimate of order 4) uses the same.
+            Method::Dp5 | Method::Tsit5 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 10.0),
+            // Verner 6(5): an error estimate of order 5, expo1 = 1/6 − 0.75 beta.
+            Method::Vern6 => (1.0 / 6.0 - 0.04 * 0.75, 0.04, 0.2, 10.0),
             // dop853.f: expo1 = 1/8 - 0.2 beta, fac1 = 0.333, fac2 = 6; we use the PI
             // stabilisation beta = 0.04 (Hairer's default is 0), which removes most of the
             // rejections on the oscillatory free flight of the wheel-rail model.
@@ -374,31 +523,33 @@ impl Controller {
             Method::Rk4 => (0.2 - 0.04 * 0.75, 0.04, 0.2, 5.0),
         };
         Controller {
-            expo,
-            beta,
-            safety: 0.9,
+            half_expo: 0.5 * expo,
+            half_beta: 0.5 * beta,
+            log2_safety: 0.9f64.log2(),
             fac_min,
             fac_max,
-            err_old_beta: 1e-4f64.powf(beta),
+            beta_log2_err_old: beta * LOG2_1E_MINUS_4,
         }
     }
 
-    /// Next step size after an accepted step of size `h` with error `err <= 1`.
-    pub fn accept(&mut self, h: f64, err: f64, after_reject: bool) -> f64 {
-        // err^expo and max(err, 1e-4)^beta from one logarithm.
-        let log_err = approx_log2(err.max(1e-300));
-        let fac11 = approx_exp2(self.expo * log_err);
-        let fac =
-            (fac11 / self.err_old_beta / self.safety).clamp(1.0 / self.fac_max, 1.0 / self.fac_min);
-        self.err_old_beta = approx_exp2(self.beta * log_err.max(LOG2_1E_MINUS_4));
-        let h_new = h / fac;
+    /// Next step size after an accepted step of size `h` with squared error `err_sq <= 1`.
+    #[inline(always)]
+    pub fn accept(&mut self, h: f64, err_sq: f64, after_reject: bool) -> f64 {
+        // log2 err² from one logarithm gives both err^(−expo) and max(err, 1e-4)^beta.
+        let log2_err_sq = approx_log2(err_sq.max(1e-300));
+        let ratio =
+            approx_exp2(self.log2_safety - self.half_expo * log2_err_sq + self.beta_log2_err_old)
+                .clamp(self.fac_min, self.fac_max);
+        self.beta_log2_err_old = self.half_beta * log2_err_sq.max(2.0 * LOG2_1E_MINUS_4);
+        let h_new = h * ratio;
         if after_reject { h_new.min(h) } else { h_new }
     }
 
-    /// Next step size after a rejected step of size `h` with error `err > 1`.
-    pub fn reject(&mut self, h: f64, err: f64) -> f64 {
-        let fac11 = approx_exp2(self.expo * approx_log2(err));
-        h / (fac11 / self.safety).min(1.0 / self.fac_min)
+    /// Next step size after a rejected step of size `h` with squared error `err_sq > 1`.
+    #[inline(always)]
+    pub fn reject(&mut self, h: f64, err_sq: f64) -> f64 {
+        let ratio = approx_exp2(self.log2_safety - self.half_expo * approx_log2(err_sq));
+        h * ratio.max(self.fac_min)
     }
 }
 

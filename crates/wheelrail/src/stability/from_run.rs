@@ -32,7 +32,9 @@ pub fn stability_map_options() -> MapOptions {
 /// ```
 /// use wheelrail::run::RunSpec;
 /// use wheelrail::stability::{NewtonOptions, orbit_from_run, stability_map_options};
-/// let spec = RunSpec { transient_periods: 300, record_periods: 20, ..RunSpec::default() };
+/// // DP5 from rest reaches the 1/1 orbit at ω = 1.15 (DOP853 the coexisting 2/2).
+/// let mut spec = RunSpec { transient_periods: 300, record_periods: 20, ..RunSpec::default() };
+/// spec.solver.method = wheelrail::Method::Dp5;
 /// let (orbit, run) = orbit_from_run(&spec, None, &NewtonOptions::default(), &stability_map_options()).unwrap();
 /// assert_eq!(run.periodicity.q(), "1/1");
 /// assert_eq!(orbit.q(), "1/1");

@@ -6,10 +6,7 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
-use wheelrail::analysis::spectrum::{
-    FrequencyBasis, FrequencyBasisOptions, Peak, PeakOptions, Spectrum, SpectrumOptions,
-    amplitude_spectrum, base_frequencies, find_peaks,
-};
+use wheelrail::analysis::spectrum::{FrequencyBasis, Peak, Spectrum};
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
 
@@ -57,24 +54,16 @@ impl Spectra {
     }
 }
 
-/// Spectra of the samples; `None` with fewer than 8 samples.
+/// Spectra of the samples; `None` with fewer than 8 samples (the library's
+/// [`wheelrail::analysis::run_summary::state_spectra`]).
 pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
-    if samples.len() < wheelrail::analysis::spectrum::MIN_SAMPLES {
-        return Ok(None);
-    }
-    let opts = SpectrumOptions::default();
-    let mut coords = Vec::new();
-    for c in 0..4 {
-        let x: Vec<f64> = samples.iter().map(|(_, y)| y[c]).collect();
-        coords.push(amplitude_spectrum(&x, dt, &opts)?);
-    }
-    let peaks = find_peaks(&coords[0], &PeakOptions::default());
-    let basis = base_frequencies(&peaks, &FrequencyBasisOptions::for_spectrum(&coords[0]));
-    Ok(Some(Spectra {
-        coords,
-        peaks,
-        basis,
-    }))
+    Ok(
+        wheelrail::analysis::run_summary::state_spectra(samples, dt)?.map(|s| Spectra {
+            coords: s.coords,
+            peaks: s.peaks,
+            basis: s.basis,
+        }),
+    )
 }
 
 /// Options of `wheelrail simulate`.
@@ -110,28 +99,16 @@ pub struct SimulateArgs {
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out`, averaged over
-/// `periods` forcing periods (after 20 settling periods), renormalised every period.
+/// `periods` forcing periods (after 20 settling periods), renormalised every period (the
+/// library's [`wheelrail::analysis::run_summary::lyapunov_after_run`]).
 pub fn lyapunov(
     spec: &wheelrail::run::RunSpec,
     out: &RunOutput,
     periods: u64,
     d0: f64,
 ) -> Result<wheelrail::analysis::lyapunov::LyapunovEstimate> {
-    use wheelrail::analysis::lyapunov::{LyapunovOptions, largest_exponent};
-    let sys = wheelrail::WheelRail::new(spec.params, spec.contact)?;
-    let opts = LyapunovOptions {
-        d0,
-        interval: out.period,
-        intervals: periods.max(2),
-        settle_intervals: 20,
-    };
-    // The final time is a whole number of periods: restart at t = 0 with the same phase.
-    Ok(largest_exponent(
-        &sys,
-        0.0,
-        out.final_state,
-        spec.solver,
-        opts,
+    Ok(wheelrail::analysis::run_summary::lyapunov_after_run(
+        spec, out, periods, d0,
     )?)
 }
 

@@ -3,6 +3,7 @@
 pub mod classify;
 pub mod lyapunov;
 pub mod periodicity;
+pub mod run_summary;
 pub mod spectrum;
 pub mod sweep;
 

@@ -238,6 +238,42 @@ pub fn run_sweep(
     done: &[Option<PointResult>],
     on_point: &(dyn Fn(&PointResult) + Sync),
 ) -> Vec<PointResult> {
+    run_sweep_cancellable(spec, done, on_point, &|| false)
+        .expect("a sweep that is never cancelled finishes")
+}
+
+/// A sweep stopped by its `cancel` callback before every point was computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("sweep cancelled after {finished} of {points} points")]
+pub struct Cancelled {
+    /// Points finished (computed or reused) when the sweep stopped.
+    pub finished: usize,
+    /// Points of the sweep.
+    pub points: usize,
+}
+
+/// [`run_sweep`] with a cancellation hook: `cancel` is asked (from worker threads) before
+/// each point is computed, and once it returns `true` no further point starts. Points that
+/// were already running finish (and are passed to `on_point`, so a journal stays valid);
+/// then the sweep returns [`Cancelled`]. A front end uses this to stop a long sweep
+/// cleanly on Ctrl-C.
+///
+/// ```
+/// use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep_cancellable};
+/// use wheelrail::{Param, run::RunSpec};
+/// let base = RunSpec { transient_periods: 5, record_periods: 2, ..RunSpec::default() };
+/// let s = SweepSpec { base, param: Param::Omega, from: 1.1, to: 1.15, points: 4,
+///                     mode: SweepMode::Follow, blocks: 1 };
+/// let stopped = run_sweep_cancellable(&s, &[], &|_| {}, &|| true).unwrap_err();
+/// assert_eq!((stopped.finished, stopped.points), (0, 4));
+/// assert_eq!(run_sweep_cancellable(&s, &[], &|_| {}, &|| false).unwrap().len(), 4);
+/// ```
+pub fn run_sweep_cancellable(
+    spec: &SweepSpec,
+    done: &[Option<PointResult>],
+    on_point: &(dyn Fn(&PointResult) + Sync),
+    cancel: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<PointResult>, Cancelled> {
     let blocks = spec.blocks();
     let per_block: Vec<Vec<PointResult>> = blocks
         .into_par_iter()
@@ -247,6 +283,7 @@ pub fn run_sweep(
             for index in range {
                 let result = match done.get(index).and_then(|d| d.clone()) {
                     Some(r) => r,
+                    None if cancel() => break,
                     None => {
                         let r = spec.run_point(index, start);
                         on_point(&r);
@@ -263,5 +300,12 @@ pub fn run_sweep(
             out
         })
         .collect();
-    per_block.into_iter().flatten().collect()
+    let finished: usize = per_block.iter().map(Vec::len).sum();
+    if finished < spec.points {
+        return Err(Cancelled {
+            finished,
+            points: spec.points,
+        });
+    }
+    Ok(per_block.into_iter().flatten().collect())
 }

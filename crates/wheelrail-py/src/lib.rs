@@ -1,0 +1,36 @@
+//! The native part of the `wheelrail` Python package (`wheelrail._wheelrail`).
+//!
+//! It only converts: Python values in, library calls with the GIL released, numpy arrays and
+//! dictionaries out. The Pythonic API (the `Model`, result objects with named columns,
+//! plotting, pandas) is the pure-Python layer in `python/wheelrail`.
+
+mod convert;
+mod model;
+mod run;
+mod sweep;
+
+use pyo3::prelude::*;
+
+/// Native core of the `wheelrail` package; use the `wheelrail` module, not this one.
+#[pymodule]
+fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "IntegrationFailed",
+        m.py().get_type::<convert::IntegrationFailed>(),
+    )?;
+    m.add_function(wrap_pyfunction!(model::parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(model::presets, m)?)?;
+    m.add_function(wrap_pyfunction!(model::contact_laws, m)?)?;
+    m.add_function(wrap_pyfunction!(model::preset, m)?)?;
+    m.add_function(wrap_pyfunction!(model::check_param, m)?)?;
+    m.add_function(wrap_pyfunction!(model::physical_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(model::derive_physical, m)?)?;
+    m.add_function(wrap_pyfunction!(model::speed_mappings, m)?)?;
+    m.add_function(wrap_pyfunction!(model::omega_from_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(model::speed_from_omega, m)?)?;
+    m.add_function(wrap_pyfunction!(run::run_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
+    Ok(())
+}

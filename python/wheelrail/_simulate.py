@@ -1,0 +1,359 @@
+"""simulate(): one trajectory of the wheel-rail model, as `wheelrail simulate` computes it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Dict, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _wheelrail as _native
+from ._model import Model
+from ._table import Table
+
+__all__ = [
+    "simulate",
+    "Simulation",
+    "Motion",
+    "LyapunovEstimate",
+    "SECTION_COLUMNS",
+    "SPECTRUM_COLUMNS",
+]
+
+#: Columns of impacts, section points, stroboscopic points and time series (the CSV files').
+SECTION_COLUMNS = ("t", "phase", "x1", "v1", "x2", "v2")
+#: Columns of the amplitude spectra: angular frequency and one spectrum per coordinate.
+SPECTRUM_COLUMNS = ("omega", "x1", "v1", "x2", "v2")
+_PEAK_COLUMNS = ("omega", "amplitude")
+_BASIS_COLUMNS = (
+    "omega",
+    "amplitude",
+    "ratio",
+    "rational_p",
+    "rational_q",
+    "rational_distance",
+    "ratio_tol",
+    "incommensurate",
+)
+
+ModelLike = Union[Model, str, None]
+
+
+def _model(model: ModelLike) -> Model:
+    if model is None:
+        return Model()
+    if isinstance(model, str):
+        return Model(model)
+    if isinstance(model, Model):
+        return model
+    raise TypeError(f"model must be a Model or a preset name, got {type(model).__name__}")
+
+
+@dataclass(frozen=True)
+class Motion:
+    """The label of a motion by the library's one rule (``wheelrail::analysis::classify``):
+    periodic with q = p/n when the stroboscopic points repeat; otherwise λ1 against its
+    error bound ε decides — ``chaotic`` (λ1 > ε), ``quasi-periodic`` (|λ1| ≤ ε) or
+    ``not settled`` (λ1 < −ε); ``unclassified`` when aperiodic and no λ1 was computed.
+
+    >>> Motion("periodic", "1/1 periodic", 1, 1).is_periodic
+    True
+    >>> str(Motion("chaotic", "chaotic"))
+    'chaotic'
+    """
+
+    kind: str
+    name: str
+    p: Optional[int] = None
+    n: Optional[int] = None
+
+    @property
+    def is_periodic(self) -> bool:
+        """Whether the motion is periodic."""
+        return self.kind == "periodic"
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True)
+class LyapunovEstimate:
+    """The largest Lyapunov exponent λ1 (two orbits, renormalised every forcing period,
+    Benettin et al.) with its evidence: the halves, the standard error over 8 blocks, the
+    drift between the halves and the bound ε = max(3σ, drift) the classification uses.
+
+    >>> e = LyapunovEstimate(0.07, 0.069, 0.071, 500.0, 0.002, 0.002, 0.006)
+    >>> e.exponent > e.bound
+    True
+    """
+
+    exponent: float
+    first_half: float
+    second_half: float
+    time: float
+    standard_error: float
+    drift: float
+    bound: float
+
+
+class Simulation:
+    """The result of :func:`simulate`: the same numbers ``wheelrail simulate`` writes.
+
+    Tables (:class:`Table`, 2-D float64 arrays with named columns):
+
+    - ``impacts``: ``t, phase, x1, v1, x2, v2`` for every impact (x1 = b crossed with
+      x1' > 0) in the recorded window, the state at the rail before any reset;
+    - ``section``: the same columns for the chosen section (impact, strobe or plane);
+    - ``strobe``: stroboscopic points (one per forcing period, used for q = p/n);
+    - ``timeseries``: samples every ``dt`` over the recorded window;
+    - ``spectrum``: ``omega, x1, v1, x2, v2`` one-sided amplitude spectra (Hann window; a
+      sinusoid A sin(w t) gives a peak of height A at w), or ``None`` with < 8 samples;
+    - ``peaks``: ``omega, amplitude`` of the x1 spectrum's peaks;
+    - ``spectral_bases``: the base frequencies of x1.
+
+    Scalars and summaries: ``q`` (``"p/n"`` or ``"aperiodic"``), ``p``, ``n``,
+    ``periodicity`` (the test's numbers), ``motion`` (:class:`Motion`), ``lyapunov``
+    (:class:`LyapunovEstimate` or ``None``), ``stats`` (work counters), ``final_state``,
+    ``final_time``, ``contact_fraction``, ``period``, ``record_start``, ``dt``,
+    ``elapsed_s``, ``spectral_class`` (a heuristic), and ``model``.
+    """
+
+    def __init__(self, raw: Dict[str, Any], model: Model, options: Dict[str, Any]) -> None:
+        self.model = model
+        self.options = options
+        self.impacts = Table(raw["impacts"], SECTION_COLUMNS)
+        self.section = Table(raw["section"], SECTION_COLUMNS)
+        self.strobe = Table(raw["strobe"], SECTION_COLUMNS)
+        self.timeseries = Table(raw["timeseries"], SECTION_COLUMNS)
+        self.dt: float = raw["dt"]
+        self.stats: Dict[str, int] = dict(raw["stats"])
+        self.periodicity: Dict[str, Any] = dict(raw["periodicity"])
+        self.q: str = self.periodicity["q"]
+        self.p: int = self.periodicity["p"]
+        self.n: int = self.periodicity["n"]
+        self.motion = Motion(**raw["motion"])
+        self.final_state: np.ndarray = raw["final_state"]
+        self.final_time: float = raw["final_time"]
+        self.final_mode: str = raw["final_mode"]
+        self.contact_fraction: float = raw["contact_fraction"]
+        self.record_start: float = raw["record_start"]
+        self.period: float = raw["period"]
+        self.elapsed_s: float = raw["elapsed_s"]
+        spec = raw["spectrum"]
+        self.spectrum: Optional[Table] = None
+        self.peaks = Table(np.empty((0, 2)), _PEAK_COLUMNS)
+        self.spectral_bases = Table(np.empty((0, len(_BASIS_COLUMNS))), _BASIS_COLUMNS)
+        self.spectral_class: Optional[str] = None
+        self.spectrum_info: Dict[str, Any] = {}
+        if spec is not None:
+            self.spectrum = Table(spec["table"], SPECTRUM_COLUMNS)
+            self.peaks = Table(spec["peaks"], _PEAK_COLUMNS)
+            self.spectral_bases = Table(spec["bases"], _BASIS_COLUMNS)
+            self.spectral_class = spec["spectral_class"]
+            self.spectrum_info = {
+                k: spec[k]
+                for k in ("window", "d_omega", "samples", "independent", "unexplained_fraction", "combination_tol")
+            }
+        lyap = raw["lyapunov"]
+        self.lyapunov: Optional[LyapunovEstimate] = None
+        if lyap is not None:
+            ev = lyap["evidence"]
+            self.lyapunov = LyapunovEstimate(
+                exponent=lyap["exponent"],
+                first_half=lyap["first_half"],
+                second_half=lyap["second_half"],
+                time=lyap["time"],
+                standard_error=ev["standard_error"],
+                drift=ev["drift"],
+                bound=ev["bound"],
+            )
+
+    @property
+    def impacts_per_period(self) -> float:
+        """Impacts per forcing period over the recorded window."""
+        return self.periodicity["impacts_per_period"]
+
+    def to_dataframe(self, table: str = "timeseries") -> Any:
+        """One of the tables (``impacts``, ``section``, ``strobe``, ``timeseries``,
+        ``spectrum``, ``peaks``) as a pandas DataFrame (needs pandas).
+
+        >>> import wheelrail as wr
+        >>> sim = wr.simulate(transient=20, record=2)
+        >>> list(sim.to_dataframe("impacts").columns)
+        ['t', 'phase', 'x1', 'v1', 'x2', 'v2']
+        """
+        names = ("impacts", "section", "strobe", "timeseries", "spectrum", "peaks")
+        if table not in names:
+            raise ValueError(f"unknown table `{table}`; known: {', '.join(names)}")
+        t = getattr(self, table)
+        if t is None:
+            raise ValueError(f"this run has no {table} (fewer than 8 time samples)")
+        return t.to_dataframe()
+
+    def plot(self, kind: str = "poincare", ax: Any = None, **kwargs: Any) -> Any:
+        """Draws one diagram with matplotlib: ``poincare`` (default), ``phase``, ``time`` or
+        ``spectrum``; keyword arguments go to the function of :mod:`wheelrail.plot` of that
+        name. Returns the Axes.
+
+        >>> import wheelrail as wr
+        >>> ax = wr.simulate(transient=20, record=5).plot("phase", x="x2", y="v2")
+        >>> ax.get_xlabel()
+        'x₂ (bogie displacement)'
+        """
+        from . import plot
+
+        funcs = {
+            "poincare": plot.poincare,
+            "phase": plot.phase_plane,
+            "time": plot.time_history,
+            "spectrum": plot.spectrum,
+        }
+        if kind not in funcs:
+            raise ValueError(f"unknown diagram `{kind}`; known: {', '.join(funcs)}")
+        return funcs[kind](self, ax=ax, **kwargs)
+
+    def __repr__(self) -> str:
+        lam = "" if self.lyapunov is None else f", λ1 = {self.lyapunov.exponent:.5f}"
+        return (
+            f"<Simulation ω = {self.model.omega}, {self.model.contact}: q = {self.q}, "
+            f"{self.motion.name}, {len(self.impacts)} impacts, "
+            f"{len(self.section)} section points{lam}>"
+        )
+
+
+def run_spec(
+    model: Model,
+    *,
+    transient: int,
+    record: int,
+    initial: Sequence[float],
+    rtol: float,
+    atol: float,
+    method: str,
+    max_steps: int,
+    interior_samples: int,
+    section: str,
+    strobe_phase: Optional[float],
+    plane_normal: Optional[Sequence[float]],
+    plane_offset: float,
+    plane_direction: str,
+    periodicity_tol: float,
+    n_max: int,
+    dt: Optional[float],
+) -> Dict[str, Any]:
+    """The run specification the native layer checks and runs."""
+    initial = tuple(float(v) for v in initial)
+    if len(initial) != 4:
+        raise ValueError(f"`initial` needs four numbers x1, v1, x2, v2, got {len(initial)}")
+    normal = None
+    if plane_normal is not None:
+        normal = tuple(float(v) for v in plane_normal)
+        if len(normal) != 4:
+            raise ValueError(
+                f"`plane_normal` needs four numbers (weights of x1, v1, x2, v2), got {len(normal)}"
+            )
+    for name, value in (("transient", transient), ("record", record), ("max_steps", max_steps),
+                        ("interior_samples", interior_samples), ("n_max", n_max)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise ValueError(f"invalid value {value!r} for `{name}`: must be an integer >= 0")
+    return {
+        "params": model.params,
+        "contact": model.contact,
+        "transient": int(transient),
+        "record": int(record),
+        "initial": initial,
+        "rtol": float(rtol),
+        "atol": float(atol),
+        "method": method,
+        "max_steps": int(max_steps),
+        "interior_samples": int(interior_samples),
+        "section": section,
+        "strobe_phase": None if strobe_phase is None else float(strobe_phase),
+        "plane_normal": normal,
+        "plane_offset": float(plane_offset),
+        "plane_direction": plane_direction,
+        "periodicity_tol": float(periodicity_tol),
+        "n_max": int(n_max),
+        "dt": None if dt is None else float(dt),
+    }
+
+
+def simulate(
+    model: ModelLike = None,
+    *,
+    transient: int = 500,
+    record: int = 100,
+    initial: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    method: str = "dp5",
+    max_steps: int = 100_000_000,
+    interior_samples: int = 0,
+    section: str = "impact",
+    strobe_phase: Optional[float] = None,
+    plane_normal: Optional[Sequence[float]] = None,
+    plane_offset: float = 0.0,
+    plane_direction: str = "rising",
+    periodicity_tol: float = 1e-6,
+    n_max: int = 64,
+    dt: Optional[float] = None,
+    lyapunov: bool = False,
+    lyapunov_d0: float = 1e-6,
+) -> Simulation:
+    """Integrates one trajectory of ``model`` (a :class:`Model`, a preset name, or the
+    ``paper`` preset when ``None``) and analyses it, exactly as ``wheelrail simulate`` does
+    with the same options (the CLI's ``--transient``, ``--record``, ``--initial``,
+    ``--rtol``, ``--atol``, ``--method``, ``--max-steps``, ``--interior-samples``,
+    ``--section``, ``--strobe-phase``, ``--plane-normal``, ``--plane-offset``,
+    ``--plane-direction``, ``--periodicity-tol``, ``--n-max``, ``--dt``, ``--lyapunov``
+    and ``--lyapunov-d0``):
+
+    - ``transient`` forcing periods from ``initial`` (x1, v1, x2, v2) at t = 0, then
+      ``record`` periods recorded;
+    - ``method`` ``dp5`` | ``dop853`` | ``rk4`` with tolerances ``rtol``, ``atol``;
+    - ``section`` ``impact`` (x1 = b, x1' > 0, the paper's map), ``strobe`` (phase
+      ``strobe_phase``, default τ) or ``plane`` (``plane_normal · y = plane_offset``
+      crossed ``rising`` | ``falling`` | ``both``);
+    - q = p/n from the stroboscopic points (relative tolerance ``periodicity_tol``, periods
+      up to ``n_max``);
+    - time series every ``dt`` (default period/64) and their spectra;
+    - with ``lyapunov=True``, λ1 over ``record`` periods from the final state.
+
+    The GIL is released while it runs. Bad options raise ``ValueError`` with the library's
+    message; a failed integration raises :class:`IntegrationFailed`.
+
+    >>> import wheelrail as wr
+    >>> sim = wr.simulate(transient=300, record=20)   # paper preset, ω = 1.15
+    >>> sim.q, str(sim.motion)
+    ('1/1', '1/1 periodic')
+    >>> sim.impacts.columns
+    ('t', 'phase', 'x1', 'v1', 'x2', 'v2')
+    >>> sim.impacts.array.shape, sim.impacts.array.dtype
+    ((20, 6), dtype('float64'))
+    >>> wr.simulate(rtol=0.0)
+    Traceback (most recent call last):
+    ValueError: invalid value 0 for `rtol`: must lie in [1e-15, 1): below 1e-15 the error estimate is rounding noise
+    """
+    m = _model(model)
+    options = dict(
+        transient=transient,
+        record=record,
+        initial=initial,
+        rtol=rtol,
+        atol=atol,
+        method=method,
+        max_steps=max_steps,
+        interior_samples=interior_samples,
+        section=section,
+        strobe_phase=strobe_phase,
+        plane_normal=plane_normal,
+        plane_offset=plane_offset,
+        plane_direction=plane_direction,
+        periodicity_tol=periodicity_tol,
+        n_max=n_max,
+        dt=dt,
+    )
+    spec = run_spec(m, **options)
+    raw = _native.simulate_raw(spec, bool(lyapunov), float(lyapunov_d0))
+    options.update(lyapunov=lyapunov, lyapunov_d0=lyapunov_d0)
+    return Simulation(raw, m, options)

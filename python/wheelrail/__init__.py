@@ -46,6 +46,7 @@ from ._simulate import (
     simulate,
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
+from ._system import RHS_SIGNATURE, SURFACE_SIGNATURE, Plane, System, Trajectory
 from . import plot
 
 __all__ = [
@@ -73,5 +74,10 @@ __all__ = [
     "Sweep",
     "SweepPair",
     "sweep",
+    "RHS_SIGNATURE",
+    "SURFACE_SIGNATURE",
+    "Plane",
+    "System",
+    "Trajectory",
     "plot",
 ]

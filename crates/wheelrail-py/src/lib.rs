@@ -8,6 +8,7 @@ mod convert;
 mod model;
 mod run;
 mod sweep;
+mod user;
 
 use pyo3::prelude::*;
 
@@ -32,5 +33,8 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
+    m.add_class::<user::NativeSystem>()?;
+    m.add("MAX_DIM", user::MAX_DIM)?;
     Ok(())
 }

@@ -1,0 +1,265 @@
+"""System: your own piecewise-smooth system, integrated by wheelrail's event-locating engine."""
+
+from __future__ import annotations
+
+import ctypes
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _wheelrail as _native
+from ._table import Table
+
+__all__ = ["System", "Plane", "Trajectory", "RHS_SIGNATURE", "SURFACE_SIGNATURE"]
+
+#: The C signature of a compiled vector field, as numba spells it.
+RHS_SIGNATURE = "void(float64, CPointer(float64), CPointer(float64), int64, CPointer(float64))"
+#: The C signature of a compiled surface function, as numba spells it.
+SURFACE_SIGNATURE = "float64(float64, CPointer(float64), CPointer(float64))"
+
+
+class Plane:
+    """A switching surface ``normal · y = offset`` (g = normal · y − offset), evaluated
+    natively: no callback, exact rate. Most impact oscillators need only planes
+    (``Plane([1, 0], d)`` is the stop x = d).
+
+    >>> Plane([1.0, 0.0], 1.0)
+    Plane(normal=(1.0, 0.0), offset=1.0)
+    """
+
+    __slots__ = ("normal", "offset")
+
+    def __init__(self, normal: Sequence[float], offset: float = 0.0) -> None:
+        self.normal = tuple(float(v) for v in normal)
+        self.offset = float(offset)
+
+    def __repr__(self) -> str:
+        return f"Plane(normal={self.normal}, offset={self.offset})"
+
+
+def _address(fn: Any, signature: str, what: str) -> Optional[int]:
+    """The C address of a compiled function, or ``None`` for a Python callable."""
+    sig = getattr(fn, "_sig", None)
+    addr = getattr(fn, "address", None)
+    if addr is not None and sig is not None:  # a numba cfunc
+        from numba.core import sigutils
+
+        args, ret = sigutils.normalize_signature(signature)
+        if tuple(sig.args) != tuple(args) or sig.return_type != ret:
+            raise TypeError(
+                f"{what}: the numba cfunc has signature {sig}; wheelrail needs {signature}"
+            )
+        return int(addr)
+    if isinstance(fn, ctypes._CFuncPtr):  # type: ignore[attr-defined]
+        return int(ctypes.cast(fn, ctypes.c_void_p).value or 0)
+    if isinstance(fn, (int, np.integer)) and not isinstance(fn, bool):
+        return int(fn)
+    if callable(fn):
+        return None
+    raise TypeError(
+        f"{what}: expected a Python callable, a numba cfunc, a ctypes function or a C "
+        f"address (int), got {type(fn).__name__}"
+    )
+
+
+class Trajectory:
+    """The result of :meth:`System.integrate`.
+
+    - ``samples``: :class:`Table` ``t, <names…>`` every ``dt`` from ``record_from``;
+    - ``crossings``: :class:`Table` with one row per located crossing of a surface:
+      ``t, surface, direction`` (+1 rising, −1 falling), ``mode_before, mode_after,
+      action`` (0 recorded, 1 switched, 2 reset), then the state before (``<name>``) and
+      after (``<name>_after``) the crossing;
+    - ``strobe``: :class:`Table` ``t, <names…>`` once per forcing period at phase
+      ``strobe_phase`` (only with ``forcing``);
+    - ``final_time``, ``final_state``, ``final_mode``, ``stats`` (work counters).
+    """
+
+    def __init__(self, raw: Dict[str, Any], names: Tuple[str, ...]) -> None:
+        self.names = names
+        self.samples = Table(raw["samples"], ("t",) + names)
+        self.strobe = Table(raw["strobe"], ("t",) + names)
+        cols = ("t", "surface", "direction", "mode_before", "mode_after", "action")
+        cols += names + tuple(f"{n}_after" for n in names)
+        self.crossings = Table(raw["crossings"], cols)
+        self.final_time: float = raw["final_time"]
+        self.final_state: np.ndarray = raw["final_state"]
+        self.final_mode: int = raw["final_mode"]
+        self.stats: Dict[str, int] = dict(raw["stats"])
+
+    def __repr__(self) -> str:
+        return (
+            f"<Trajectory to t = {self.final_time:g}: {len(self.crossings)} crossings, "
+            f"{len(self.samples)} samples, {self.stats['accepted_steps']} steps>"
+        )
+
+
+Callback = Union[Callable[..., Any], int, Any]
+
+
+class System:
+    """A piecewise-smooth system of your own — a vector field per mode, switching surfaces
+    and what happens at a crossing — integrated by the same engine as the wheel-rail model
+    (adaptive DP5/DOP853/RK4, every crossing located on the dense output, resets applied
+    exactly).
+
+    - ``dim``: the state size (1 to 8).
+    - ``rhs``: the vector field of each mode. Either a Python callable
+      ``rhs(t, y, mode, params) -> sequence of dim floats`` (``y`` and ``params`` are
+      tuples; convenient, but each call costs a Python call: see BENCHMARKS.md), or a
+      compiled C function ``void rhs(double t, const double *y, double *dy, int64_t mode,
+      const double *params)``: a numba ``cfunc`` with :data:`RHS_SIGNATURE`, a ctypes
+      function pointer, or a raw address. Compiled functions run with the GIL released,
+      at native speed.
+    - ``surfaces``: the switching surfaces g_k(t, y) = 0, each a :class:`Plane` (native),
+      a Python callable ``g(t, y, params) -> float``, or a compiled
+      ``double g(double t, const double *y, const double *params)``
+      (:data:`SURFACE_SIGNATURE`).
+    - ``on_crossing``: called at each located crossing as
+      ``on_crossing(k, direction, mode, t, y)`` with ``direction`` ``"rising"`` (g goes
+      from − to +) or ``"falling"``; it returns ``None`` to only record it, a mode (int)
+      to switch the vector field, or ``(mode, new_state)`` to reset the state (a rigid
+      impact). Without it every crossing is only recorded.
+    - ``initial_mode``: an int (default 0) or ``initial_mode(t, y) -> int``.
+    - ``params``: numbers passed to every callback (as ``params``), so one compiled
+      function serves many parameter values.
+    - ``names``: names of the state components (default ``y0, y1, …``).
+
+    An exception raised in a callback stops the integration and is raised by
+    :meth:`integrate`. A compiled function with a wrong signature or address cannot be
+    checked (except a numba cfunc's signature) and may crash the interpreter.
+
+    The linear impact oscillator x'' + c x' + k x = A cos ωt with a rigid stop at x = 1
+    and restitution r (a benchmark of the field; its period-1 orbit grazes the stop at
+    A = d·sqrt((k − ω²)² + (cω)²)):
+
+    >>> import math, wheelrail as wr
+    >>> def rhs(t, y, mode, p):
+    ...     c, k, a, w, r = p
+    ...     return (y[1], a * math.cos(w * t) - c * y[1] - k * y[0])
+    >>> def impact(k, direction, mode, t, y):
+    ...     return (mode, (1.0, -0.8 * y[1])) if direction == "rising" else None
+    >>> osc = wr.System(2, rhs, surfaces=[wr.Plane([1, 0], 1.0)], on_crossing=impact,
+    ...                 params=(0.1, 1.0, 1.5, 1.2, 0.8), names=("x", "v"))
+    >>> tr = osc.integrate((0.0, 0.0), 100.0, dt=0.1)
+    >>> tr.samples.columns
+    ('t', 'x', 'v')
+    >>> bool((tr.samples["x"] <= 1.0 + 1e-9).all()), len(tr.crossings) > 0
+    (True, True)
+    """
+
+    def __init__(
+        self,
+        dim: int,
+        rhs: Callback,
+        *,
+        surfaces: Sequence[Any] = (),
+        on_crossing: Optional[Callable[..., Any]] = None,
+        initial_mode: Union[int, Callable[..., int]] = 0,
+        params: Sequence[float] = (),
+        names: Optional[Sequence[str]] = None,
+    ) -> None:
+        if isinstance(dim, bool) or not isinstance(dim, (int, np.integer)):
+            raise ValueError(f"invalid value {dim!r} for `dim`: must be an integer")
+        self.dim = int(dim)
+        self.params = tuple(float(v) for v in params)
+        self.names = tuple(names) if names is not None else tuple(f"y{i}" for i in range(self.dim))
+        if len(self.names) != self.dim:
+            raise ValueError(f"`names` has {len(self.names)} entries; dim = {self.dim}")
+        addr = _address(rhs, RHS_SIGNATURE, "rhs")
+        native_surfaces = []
+        for k, s in enumerate(surfaces):
+            if isinstance(s, Plane):
+                native_surfaces.append(("plane", list(s.normal), s.offset))
+                continue
+            a = _address(s, SURFACE_SIGNATURE, f"surface {k}")
+            native_surfaces.append(("python", s) if a is None else ("c", a))
+        if on_crossing is not None and not callable(on_crossing):
+            raise TypeError("on_crossing must be callable (k, direction, mode, t, y)")
+        # Keep the Python objects alive: the native system may hold raw addresses into them.
+        self._keep = (rhs, tuple(surfaces), on_crossing)
+        self._native = _native.NativeSystem(
+            self.dim, rhs if addr is None else addr, native_surfaces, on_crossing,
+            initial_mode, list(self.params),
+        )
+
+    @property
+    def compiled(self) -> bool:
+        """Whether no Python code runs per step (compiled rhs, compiled or plane surfaces).
+
+        >>> import wheelrail as wr
+        >>> wr.System(1, lambda t, y, m, p: (-y[0],)).compiled
+        False
+        """
+        return bool(self._native.compiled)
+
+    def integrate(
+        self,
+        y0: Sequence[float],
+        t_end: float,
+        *,
+        t0: float = 0.0,
+        method: str = "dp5",
+        rtol: float = 1e-9,
+        atol: float = 1e-12,
+        max_steps: int = 100_000_000,
+        interior_samples: int = 0,
+        dt: Optional[float] = None,
+        record_from: Optional[float] = None,
+        forcing: Optional[Tuple[float, float]] = None,
+        strobe_phase: Optional[float] = None,
+    ) -> Trajectory:
+        """Integrates from ``y0`` at ``t0`` to ``t_end`` and returns a :class:`Trajectory`:
+        samples every ``dt`` (none when ``None``) and every crossing from ``record_from``
+        (default ``t0``) on, and, with ``forcing=(omega, tau)``, the stroboscopic points at
+        phase ``strobe_phase`` (default τ) of the forcing ωt + τ. The GIL is released (and
+        taken only for Python callbacks).
+
+        >>> import wheelrail as wr
+        >>> decay = wr.System(1, lambda t, y, mode, p: (-y[0],))
+        >>> round(float(decay.integrate((1.0,), 1.0).final_state[0]), 8)   # e^-1
+        0.36787944
+        >>> decay.integrate((1.0, 2.0), 1.0)
+        Traceback (most recent call last):
+        ValueError: y0 has 2 components; the system has dim = 1
+        """
+        options = {
+            "method": method,
+            "rtol": float(rtol),
+            "atol": float(atol),
+            "max_steps": int(max_steps),
+            "interior_samples": int(interior_samples),
+        }
+        raw = self._native.integrate(
+            [float(v) for v in y0], float(t0), float(t_end), options,
+            None if dt is None else float(dt),
+            None if record_from is None else float(record_from),
+            None if forcing is None else (float(forcing[0]), float(forcing[1])),
+            None if strobe_phase is None else float(strobe_phase),
+        )
+        return Trajectory(raw, self.names)
+
+    def __repr__(self) -> str:
+        kind = "compiled" if self.compiled else "Python callbacks"
+        return f"<System dim={self.dim}, {self._native.surface_count} surfaces, {kind}>"
+
+
+def _reference_impact_oscillator(c: float, k: float, amplitude: float, omega: float,
+                                 stop: float, restitution: float, y0: Sequence[float],
+                                 t_end: float, *, t0: float = 0.0, method: str = "dp5",
+                                 rtol: float = 1e-9, atol: float = 1e-12,
+                                 dt: Optional[float] = None) -> Trajectory:
+    """The library's built-in impact oscillator, integrated like a :class:`System`: the
+    native baseline that the user-system benchmark and tests compare with.
+
+    >>> tr = _reference_impact_oscillator(0.1, 1.0, 1.5, 1.2, 1.0, 0.8, (0.0, 0.0), 50.0)
+    >>> tr.stats["resets"] > 0
+    True
+    """
+    options = {"method": method, "rtol": float(rtol), "atol": float(atol),
+               "max_steps": 100_000_000, "interior_samples": 0}
+    raw = _native.reference_impact_oscillator(
+        c, k, amplitude, omega, stop, restitution, [float(v) for v in y0], float(t0),
+        float(t_end), options, dt, None, None, None,
+    )
+    return Trajectory(raw, ("x", "v"))

@@ -1,0 +1,91 @@
+"""Type stub of the native module ``wheelrail._wheelrail`` (crate crates/wheelrail-py).
+
+Use the ``wheelrail`` package, whose pure-Python modules wrap these functions; they are
+listed here so that editors and type checkers see the whole package.
+"""
+
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+MAX_DIM: int
+
+class IntegrationFailed(RuntimeError):
+    """An integration stopped before its end time (step budget, step-size underflow, a
+    non-finite state, chattering or a grazing crossing)."""
+
+def parameters() -> List[Tuple[str, str]]: ...
+def presets() -> List[Tuple[str, str]]: ...
+def contact_laws() -> List[str]: ...
+def preset(name: str) -> Dict[str, float]: ...
+def check_param(name: str, value: float) -> None: ...
+def physical_defaults() -> Dict[str, Any]: ...
+def derive_physical(inputs: Dict[str, Any]) -> Dict[str, Any]: ...
+def speed_mappings() -> List[Tuple[str, str]]: ...
+def omega_from_speed(
+    speed_kmh: float, mapping: str = "empirical", m1: float = 950.0, k1: float = 2.4e6
+) -> float: ...
+def speed_from_omega(
+    omega: float, mapping: str = "empirical", m1: float = 950.0, k1: float = 2.4e6
+) -> float: ...
+def run_defaults() -> Dict[str, Any]: ...
+def simulate_raw(
+    spec: Dict[str, Any], lyapunov: bool = False, lyapunov_d0: float = 1e-6
+) -> Dict[str, Any]: ...
+def sweep_raw(
+    base: Dict[str, Any],
+    param: str,
+    start: float,
+    stop: float,
+    points: int,
+    follow: bool,
+    blocks: int,
+    threads: Optional[int],
+    ordinate: int,
+) -> Dict[str, Any]: ...
+def reference_impact_oscillator(
+    c: float,
+    k: float,
+    amplitude: float,
+    omega: float,
+    stop: float,
+    restitution: float,
+    y0: Sequence[float],
+    t0: float,
+    t_end: float,
+    options: Dict[str, Any],
+    dt: Optional[float],
+    record_from: Optional[float],
+    forcing: Optional[Tuple[float, float]],
+    strobe_phase: Optional[float],
+) -> Dict[str, Any]: ...
+
+class NativeSystem:
+    def __init__(
+        self,
+        dim: int,
+        rhs: Callable[..., Any] | int,
+        surfaces: List[Tuple[Any, ...]],
+        on_crossing: Optional[Callable[..., Any]],
+        initial_mode: int | Callable[..., int],
+        params: List[float],
+    ) -> None: ...
+    @property
+    def dim(self) -> int: ...
+    @property
+    def surface_count(self) -> int: ...
+    @property
+    def compiled(self) -> bool: ...
+    def integrate(
+        self,
+        y0: List[float],
+        t0: float,
+        t_end: float,
+        options: Dict[str, Any],
+        dt: Optional[float],
+        record_from: Optional[float],
+        forcing: Optional[Tuple[float, float]],
+        strobe_phase: Optional[float],
+    ) -> Dict[str, npt.NDArray[np.float64] | Any]: ...

@@ -116,6 +116,11 @@ class Simulation:
     (:class:`LyapunovEstimate` or ``None``), ``stats`` (work counters), ``final_state``,
     ``final_time``, ``contact_fraction``, ``period``, ``record_start``, ``dt``,
     ``elapsed_s``, ``spectral_class`` (a heuristic), and ``model``.
+
+    >>> import wheelrail as wr
+    >>> sim = wr.simulate(transient=300, record=10)
+    >>> sim.q, sim.stats["switches"] > 0, sim.timeseries["x1"].shape
+    ('1/1', True, (641,))
     """
 
     def __init__(self, raw: Dict[str, Any], model: Model, options: Dict[str, Any]) -> None:

@@ -44,6 +44,11 @@ class Sweep:
       error message per value (``None`` where it ran);
     - ``start`` and ``final_state``: ``(points, 4)`` float64 (x1, v1, x2, v2);
     - ``threads``, ``elapsed_s``.
+
+    >>> import wheelrail as wr
+    >>> s = wr.sweep("omega", 1.15, 1.14, 2, transient=50, record=5)
+    >>> s.summary.columns[:4], s.label.tolist()
+    (('value', 'impacts_per_period', 'p', 'n'), ['aperiodic', 'aperiodic'])
     """
 
     def __init__(self, raw: Dict[str, Any], direction: str, ordinate: str, model: Any,
@@ -76,7 +81,7 @@ class Sweep:
         """Ranges of consecutive values with the same q, as ``(first, last, q)``.
 
         >>> import wheelrail as wr
-        >>> s = wr.sweep("omega", 1.15, 1.14, 3, transient=200, record=10)
+        >>> s = wr.sweep("omega", 1.15, 1.14, 3, transient=600, record=10)
         >>> s.regimes()
         [(1.15, 1.14, '1/1')]
         """
@@ -132,7 +137,13 @@ class Sweep:
 
 class SweepPair(NamedTuple):
     """Both continuation directions (``follow="both"``): ``up`` and ``down``, each a
-    :class:`Sweep`."""
+    :class:`Sweep`.
+
+    >>> import wheelrail as wr
+    >>> both = wr.sweep("omega", 1.14, 1.15, 2, follow="both", transient=50, record=5)
+    >>> both.up.values, both.down.values
+    (array([1.14, 1.15]), array([1.15, 1.14]))
+    """
 
     up: Sweep
     down: Sweep

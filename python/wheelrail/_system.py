@@ -73,6 +73,11 @@ class Trajectory:
     - ``strobe``: :class:`Table` ``t, <names…>`` once per forcing period at phase
       ``strobe_phase`` (only with ``forcing``);
     - ``final_time``, ``final_state``, ``final_mode``, ``stats`` (work counters).
+
+    >>> import wheelrail as wr
+    >>> tr = wr.System(1, lambda t, y, mode, p: (1.0,)).integrate((0.0,), 2.0, dt=0.5)
+    >>> tr.samples["y0"].tolist()
+    [0.0, 0.5, 1.0, 1.5, 2.0]
     """
 
     def __init__(self, raw: Dict[str, Any], names: Tuple[str, ...]) -> None:

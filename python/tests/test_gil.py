@@ -1,0 +1,50 @@
+"""The GIL is released during computations: a Python thread makes progress meanwhile."""
+
+import threading
+import time
+
+import wheelrail as wr
+
+
+def progress_during(work):
+    """How many times a Python thread looped while `work()` ran, and the run's duration."""
+    count = [0]
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(0.001)
+
+    th = threading.Thread(target=spin)
+    th.start()
+    time.sleep(0.02)
+    before = count[0]
+    started = time.perf_counter()
+    work()
+    elapsed = time.perf_counter() - started
+    after = count[0]
+    stop.set()
+    th.join()
+    return after - before, elapsed
+
+
+def test_simulate_releases_the_gil():
+    # About 1 s of integration; with the GIL held the thread would not loop at all.
+    n, elapsed = progress_during(lambda: wr.simulate(transient=6000, record=10))
+    assert elapsed > 0.3
+    assert n >= 0.25 * elapsed / 0.001 * 0.2, (n, elapsed)
+
+
+def test_sweep_releases_the_gil():
+    n, elapsed = progress_during(
+        lambda: wr.sweep("omega", 1.1, 1.15, 4, transient=3000, record=5, threads=1))
+    assert elapsed > 0.3
+    assert n >= 0.05 * elapsed / 0.001, (n, elapsed)
+
+
+def test_user_system_releases_the_gil_between_callbacks():
+    sys = wr.System(2, lambda t, y, m, p: (y[1], -y[0]))
+    n, elapsed = progress_during(lambda: sys.integrate((0.0, 1.0), 3000.0, rtol=1e-11))
+    assert elapsed > 0.2
+    assert n >= 10, (n, elapsed)

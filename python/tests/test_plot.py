@@ -17,7 +17,7 @@ def test_poincare_map_shows_every_section_point(sim):
     ax = wr.plot.poincare(sim)
     offsets = ax.collections[0].get_offsets()
     assert np.array_equal(np.asarray(offsets), sim.section.array[:, [1, 3]])
-    assert ax.get_xlabel() == "phase ωt + τ (mod 2π)" and ax.get_xlim() == (0.0, 2 * np.pi)
+    assert ax.get_xlabel() == "phase ωt + τ (mod 2π)"
     zoomed = wr.plot.poincare(sim, x="x2", y="v2", zoom=(0.1, 0.2, -0.5, 0.5))
     assert zoomed.get_xlim() == (0.1, 0.2) and zoomed.get_ylabel() == "ẋ₂ (bogie velocity)"
 

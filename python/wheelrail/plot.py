@@ -10,7 +10,6 @@ Axis labels use the paper's notation, as the CLI's figures do.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Optional, Sequence, Union
 
 __all__ = ["bifurcation", "poincare", "phase_plane", "time_history", "spectrum", "label"]
@@ -82,8 +81,6 @@ def poincare(sim: Any, x: str = "phase", y: str = "v1", ax: Any = None,
     ax.set_xlabel(label(x))
     ax.set_ylabel(label(y))
     ax.set_title(f"Poincaré map, {_title(sim)}")
-    if x == "phase" and zoom is None:
-        ax.set_xlim(0.0, 2.0 * math.pi)
     if zoom is not None:
         x0, x1, y0, y1 = zoom
         ax.set_xlim(x0, x1)
@@ -191,7 +188,7 @@ def bifurcation(sweeps: Union[Any, Sequence[Any]], y: Optional[str] = None, ax: 
     colors = ["k", "tab:red", "tab:blue", "tab:green"]
     for i, s in enumerate(items):
         col = y or s.ordinate
-        style = dict(s=1.0, color=colors[i % len(colors)], linewidths=0)
+        style = dict(s=2.0, color=colors[i % len(colors)], linewidths=0)
         style.update(scatter)
         name = labels[i] if labels is not None else None
         ax.scatter(s.points["value"], s.points[col], label=name, **style)

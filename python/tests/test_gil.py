@@ -30,10 +30,11 @@ def progress_during(work):
 
 
 def test_simulate_releases_the_gil():
-    # About 1 s of integration; with the GIL held the thread would not loop at all.
+    # About 1 s of integration. With the GIL held the thread could not loop at all; released,
+    # it loops about once a millisecond (asking for a twentieth of that on a busy machine).
     n, elapsed = progress_during(lambda: wr.simulate(transient=6000, record=10))
     assert elapsed > 0.3
-    assert n >= 0.25 * elapsed / 0.001 * 0.2, (n, elapsed)
+    assert n >= 0.05 * elapsed / 0.001, (n, elapsed)
 
 
 def test_sweep_releases_the_gil():

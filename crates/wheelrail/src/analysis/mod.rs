@@ -4,6 +4,7 @@ pub mod classify;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod periodicity;
+pub mod run_summary;
 pub mod settling;
 pub mod spectrum;
 pub mod sweep;

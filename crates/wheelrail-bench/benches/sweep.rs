@@ -36,6 +36,7 @@ fn main() {
             points,
             mode: SweepMode::Independent,
             blocks: 1,
+            analyses: Default::default(),
         };
         let mut times = Vec::new();
         for threads in [1, 2] {

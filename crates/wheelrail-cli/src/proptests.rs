@@ -14,7 +14,7 @@ use crate::config::{ConfigFile, ModelArgs, RunArgs, resolve};
 use crate::dispatch;
 use crate::tests::parse;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, TestCaseError, TestRng, TestRunner};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -30,6 +30,23 @@ fn config(default: u32) -> Config {
         failure_persistence: None,
         ..Config::default()
     }
+}
+
+/// A runner with a fixed seed, so that the default suite runs the same cases every time
+/// (and the check that some case ran to the end cannot fail by chance); set
+/// `PROPTEST_SEED` to an integer to draw other cases.
+fn runner(default_cases: u32) -> TestRunner {
+    let config = config(default_cases);
+    let seed: u64 = std::env::var("PROPTEST_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x77_6865_656c);
+    let mut bytes = [0u8; 32];
+    for (i, b) in bytes.iter_mut().enumerate() {
+        *b = (seed.rotate_left(8 * (i as u32 % 8)) >> (i % 3)) as u8;
+    }
+    let rng = TestRng::from_seed(config.rng_algorithm, &bytes);
+    TestRunner::new_with_rng(config, rng)
 }
 
 /// A fresh temporary folder for one case.
@@ -204,7 +221,7 @@ fn valid_run_options() -> impl Strategy<Value = Vec<String>> {
 
 #[test]
 fn random_valid_runs_through_simulate_never_panic() {
-    let mut runner = TestRunner::new(config(24));
+    let mut runner = runner(24);
     let strategy = (valid_params(), valid_run_options(), any::<bool>());
     let finished = AtomicUsize::new(0);
     runner
@@ -241,7 +258,7 @@ fn report(name: &str, finished: &AtomicUsize, cases: u32) {
 
 #[test]
 fn random_valid_sweeps_never_panic() {
-    let mut runner = TestRunner::new(config(8));
+    let mut runner = runner(8);
     let params = proptest::sample::select(&["omega", "zeta", "mu_k22", "b", "p2", "forcing"][..]);
     let strategy = (
         valid_params(),
@@ -320,7 +337,7 @@ fn load(path: &Path) -> bool {
 
 #[test]
 fn random_bytes_through_the_config_loader_never_panic() {
-    let mut runner = TestRunner::new(config(128));
+    let mut runner = runner(128);
     let dir = case_dir("bytes");
     runner
         .run(
@@ -414,7 +431,7 @@ fn table_line() -> impl Strategy<Value = String> {
 
 #[test]
 fn near_valid_toml_through_the_config_loader_never_panics() {
-    let mut runner = TestRunner::new(config(128));
+    let mut runner = runner(128);
     let dir = case_dir("toml");
     let strategy = (
         proptest::collection::vec(toml_line(), 0..8),
@@ -461,7 +478,7 @@ fn csv_cell() -> impl Strategy<Value = String> {
 
 #[test]
 fn random_and_truncated_csv_through_plot_never_panics() {
-    let mut runner = TestRunner::new(config(16));
+    let mut runner = runner(16);
     let kinds =
         proptest::sample::select(&["bifurcation", "poincare", "phase", "time", "spectrum"][..]);
     let columns = ["value", "t", "phase", "x1", "v1", "x2", "v2", "omega"];
@@ -611,7 +628,7 @@ fn random_sweep_journals_through_resume_never_panic() {
         "000002.json",
         "000003.json",
     ];
-    let mut runner = TestRunner::new(config(24));
+    let mut runner = runner(24);
     let strategy = (
         proptest::collection::vec((proptest::sample::select(files.to_vec()), damage()), 1..4),
         any::<bool>(),

@@ -238,6 +238,7 @@ fn follow_plan(
             points,
             mode: SweepMode::Follow,
             blocks: 1,
+            analyses: Default::default(),
         },
         dir,
         label,

@@ -28,7 +28,7 @@ pub struct RerunArgs {
 }
 
 /// The fields of run.json that are results of the computation (not timings).
-const RESULT_FIELDS: [&str; 12] = [
+const RESULT_FIELDS: [&str; 15] = [
     "spec",
     "forcing_period",
     "record_start",
@@ -41,6 +41,9 @@ const RESULT_FIELDS: [&str; 12] = [
     "final_state",
     "spectrum",
     "lyapunov",
+    "lyapunov_spectrum",
+    "zero_one",
+    "motion_class",
 ];
 
 fn read_json(path: &Path) -> Result<Value> {
@@ -76,6 +79,8 @@ fn simulate_args(record: &Value, path: &Path, out: PathBuf) -> Result<SimulateAr
         poincare_y: text("poincare_y", "v1")?,
         lyapunov: options["lyapunov"].as_bool().unwrap_or(false),
         lyapunov_d0: options["lyapunov_d0"].as_f64(),
+        lyapunov_spectrum: options["lyapunov_spectrum"].as_bool().unwrap_or(false),
+        zero_one: options["zero_one"].as_bool().unwrap_or(false),
     })
 }
 

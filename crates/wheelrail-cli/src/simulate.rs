@@ -6,7 +6,11 @@ use anyhow::{Context, Result, bail};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
+use wheelrail::analysis::classify::{MotionClass, classify};
+use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
+use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use wheelrail::analysis::spectrum::{FrequencyBasis, Peak, Spectrum};
+use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
 use wheelrail::run::MAX_SAMPLES;
 use wheelrail::run::{RunOutput, simulate};
@@ -98,6 +102,15 @@ pub struct SimulateArgs {
     /// Separation d0 of the two orbits of the Lyapunov estimate [default: 1e-6].
     #[arg(long = "lyapunov-d0")]
     pub lyapunov_d0: Option<f64>,
+    /// Also compute the whole Lyapunov spectrum from the tangent dynamics (saltation at
+    /// every contact switch, QR every forcing period) over --record periods, starting from
+    /// the final state, with its Liouville check.
+    #[arg(long = "lyapunov-spectrum")]
+    pub lyapunov_spectrum: bool,
+    /// Also run the 0-1 test for chaos on the stroboscopic x1 of the recorded window (needs
+    /// --record >= 100).
+    #[arg(long = "zero-one")]
+    pub zero_one: bool,
 }
 
 /// The default separation of the two orbits of the Lyapunov estimate.
@@ -122,6 +135,14 @@ pub fn lyapunov(
     Ok(wheelrail::analysis::run_summary::lyapunov_after_run(
         spec, out, periods, d0,
     )?)
+}
+
+/// The stability analyses `simulate` may attach, and the class they lead to.
+struct Stability {
+    lyapunov: Option<wheelrail::analysis::lyapunov::LyapunovEstimate>,
+    spectrum: Option<LyapunovSpectrum>,
+    zero_one: Option<ZeroOne>,
+    class: MotionClass,
 }
 
 /// Column header of section-point files.
@@ -169,6 +190,31 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         None
     };
+    let mut stability = Stability {
+        lyapunov: lyap,
+        class: MotionClass::Unclassified,
+        spectrum: if args.lyapunov_spectrum {
+            Some(
+                lyapunov_spectrum_after_run(&resolved.spec, &out, resolved.spec.record_periods)
+                    .context("the Lyapunov spectrum failed")?,
+            )
+        } else {
+            None
+        },
+        zero_one: if args.zero_one {
+            Some(zero_one_of_run(&out)?)
+        } else {
+            None
+        },
+    };
+    // The one labelling rule, with the exponent of the spectrum when there is one.
+    let evidence = stability
+        .spectrum
+        .as_ref()
+        .map(|s| s.evidence[0])
+        .or(stability.lyapunov.as_ref().map(|l| l.evidence));
+    stability.class = classify(&out.periodicity, evidence.as_ref());
+    let class = stability.class;
     write_outputs(
         args,
         &resolved,
@@ -176,7 +222,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         dt,
         elapsed,
         spectra.as_ref(),
-        lyap.as_ref(),
+        &stability,
     )?;
     // Every file is written before the first line is printed, so that a closed pipe
     // (`simulate | head -1`) cannot cut the work short.
@@ -195,6 +241,39 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             args.d0()
         );
     }
+    if let Some(s) = &stability.spectrum {
+        let list: Vec<String> = s
+            .exponents
+            .iter()
+            .zip(&s.evidence)
+            .map(|(l, e)| format!("{l:.5} ± {:.1e}", e.bound()))
+            .collect();
+        println!(
+            "  Lyapunov spectrum (tangent dynamics, QR every period, over {} periods): {}; sum {:.8} vs Liouville {:.8} (mean tr J {:.8} + mean ln|det S| {:.2e}); Kaplan-Yorke dimension {:.3}",
+            resolved.spec.record_periods,
+            list.join(", "),
+            s.sum(),
+            s.liouville_sum(),
+            s.trace_average,
+            s.saltation_rate,
+            s.kaplan_yorke_dimension()
+        );
+    }
+    if let Some(z) = &stability.zero_one {
+        println!(
+            "  0-1 test on the stroboscopic x1 ({} samples): K = {:.3} (range over frequencies {:.3} … {:.3}; K ≈ 0 regular, K ≈ 1 chaotic)",
+            z.samples, z.k, z.k_range.0, z.k_range.1
+        );
+    }
+    println!(
+        "  motion: {}{}",
+        class.name(),
+        match (class, evidence) {
+            (MotionClass::Periodic { .. }, _) => " (the stroboscopic points repeat)".to_string(),
+            (_, Some(e)) => format!(" (λ1 = {:.5}, bound ε = max(3σ, drift) = {:.2e})", e.exponent, e.bound()),
+            (_, None) => " (aperiodic; add --lyapunov or --lyapunov-spectrum to tell quasi-periodic from chaotic)".to_string(),
+        }
+    );
     if let Some(written) = figures {
         println!(
             "  drew {} figures (PNG and SVG) in {}",
@@ -321,8 +400,10 @@ fn write_outputs(
     dt: f64,
     elapsed: f64,
     spectra: Option<&Spectra>,
-    lyap: Option<&wheelrail::analysis::lyapunov::LyapunovEstimate>,
+    stability: &Stability,
 ) -> Result<()> {
+    let lyap = stability.lyapunov.as_ref();
+    let class = stability.class;
     let dir = &args.out;
     write_csv(
         &dir.join("impacts.csv"),
@@ -363,6 +444,19 @@ fn write_outputs(
     if let Some(l) = lyap {
         record["lyapunov"] = json!({"estimate": l, "d0": args.d0(), "method": "two-orbit, renormalised every forcing period"});
     }
+    if let Some(s) = &stability.spectrum {
+        record["lyapunov_spectrum"] = json!({
+            "spectrum": s,
+            "sum": s.sum(),
+            "liouville_sum": s.liouville_sum(),
+            "kaplan_yorke_dimension": s.kaplan_yorke_dimension(),
+            "method": "tangent dynamics with saltation matrices, Gram-Schmidt QR every forcing period",
+        });
+    }
+    if let Some(z) = &stability.zero_one {
+        record["zero_one"] = json!({"result": z, "observable": "stroboscopic x1"});
+    }
+    record["motion_class"] = json!(class);
     // The command's own options, so that `rerun` repeats the same outputs.
     record["options"] = json!({
         "plot": args.plot,
@@ -370,6 +464,8 @@ fn write_outputs(
         "poincare_y": args.poincare_y,
         "lyapunov": args.lyapunov,
         "lyapunov_d0": args.lyapunov_d0,
+        "lyapunov_spectrum": args.lyapunov_spectrum,
+        "zero_one": args.zero_one,
     });
     record["files"] = json!(files);
     write_json(&dir.join("run.json"), &record)

@@ -60,6 +60,14 @@ pub struct SweepArgs {
     /// Also draw the bifurcation diagram (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
+    /// Also compute each point's Lyapunov spectrum (tangent dynamics) over the recorded
+    /// periods: columns lambda1..lambda4 and lambda1_bound of summary.csv, and the class.
+    #[arg(long = "lyapunov-spectrum")]
+    pub lyapunov_spectrum: bool,
+    /// Also run the 0-1 test on each point's stroboscopic x1 (needs --record >= 100):
+    /// column zero_one_k of summary.csv.
+    #[arg(long = "zero-one")]
+    pub zero_one: bool,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/sweep")]
     pub out: PathBuf,
@@ -68,7 +76,7 @@ pub struct SweepArgs {
 /// Columns of sweep.csv.
 pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
 /// Columns of summary.csv.
-pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used";
+pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used,class,lambda1,lambda2,lambda3,lambda4,lambda1_bound,zero_one_k";
 
 /// Names of the columns of a section row, in order.
 pub const COLUMNS: [&str; 6] = ["t", "phase", "x1", "v1", "x2", "v2"];
@@ -106,6 +114,10 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
         points,
         mode,
         blocks: args.blocks,
+        analyses: wheelrail::analysis::sweep::PointAnalyses {
+            lyapunov_spectrum: args.lyapunov_spectrum,
+            zero_one: args.zero_one,
+        },
     };
     let out = &args.out;
     let plans = match args.follow.as_deref() {
@@ -281,6 +293,27 @@ pub fn run_plan_counted(
 }
 
 /// Writes sweep.csv and summary.csv for `results`.
+/// The class and optional stability columns of a summary row: class, lambda1..lambda4,
+/// lambda1_bound, zero_one_k (empty where not computed).
+fn stability_columns(d: &wheelrail::analysis::sweep::PointData) -> String {
+    let class = d.class.map_or(String::new(), |c| c.name());
+    let mut cells = vec![class];
+    let st = d.stability.as_ref();
+    let exps = st.and_then(|s| s.exponents.clone()).unwrap_or_default();
+    for i in 0..4 {
+        cells.push(exps.get(i).map_or(String::new(), |v| v.to_string()));
+    }
+    cells.push(
+        st.and_then(|s| s.lambda1)
+            .map_or(String::new(), |e| e.bound().to_string()),
+    );
+    cells.push(
+        st.and_then(|s| s.zero_one)
+            .map_or(String::new(), |k| k.to_string()),
+    );
+    cells.join(",")
+}
+
 pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Result<()> {
     write_atomic(&dir.join("sweep.csv"), |w| {
         writeln!(w, "{SWEEP_HEADER}")?;
@@ -309,7 +342,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                     let (lo, hi) = ord
                         .iter()
                         .fold((f64::NAN, f64::NAN), |(a, b), &v| (a.min(v), b.max(v)));
-                    writeln!(
+                    write!(
                         w,
                         "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         r.value,
@@ -334,10 +367,11 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                         s[3],
                         d.transient_used
                     )?;
+                    writeln!(w, ",{}", stability_columns(d))?;
                 }
                 Err(_) => writeln!(
                     w,
-                    "{},,0,0,failed,,,,{},{},{},{},",
+                    "{},,0,0,failed,,,,{},{},{},{},,failed,,,,,,",
                     r.value, s[0], s[1], s[2], s[3]
                 )?,
             }

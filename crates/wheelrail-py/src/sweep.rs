@@ -75,6 +75,7 @@ pub fn sweep_raw<'py>(
             SweepMode::Independent
         },
         blocks,
+        analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
     let pool = rayon::ThreadPoolBuilder::new()

@@ -166,6 +166,7 @@ fn sweep(points: usize, from: f64, to: f64) -> SweepSpec {
         points,
         mode: SweepMode::Independent,
         blocks: 1,
+        analyses: Default::default(),
     }
 }
 

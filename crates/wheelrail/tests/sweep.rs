@@ -18,6 +18,7 @@ fn spec(mode: SweepMode, blocks: usize) -> SweepSpec {
         points: 7,
         mode,
         blocks,
+        analyses: Default::default(),
     }
 }
 

@@ -97,6 +97,7 @@ fn follow(
         points,
         mode: SweepMode::Follow,
         blocks: 1,
+        analyses: Default::default(),
     };
     let mut results = run_sweep(&spec, &[], &|_| {});
     results.sort_by(|a, b| {

@@ -1,16 +1,21 @@
 //! The analyses `wheelrail simulate` attaches to one run, as library functions so that every
 //! front end (the CLI, the Python package) computes them the same way: the amplitude spectra
-//! of the four coordinates with the peaks and base frequencies of x1, and the largest
-//! Lyapunov exponent of the motion the run ended on.
+//! of the four coordinates with the peaks and base frequencies of x1, the largest Lyapunov
+//! exponent or the whole spectrum of the motion the run ended on, and the 0-1 test.
 
 use crate::analysis::lyapunov::{LyapunovEstimate, LyapunovOptions, largest_exponent};
+use crate::analysis::lyapunov_spectrum::{
+    LyapunovSpectrum, SpectrumOptions as LyapunovSpectrumOptions, lyapunov_spectrum,
+};
 use crate::analysis::spectrum::{
     FrequencyBasis, FrequencyBasisOptions, MIN_SAMPLES, Peak, PeakOptions, Spectrum,
     SpectrumOptions, amplitude_spectrum, base_frequencies, find_peaks,
 };
+use crate::analysis::zero_one::{ZeroOne, ZeroOneOptions, zero_one_test};
 use crate::error::{IntegrationError, ParamError};
 use crate::model::WheelRail;
 use crate::run::{RunOutput, RunSpec};
+use crate::tangent::TangentOptions;
 
 /// Spectra of the four coordinates of a run's time samples, with the peaks and base
 /// frequencies of x1.
@@ -95,4 +100,50 @@ pub fn lyapunov_after_run(
         settle_intervals: LYAPUNOV_SETTLE_PERIODS,
     };
     largest_exponent(&sys, 0.0, out.final_state, spec.solver, opts)
+}
+
+/// The Lyapunov spectrum of the motion from the end of `out` (the run of `spec`), over
+/// `periods` forcing periods (at least 2) after [`LYAPUNOV_SETTLE_PERIODS`], with the
+/// tangent vectors re-orthonormalised every forcing period (see
+/// [`crate::analysis::lyapunov_spectrum`]).
+///
+/// ```
+/// use wheelrail::analysis::run_summary::lyapunov_spectrum_after_run;
+/// use wheelrail::run::{RunSpec, simulate};
+/// let spec = RunSpec { transient_periods: 300, record_periods: 5, ..RunSpec::default() };
+/// let out = simulate(&spec).unwrap();
+/// let s = lyapunov_spectrum_after_run(&spec, &out, 40).unwrap();
+/// // A stable periodic orbit: every exponent is negative, and they sum to the Liouville rate.
+/// assert!(s.exponents[0] < 0.0);
+/// assert!((s.sum() - s.liouville_sum()).abs() < 1e-8);
+/// ```
+pub fn lyapunov_spectrum_after_run(
+    spec: &RunSpec,
+    out: &RunOutput,
+    periods: u64,
+) -> Result<LyapunovSpectrum, IntegrationError> {
+    let sys = WheelRail::new(spec.params, spec.contact)?;
+    let opts = LyapunovSpectrumOptions {
+        interval: out.period,
+        intervals: periods.max(2),
+        settle_intervals: LYAPUNOV_SETTLE_PERIODS,
+        tangent: TangentOptions::default(),
+    };
+    lyapunov_spectrum(&sys, 0.0, out.final_state, spec.solver, &opts)
+}
+
+/// The 0-1 test for chaos on the stroboscopic x1 of a run's recorded window (one sample per
+/// forcing period); it needs at least 100 recorded periods.
+///
+/// ```
+/// use wheelrail::analysis::run_summary::zero_one_of_run;
+/// use wheelrail::run::{RunSpec, simulate};
+/// let spec = RunSpec { transient_periods: 300, record_periods: 200, ..RunSpec::default() };
+/// let out = simulate(&spec).unwrap();
+/// // A periodic motion: K ≈ 0.
+/// assert!(zero_one_of_run(&out).unwrap().k.abs() < 0.1);
+/// ```
+pub fn zero_one_of_run(out: &RunOutput) -> Result<ZeroOne, ParamError> {
+    let series: Vec<f64> = out.strobe.iter().map(|p| p.state[0]).collect();
+    zero_one_test(&series, &ZeroOneOptions::default())
 }

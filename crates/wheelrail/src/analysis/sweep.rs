@@ -15,9 +15,12 @@
 //! computation depends only on its specification and its start state.
 
 use crate::analysis::Periodicity;
+use crate::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use crate::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use crate::error::{ParamError, check_finite};
 use crate::integrate::Stats;
 use crate::model::Param;
+use crate::run::RunOutput;
 use crate::run::{RunSpec, simulate};
 use crate::section::SectionPoint;
 use rayon::prelude::*;
@@ -54,6 +57,35 @@ pub struct SweepSpec {
     pub mode: SweepMode,
     /// Continuation blocks (ignored for independent runs).
     pub blocks: usize,
+    /// Optional per-point analyses (off by default; absent in journals written before
+    /// they existed).
+    #[serde(default)]
+    pub analyses: PointAnalyses,
+}
+
+/// Optional analyses of each sweep point, from its final state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct PointAnalyses {
+    /// The Lyapunov spectrum over the recorded periods
+    /// ([`crate::analysis::run_summary::lyapunov_spectrum_after_run`]).
+    pub lyapunov_spectrum: bool,
+    /// The 0-1 test on the stroboscopic x1 of the recorded window
+    /// ([`crate::analysis::run_summary::zero_one_of_run`]; needs at least 100 recorded
+    /// periods).
+    pub zero_one: bool,
+}
+
+/// What the optional analyses of a point found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointStability {
+    /// The Lyapunov exponents, largest first, when computed.
+    pub exponents: Option<Vec<f64>>,
+    /// The error evidence of λ1, when computed.
+    pub lambda1: Option<ExponentEvidence>,
+    /// K of the 0-1 test, when computed.
+    pub zero_one: Option<f64>,
+    /// Why an analysis failed, if one did (the point's other results stand).
+    pub error: Option<String>,
 }
 
 /// What one point produced.
@@ -74,6 +106,13 @@ pub struct PointData {
     /// this field existed).
     #[serde(default)]
     pub transient_used: u64,
+    /// The label of the one rule ([`crate::analysis::classify()`]), with λ1 from the
+    /// Lyapunov spectrum when it was computed (absent in older journals).
+    #[serde(default)]
+    pub class: Option<MotionClass>,
+    /// The optional analyses, when any was asked for.
+    #[serde(default)]
+    pub stability: Option<PointStability>,
 }
 
 /// A section point as stored in sweep results: t, phase and the state.
@@ -131,7 +170,8 @@ impl SweepSpec {
     /// use wheelrail::analysis::sweep::{SweepMode, SweepSpec};
     /// use wheelrail::{Param, run::RunSpec};
     /// let s = SweepSpec { base: RunSpec::default(), param: Param::Omega, from: 1.15, to: 1.08,
-    ///                     points: 8, mode: SweepMode::Independent, blocks: 1 };
+    ///                     points: 8, mode: SweepMode::Independent, blocks: 1,
+    ///                     analyses: Default::default() };
     /// let v = s.values();
     /// assert_eq!((v[0], v[7]), (1.15, 1.08));
     /// assert!((v[1] - 1.14).abs() < 1e-15);
@@ -234,18 +274,58 @@ impl SweepSpec {
         }
     }
 
+    /// The optional analyses of a finished point, if any was asked for.
+    fn stability_of(&self, spec: &RunSpec, out: &RunOutput) -> Option<PointStability> {
+        let a = self.analyses;
+        if !(a.lyapunov_spectrum || a.zero_one) {
+            return None;
+        }
+        let mut result = PointStability {
+            exponents: None,
+            lambda1: None,
+            zero_one: None,
+            error: None,
+        };
+        let mut errors = Vec::new();
+        if a.lyapunov_spectrum {
+            match lyapunov_spectrum_after_run(spec, out, spec.record_periods) {
+                Ok(s) => {
+                    result.lambda1 = s.evidence.first().copied();
+                    result.exponents = Some(s.exponents);
+                }
+                Err(e) => errors.push(format!("Lyapunov spectrum: {e}")),
+            }
+        }
+        if a.zero_one {
+            match zero_one_of_run(out) {
+                Ok(z) => result.zero_one = Some(z.k),
+                Err(e) => errors.push(format!("0-1 test: {e}")),
+            }
+        }
+        if !errors.is_empty() {
+            result.error = Some(errors.join("; "));
+        }
+        Some(result)
+    }
+
     /// Runs one point.
     pub fn run_point(&self, index: usize, start: [f64; 4]) -> PointResult {
         let value = self.values()[index];
         let spec = self.point_spec(value, start);
         let outcome = simulate(&spec)
-            .map(|out| PointData {
-                section: out.section.iter().map(SectionPointRecord::from).collect(),
-                periodicity: out.periodicity,
-                final_state: out.final_state,
-                stats: out.stats,
-                contact_fraction: out.contact_fraction,
-                transient_used: out.transient_used,
+            .map(|out| {
+                let stability = self.stability_of(&spec, &out);
+                let evidence = stability.as_ref().and_then(|s| s.lambda1);
+                PointData {
+                    section: out.section.iter().map(SectionPointRecord::from).collect(),
+                    periodicity: out.periodicity,
+                    final_state: out.final_state,
+                    stats: out.stats,
+                    contact_fraction: out.contact_fraction,
+                    transient_used: out.transient_used,
+                    class: Some(classify(&out.periodicity, evidence.as_ref())),
+                    stability,
+                }
             })
             .map_err(|e| e.to_string());
         PointResult {
@@ -270,7 +350,7 @@ impl SweepSpec {
 /// use wheelrail::{Param, run::RunSpec};
 /// let base = RunSpec { transient_periods: 10, record_periods: 4, ..RunSpec::default() };
 /// let spec = SweepSpec { base, param: Param::Omega, from: 1.15, to: 1.13, points: 3,
-///                        mode: SweepMode::Follow, blocks: 1 };
+///                        mode: SweepMode::Follow, blocks: 1, analyses: Default::default() };
 /// let points = run_sweep(&spec, &[], &|_| {});
 /// assert_eq!(points.len(), 3);
 /// // A continuation: each point starts where the one before it ended.
@@ -307,7 +387,7 @@ pub struct Cancelled {
 /// use wheelrail::{Param, run::RunSpec};
 /// let base = RunSpec { transient_periods: 5, record_periods: 2, ..RunSpec::default() };
 /// let s = SweepSpec { base, param: Param::Omega, from: 1.1, to: 1.15, points: 4,
-///                     mode: SweepMode::Follow, blocks: 1 };
+///                     mode: SweepMode::Follow, blocks: 1, analyses: Default::default() };
 /// let stopped = run_sweep_cancellable(&s, &[], &|_| {}, &|| true).unwrap_err();
 /// assert_eq!((stopped.finished, stopped.points), (0, 4));
 /// assert_eq!(run_sweep_cancellable(&s, &[], &|_| {}, &|| false).unwrap().len(), 4);

@@ -3,28 +3,16 @@
 //! oscillator's grazing amplitude A_gr(ω) (known-values.md), quadratic convergence of the
 //! shooting method.
 
+mod common;
+use common::map_options;
 use wheelrail::reference::{
     BouncingBall, BouncingBallParam, ImpactOscillator, ImpactOscillatorParam,
 };
 use wheelrail::stability::{
-    BifurcationKind, BranchSpec, ContinuationOptions, CurveKind, CurveSpec, MapOptions,
-    NewtonOptions, continue_bifurcation, continue_orbit, find_orbit, switch_at_period_doubling,
+    BifurcationKind, BranchSpec, ContinuationOptions, CurveKind, CurveSpec, NewtonOptions,
+    continue_bifurcation, continue_orbit, find_orbit, switch_at_period_doubling,
 };
-use wheelrail::{Method, Solver, SolverOptions, Tolerances};
-
-fn map(rtol: f64) -> MapOptions {
-    MapOptions {
-        solver: SolverOptions {
-            method: Method::Dop853,
-            tol: Tolerances {
-                rtol,
-                atol: rtol * 1e-3,
-            },
-            ..SolverOptions::default()
-        },
-        ..MapOptions::default()
-    }
-}
+use wheelrail::{Solver, SolverOptions};
 
 fn ball_start(ball: &BouncingBall) -> ([f64; 2], f64) {
     // On the period-1 orbit, one time unit after take-off at phase φ with velocity π.
@@ -53,7 +41,7 @@ fn bouncing_ball_period_doubling_is_located_to_1e_8() {
             start,
             &spec,
             &ContinuationOptions::default(),
-            &map(1e-12),
+            &map_options(1e-12),
         )
         .unwrap();
         let pd: Vec<_> = branch
@@ -91,7 +79,7 @@ fn bouncing_ball_period_doubling_curve_follows_the_closed_form() {
         phase,
         periods: 1,
     };
-    let (opts, m) = (ContinuationOptions::default(), map(1e-12));
+    let (opts, m) = (ContinuationOptions::default(), map_options(1e-12));
     let branch = continue_orbit(&ball, start, &spec, &opts, &m).unwrap();
     let pd = branch
         .bifurcations
@@ -142,7 +130,7 @@ fn bouncing_ball_doubled_branch_is_a_two_period_orbit() {
         phase,
         periods: 1,
     };
-    let (opts, m) = (ContinuationOptions::default(), map(1e-12));
+    let (opts, m) = (ContinuationOptions::default(), map_options(1e-12));
     let branch = continue_orbit(&ball, start, &spec, &opts, &m).unwrap();
     let pd = branch
         .bifurcations
@@ -202,7 +190,7 @@ fn impact_oscillator_grazing_is_located_at_the_closed_form_amplitude() {
             run.state(),
             &spec,
             &ContinuationOptions::default(),
-            &map(1e-12),
+            &map_options(1e-12),
         )
         .unwrap();
         let graze = branch
@@ -250,7 +238,7 @@ fn shooting_converges_quadratically() {
             tol: 1e-13,
             ..NewtonOptions::default()
         },
-        &map(1e-13),
+        &map_options(1e-13),
     )
     .unwrap();
     let h = &orbit.residual_history;

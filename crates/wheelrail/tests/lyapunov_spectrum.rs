@@ -2,22 +2,17 @@
 //! 1980; Shimada & Nagashima 1979), with saltation at every switch and reset (Müller 1995),
 //! against the known values of `known-values.md`.
 
+mod common;
+use common::tolerant;
 use wheelrail::analysis::lyapunov::{LyapunovOptions, largest_exponent};
 use wheelrail::analysis::lyapunov_spectrum::{SpectrumOptions, lyapunov_spectrum};
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
 use wheelrail::reference::{Duffing, ImpactOscillator, Lorenz};
 use wheelrail::run::{RunSpec, simulate};
-use wheelrail::{Method, SolverOptions, Tolerances};
+use wheelrail::{Method, SolverOptions};
 
-fn solver(rtol: f64) -> SolverOptions {
-    SolverOptions {
-        method: Method::Dop853,
-        tol: Tolerances {
-            rtol,
-            atol: rtol * 1e-3,
-        },
-        ..SolverOptions::default()
-    }
+fn dop853(rtol: f64) -> SolverOptions {
+    tolerant(Method::Dop853, rtol)
 }
 
 fn options(interval: f64, intervals: u64) -> SpectrumOptions {
@@ -37,7 +32,7 @@ fn lorenz_spectrum() {
         &Lorenz::default(),
         0.0,
         [1.0, 1.0, 20.0],
-        solver(1e-10),
+        dop853(1e-10),
         &options(1.0, 2000),
     )
     .unwrap();
@@ -66,7 +61,7 @@ fn forced_duffing_spectrum() {
         &Duffing::chaotic(),
         0.0,
         [0.1, 0.0],
-        solver(1e-10),
+        dop853(1e-10),
         &options(std::f64::consts::TAU, 1500),
     )
     .unwrap();
@@ -92,7 +87,7 @@ fn impact_oscillator_sum_includes_the_saltation() {
         restitution: 0.8,
     };
     let period = std::f64::consts::TAU / sys.omega;
-    let s = lyapunov_spectrum(&sys, 0.0, [0.0, 0.0], solver(1e-11), &options(period, 300)).unwrap();
+    let s = lyapunov_spectrum(&sys, 0.0, [0.0, 0.0], dop853(1e-11), &options(period, 300)).unwrap();
     assert!(s.crossings > 100, "the orbit impacts");
     let impacts_per_time = s.saltation_rate / (2.0 * 0.8f64.ln());
     assert!(impacts_per_time > 0.1);
@@ -126,7 +121,7 @@ fn wheel_rail_spectrum_agrees_with_the_two_orbit_estimate() {
         &sys,
         t0,
         start.final_state,
-        solver(1e-10),
+        dop853(1e-10),
         &options(period, 600),
     )
     .unwrap();
@@ -144,7 +139,7 @@ fn wheel_rail_spectrum_agrees_with_the_two_orbit_estimate() {
         &sys,
         t0,
         start.final_state,
-        solver(1e-10),
+        dop853(1e-10),
         LyapunovOptions {
             d0: 1e-7,
             interval: period,

@@ -6,6 +6,8 @@
 // Index loops mirror the component-wise formulas.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+use common::map_options;
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
 use wheelrail::reference::{
     BouncingBall, BouncingBallParam, ImpactOscillator, ImpactOscillatorParam,
@@ -16,21 +18,7 @@ use wheelrail::stability::{
 };
 use wheelrail::system::{CrossingDirection, Forced};
 use wheelrail::tangent::TangentDim;
-use wheelrail::{IntegrationError, Method, Param, SolverOptions, Tolerances};
-
-fn opts(rtol: f64) -> MapOptions {
-    MapOptions {
-        solver: SolverOptions {
-            method: Method::Dop853,
-            tol: Tolerances {
-                rtol,
-                atol: rtol * 1e-3,
-            },
-            ..SolverOptions::default()
-        },
-        ..MapOptions::default()
-    }
-}
+use wheelrail::{IntegrationError, Method, Param};
 
 /// Central-difference monodromy of the stroboscopic map, step `h` per component.
 fn fd_monodromy<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
@@ -108,7 +96,7 @@ fn impact_oscillator() -> ImpactOscillator {
 #[test]
 fn variational_monodromy_matches_central_differences() {
     let (sys, x) = wheel_rail_on_orbit();
-    let o = opts(1e-12);
+    let o = map_options(1e-12);
     let image = stroboscopic_map(&sys, x, 0.0, 1, None, &o).unwrap();
     assert_eq!(image.impacts, 1, "one impact per period on the 1/1 orbit");
     let fd = fd_monodromy(&sys, x, 1, 1e-6, &o);
@@ -134,7 +122,7 @@ fn variational_monodromy_matches_central_differences() {
 fn liouville_identity_for_the_wheel_rail_orbit() {
     let (sys, x) = wheel_rail_on_orbit();
     for rtol in [1e-8, 1e-11] {
-        let image = stroboscopic_map(&sys, x, 0.0, 1, None, &opts(rtol)).unwrap();
+        let image = stroboscopic_map(&sys, x, 0.0, 1, None, &map_options(rtol)).unwrap();
         let det = wheelrail::tangent::determinant(&image.jacobian);
         for c in &image.crossings {
             assert!(
@@ -181,7 +169,7 @@ fn liouville_identity_for_the_wheel_rail_orbit() {
 #[test]
 fn liouville_identity_for_rigid_impacts() {
     let io = impact_oscillator();
-    let o = opts(1e-11);
+    let o = map_options(1e-11);
     let mut y = [0.0, 0.0];
     for _ in 0..200 {
         y = stroboscopic_map(&io, y, 0.0, 1, None, &o).unwrap().coords;
@@ -237,7 +225,7 @@ fn linear_oscillator_monodromy_is_the_matrix_exponential() {
         stop: 50.0,
         restitution: 0.8,
     };
-    let image = stroboscopic_map(&sys, [0.1, -0.2], 0.0, 1, None, &opts(1e-12)).unwrap();
+    let image = stroboscopic_map(&sys, [0.1, -0.2], 0.0, 1, None, &map_options(1e-12)).unwrap();
     let t = std::f64::consts::TAU / sys.omega;
     let (a, w) = (-sys.c / 2.0, (sys.k - sys.c * sys.c / 4.0).sqrt());
     // exp(J t) for J = [[0, 1], [−k, −c]] = e^(at) [cos wt I + sin wt / w (J − a I)].
@@ -256,7 +244,7 @@ fn linear_oscillator_monodromy_is_the_matrix_exponential() {
 #[test]
 fn parameter_sensitivity_matches_central_differences() {
     let (sys, x) = wheel_rail_on_orbit();
-    let o = opts(1e-12);
+    let o = map_options(1e-12);
     for (param, h) in [
         (Param::Omega, 1e-6),
         (Param::B, 1e-6),
@@ -355,7 +343,7 @@ fn parameter_sensitivity_matches_central_differences() {
 #[test]
 fn impact_map_jacobian_matches_differences_and_strobe_multipliers() {
     let (sys, x) = wheel_rail_on_orbit();
-    let o = opts(1e-12);
+    let o = map_options(1e-12);
     let image = stroboscopic_map(&sys, x, 0.0, 1, None, &o).unwrap();
     let first = image.crossings[0];
     assert_eq!(first.direction, CrossingDirection::Rising);
@@ -414,7 +402,7 @@ fn grazing_crossing_is_a_typed_error() {
     };
     // With Γ = 0 the table rests at 0; a ball dropped from height h lands with v = −sqrt(2h),
     // which is not grazing, so make the landing tangential with a zero-height drop.
-    let o = opts(1e-10);
+    let o = map_options(1e-10);
     let err = impact_map(
         &ball,
         ImpactPoint {

@@ -11,24 +11,10 @@ use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep};
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
 use wheelrail::run::{RunSpec, simulate};
 use wheelrail::stability::{
-    Bifurcation, BifurcationKind, Branch, BranchSpec, ContinuationOptions, MapOptions,
-    MultiplierKind, continue_orbit, switch_at_period_doubling,
+    Bifurcation, BifurcationKind, Branch, BranchSpec, ContinuationOptions, MultiplierKind,
+    continue_orbit, stability_map_options, switch_at_period_doubling,
 };
-use wheelrail::{Method, Param, SolverOptions, Tolerances};
-
-fn map() -> MapOptions {
-    MapOptions {
-        solver: SolverOptions {
-            method: Method::Dop853,
-            tol: Tolerances {
-                rtol: 1e-11,
-                atol: 1e-14,
-            },
-            ..SolverOptions::default()
-        },
-        ..MapOptions::default()
-    }
-}
+use wheelrail::{Method, Param, Tolerances};
 
 /// The final state of a DP5 run from rest at tolerance `rtol`, and its q.
 fn settle(params: WheelRailParams, rtol: f64, periods: u64) -> ([f64; 4], String) {
@@ -62,7 +48,14 @@ fn branch(
         phase: 0.0,
         periods,
     };
-    continue_orbit(&sys, start, &spec, &ContinuationOptions::default(), &map()).unwrap()
+    continue_orbit(
+        &sys,
+        start,
+        &spec,
+        &ContinuationOptions::default(),
+        &stability_map_options(),
+    )
+    .unwrap()
 }
 
 fn first(branch: &Branch<4>, pick: impl Fn(&Bifurcation<4>) -> bool) -> Bifurcation<4> {
@@ -248,9 +241,14 @@ fn the_coexisting_2_2_orbit_at_omega_1_15_is_born_in_a_period_doubling_of_the_1_
         phase: 0.0,
         periods: 1,
     };
-    let doubled =
-        switch_at_period_doubling(&sys, upper, &spec, &ContinuationOptions::default(), &map())
-            .unwrap();
+    let doubled = switch_at_period_doubling(
+        &sys,
+        upper,
+        &spec,
+        &ContinuationOptions::default(),
+        &stability_map_options(),
+    )
+    .unwrap();
     let end = doubled.points.last().unwrap();
     assert_eq!(
         end.param, 1.15,
@@ -266,8 +264,15 @@ fn the_coexisting_2_2_orbit_at_omega_1_15_is_born_in_a_period_doubling_of_the_1_
     );
     let two_cycle = {
         let at = WheelRail::new(params, ContactLaw::OneSided).unwrap();
-        let once =
-            wheelrail::stability::stroboscopic_map(&at, start2, 0.0, 1, None, &map()).unwrap();
+        let once = wheelrail::stability::stroboscopic_map(
+            &at,
+            start2,
+            0.0,
+            1,
+            None,
+            &stability_map_options(),
+        )
+        .unwrap();
         [start2, once.coords]
     };
     let distance = two_cycle

@@ -180,3 +180,11 @@ pub fn max_diff<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
 }
+
+/// Poincaré-map options with DOP853 at tolerance pair `(rtol, rtol * 1e-3)`.
+pub fn map_options(rtol: f64) -> wheelrail::stability::MapOptions {
+    wheelrail::stability::MapOptions {
+        solver: tolerant(Method::Dop853, rtol),
+        ..wheelrail::stability::MapOptions::default()
+    }
+}

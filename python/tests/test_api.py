@@ -19,6 +19,12 @@ def test_keyword_defaults_equal_the_library_defaults():
             default = sig.parameters[name].default
             assert (list(default) if name == "initial" else default) == value, (fn, name)
     assert wr.Model().contact == lib["contact"]
+    assert lib["method"] == "dop853"  # wheelrail::Method::default()
+    sig = inspect.signature(wr.System.integrate)
+    for name in ("method", "rtol", "atol", "max_steps", "interior_samples"):
+        assert sig.parameters[name].default == lib[name], name
+    assert wr.METHODS == tuple(_wheelrail.method_names()) == (
+        "dp5", "dop853", "rk4", "tsit5", "vern6")
 
 
 def test_the_stub_declares_every_native_name():

@@ -30,9 +30,9 @@ def progress_during(work):
 
 
 def test_simulate_releases_the_gil():
-    # About 1 s of integration. With the GIL held the thread could not loop at all; released,
+    # About 0.7 s of integration. With the GIL held the thread could not loop at all; released,
     # it loops about once a millisecond (asking for a twentieth of that on a busy machine).
-    n, elapsed = progress_during(lambda: wr.simulate(transient=6000, record=10))
+    n, elapsed = progress_during(lambda: wr.simulate(transient=20000, record=10))
     assert elapsed > 0.3
     assert n >= 0.05 * elapsed / 0.001, (n, elapsed)
 
@@ -46,6 +46,6 @@ def test_sweep_releases_the_gil():
 
 def test_user_system_releases_the_gil_between_callbacks():
     sys = wr.System(2, lambda t, y, m, p: (y[1], -y[0]))
-    n, elapsed = progress_during(lambda: sys.integrate((0.0, 1.0), 3000.0, rtol=1e-11))
+    n, elapsed = progress_during(lambda: sys.integrate((0.0, 1.0), 3000.0, rtol=1e-11, method="dp5"))
     assert elapsed > 0.2
     assert n >= 10, (n, elapsed)

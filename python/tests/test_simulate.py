@@ -42,6 +42,18 @@ CASES = [
          "--section", "strobe", "--strobe-phase", "1.0", "--atol", "1e-11",
          "--interior-samples", "2"],
     ),
+    # The early exit (it settles on the 1/1 orbit at ω = 1.13 well before 400 periods).
+    (
+        dict(model=wr.Model(omega=1.13), transient=400, record=10, method="tsit5",
+             settle=True, settle_min=50, settle_window=16),
+        ["--set", "omega=1.13", "--transient", "400", "--record", "10", "--method", "tsit5",
+         "--settle", "--settle-min", "50", "--settle-window", "16"],
+    ),
+    (
+        dict(model=wr.Model(omega=1.12), transient=100, record=10, method="vern6", settle=True),
+        ["--set", "omega=1.12", "--transient", "100", "--record", "10", "--method", "vern6",
+         "--settle"],
+    ),
 ]
 
 
@@ -68,6 +80,8 @@ def test_equals_the_cli_bit_for_bit(cli, tmp_path, case):
         assert run["periodicity"][key] == sim.periodicity[key], key
     assert run["final_state"] == sim.final_state.tolist()
     assert run["contact_fraction"] == sim.contact_fraction
+    assert run["transient_used"] == sim.transient_used
+    assert run["spec"]["solver"]["method"] == sim.options["method"]
     assert run["sample_dt"] == sim.dt
     assert run["spectrum"]["basis"]["class"] == sim.spectral_class
     peaks = [[p["omega"], p["amplitude"]] for p in run["spectrum"]["peaks"]]
@@ -79,6 +93,18 @@ def test_equals_the_cli_bit_for_bit(cli, tmp_path, case):
         assert est["evidence"]["drift"] == sim.lyapunov.drift
     else:
         assert sim.lyapunov is None
+
+
+def test_settle_ends_the_transient_early():
+    full = wr.simulate(wr.Model(omega=1.13), transient=400, record=10)
+    early = wr.simulate(wr.Model(omega=1.13), transient=400, record=10, settle=True)
+    assert full.transient_used == 400
+    # The library's default rule (at least 100 periods, a window of 32) settles here on the
+    # same 1/1 orbit (a shorter window can accept a slow transient as 3/3: BENCHMARKS.md).
+    assert 100 <= early.transient_used < 400
+    assert early.record_start == early.transient_used * early.period
+    assert early.q == full.q == "1/1"
+    assert abs(early.impacts["v1"][0] - full.impacts["v1"][0]) < 1e-5
 
 
 def test_arrays_have_the_documented_shapes_and_dtypes():
@@ -106,9 +132,12 @@ def test_arrays_have_the_documented_shapes_and_dtypes():
 
 
 def test_motion_class_follows_the_library_rule():
-    # ω = 1.15: the 1/1 orbit (paper Fig 9, README).
-    periodic = wr.simulate(transient=300, record=20)
+    # ω = 1.15: DP5 from rest reaches the 1/1 orbit (paper Fig 9), the default DOP853 the
+    # coexisting 2/2 (README).
+    periodic = wr.simulate(transient=300, record=20, method="dp5")
     assert (periodic.motion.kind, periodic.motion.p, periodic.motion.n) == ("periodic", 1, 1)
+    other = wr.simulate(transient=300, record=20)
+    assert (other.motion.kind, other.motion.p, other.motion.n) == ("periodic", 2, 2)
     # Without λ1 an aperiodic record is unclassified; with it, λ1 against its bound decides.
     short = wr.simulate(transient=5, record=10)
     assert short.q == "aperiodic" and short.motion.kind == "unclassified"
@@ -125,7 +154,8 @@ def test_bad_input_raises_value_error_with_the_rule():
         wr.simulate(rtol=0.0)
     with pytest.raises(ValueError, match="invalid value -1 for `atol`: must be >= 0"):
         wr.simulate(atol=-1.0)
-    with pytest.raises(ValueError, match="unknown method `rk45`; known: dp5, dop853, rk4"):
+    with pytest.raises(ValueError,
+                       match="unknown method `rk45`; known: dp5, dop853, rk4, tsit5, vern6"):
         wr.simulate(method="rk45")
     with pytest.raises(ValueError, match="unknown section `poincare`"):
         wr.simulate(section="poincare")
@@ -139,6 +169,10 @@ def test_bad_input_raises_value_error_with_the_rule():
         wr.simulate(initial=(0.0, 0.0))
     with pytest.raises(ValueError, match="`record`: must be >= 1 forcing period"):
         wr.simulate(record=0)
+    with pytest.raises(ValueError, match="invalid value 1 for `settle window`: must be >= 2"):
+        wr.simulate(settle=True, settle_window=1)
+    with pytest.raises(ValueError, match="invalid value -1 for `settle_min`"):
+        wr.simulate(settle=True, settle_min=-1)
     with pytest.raises(ValueError, match="`n_max`: must be >= 1"):
         wr.simulate(n_max=0)
     with pytest.raises(ValueError, match="`transient`"):

@@ -25,7 +25,7 @@ def check_against_cli(s, folder):
     for i, row in enumerate(rows):
         got = s.summary.array[i]
         for col in ("value", "impacts_per_period", "p", "n", "mismatch", "ordinate_min",
-                    "ordinate_max"):
+                    "ordinate_max", "transient_used"):
             want = num(row[col])
             have = got[wr.SUMMARY_COLUMNS.index(col)]
             assert (np.isnan(want) and np.isnan(have)) or want == have, (i, col)
@@ -56,6 +56,19 @@ def test_continuation_both_ways_equals_the_cli(cli, tmp_path):
     rows = read_text_csv(tmp_path / "hysteresis.csv")
     assert [(float(r["value"]), r["q_up"], r["q_down"], r["differ"] == "1") for r in rows] == \
         both.hysteresis()
+
+
+def test_settled_continuation_equals_the_cli(cli, tmp_path):
+    s = wr.sweep("omega", 1.14, 1.12, 3, follow="down", blocks=1, settle=True, settle_min=40,
+                 settle_window=16, method="vern6", transient=300, record=8)
+    subprocess.run([str(cli), "sweep", "--param", "omega", "--from", "1.14", "--to", "1.12",
+                    "--points", "3", "--follow", "down", "--blocks", "1", "--settle",
+                    "--settle-min", "40", "--settle-window", "16", "--method", "vern6",
+                    "--transient", "300", "--record", "8", "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    check_against_cli(s, tmp_path)
+    used = s.summary["transient_used"]
+    assert ((40 <= used) & (used <= 300)).all() and (used < 300).any(), used
 
 
 def test_results_do_not_depend_on_the_thread_count():

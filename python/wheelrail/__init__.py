@@ -18,9 +18,13 @@ cleanly on Ctrl-C. Bad input raises ``ValueError`` naming the value and its rule
 integration raises :class:`IntegrationFailed`.
 
 >>> import wheelrail as wr
->>> sim = wr.simulate(wr.Model(omega=1.15), transient=300, record=20)
+>>> sim = wr.simulate(wr.Model(omega=1.15), transient=300, record=20, method="dp5")
 >>> sim.q
 '1/1'
+
+At ω = 1.15 a stable 2/2 orbit coexists with the paper's 1/1 (see the README); which one
+a run from rest reaches depends on the method and tolerance: DP5 reaches the 1/1, the
+default DOP853 the 2/2.
 """
 
 from ._wheelrail import IntegrationFailed, __version__
@@ -38,6 +42,8 @@ from ._model import (
 )
 from ._table import Table
 from ._simulate import (
+    METHODS,
+    RUN_DEFAULTS,
     SECTION_COLUMNS,
     SPECTRUM_COLUMNS,
     LyapunovEstimate,
@@ -63,6 +69,8 @@ __all__ = [
     "speed_from_omega",
     "speed_mappings",
     "Table",
+    "METHODS",
+    "RUN_DEFAULTS",
     "SECTION_COLUMNS",
     "SPECTRUM_COLUMNS",
     "LyapunovEstimate",

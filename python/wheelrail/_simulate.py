@@ -38,6 +38,14 @@ _BASIS_COLUMNS = (
 
 ModelLike = Union[Model, str, None]
 
+#: The library's defaults of a run (``wheelrail::run::RunSpec::default()``), which the
+#: keyword defaults of :func:`simulate`, :func:`~wheelrail.sweep` and the stability
+#: functions are, so that Python equals the CLI on the same inputs.
+RUN_DEFAULTS: Dict[str, Any] = dict(_native.run_defaults())
+#: The integration methods, in the library's order.
+METHODS: tuple = tuple(_native.method_names())
+_D = RUN_DEFAULTS
+
 
 def _model(model: ModelLike) -> Model:
     if model is None:
@@ -114,13 +122,15 @@ class Simulation:
     Scalars and summaries: ``q`` (``"p/n"`` or ``"aperiodic"``), ``p``, ``n``,
     ``periodicity`` (the test's numbers), ``motion`` (:class:`Motion`), ``lyapunov``
     (:class:`LyapunovEstimate` or ``None``), ``stats`` (work counters), ``final_state``,
-    ``final_time``, ``contact_fraction``, ``period``, ``record_start``, ``dt``,
+    ``final_time``, ``contact_fraction``, ``period``, ``record_start``,
+    ``transient_used`` (forcing periods of transient run: fewer than ``transient`` when
+    ``settle`` ended it early), ``dt``,
     ``elapsed_s``, ``spectral_class`` (a heuristic), and ``model``.
 
     >>> import wheelrail as wr
     >>> sim = wr.simulate(transient=300, record=10)
     >>> sim.q, sim.stats["switches"] > 0, sim.timeseries["x1"].shape
-    ('1/1', True, (641,))
+    ('2/2', True, (641,))
     """
 
     def __init__(self, raw: Dict[str, Any], model: Model, options: Dict[str, Any]) -> None:
@@ -142,6 +152,7 @@ class Simulation:
         self.final_mode: str = raw["final_mode"]
         self.contact_fraction: float = raw["contact_fraction"]
         self.record_start: float = raw["record_start"]
+        self.transient_used: int = raw["transient_used"]
         self.period: float = raw["period"]
         self.elapsed_s: float = raw["elapsed_s"]
         spec = raw["spectrum"]
@@ -245,6 +256,9 @@ def run_spec(
     periodicity_tol: float,
     n_max: int,
     dt: Optional[float],
+    settle: bool = False,
+    settle_min: int = _D["settle_min"],
+    settle_window: int = _D["settle_window"],
 ) -> Dict[str, Any]:
     """The run specification the native layer checks and runs."""
     initial = tuple(float(v) for v in initial)
@@ -258,7 +272,8 @@ def run_spec(
                 f"`plane_normal` needs four numbers (weights of x1, v1, x2, v2), got {len(normal)}"
             )
     for name, value in (("transient", transient), ("record", record), ("max_steps", max_steps),
-                        ("interior_samples", interior_samples), ("n_max", n_max)):
+                        ("interior_samples", interior_samples), ("n_max", n_max),
+                        ("settle_min", settle_min), ("settle_window", settle_window)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
             raise ValueError(f"invalid value {value!r} for `{name}`: must be an integer >= 0")
     return {
@@ -280,28 +295,34 @@ def run_spec(
         "periodicity_tol": float(periodicity_tol),
         "n_max": int(n_max),
         "dt": None if dt is None else float(dt),
+        "settle": bool(settle),
+        "settle_min": int(settle_min),
+        "settle_window": int(settle_window),
     }
 
 
 def simulate(
     model: ModelLike = None,
     *,
-    transient: int = 500,
-    record: int = 100,
-    initial: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
-    rtol: float = 1e-9,
-    atol: float = 1e-12,
-    method: str = "dp5",
-    max_steps: int = 100_000_000,
-    interior_samples: int = 0,
-    section: str = "impact",
+    transient: int = _D["transient"],
+    record: int = _D["record"],
+    initial: Sequence[float] = tuple(_D["initial"]),
+    rtol: float = _D["rtol"],
+    atol: float = _D["atol"],
+    method: str = _D["method"],
+    max_steps: int = _D["max_steps"],
+    interior_samples: int = _D["interior_samples"],
+    section: str = _D["section"],
     strobe_phase: Optional[float] = None,
     plane_normal: Optional[Sequence[float]] = None,
     plane_offset: float = 0.0,
     plane_direction: str = "rising",
-    periodicity_tol: float = 1e-6,
-    n_max: int = 64,
+    periodicity_tol: float = _D["periodicity_tol"],
+    n_max: int = _D["n_max"],
     dt: Optional[float] = None,
+    settle: bool = _D["settle"],
+    settle_min: int = _D["settle_min"],
+    settle_window: int = _D["settle_window"],
     lyapunov: bool = False,
     lyapunov_d0: float = 1e-6,
 ) -> Simulation:
@@ -310,12 +331,18 @@ def simulate(
     with the same options (the CLI's ``--transient``, ``--record``, ``--initial``,
     ``--rtol``, ``--atol``, ``--method``, ``--max-steps``, ``--interior-samples``,
     ``--section``, ``--strobe-phase``, ``--plane-normal``, ``--plane-offset``,
-    ``--plane-direction``, ``--periodicity-tol``, ``--n-max``, ``--dt``, ``--lyapunov``
-    and ``--lyapunov-d0``):
+    ``--plane-direction``, ``--periodicity-tol``, ``--n-max``, ``--dt``, ``--settle``,
+    ``--settle-min``, ``--settle-window``, ``--lyapunov`` and ``--lyapunov-d0``); every
+    default is the library's, as the CLI's are:
 
     - ``transient`` forcing periods from ``initial`` (x1, v1, x2, v2) at t = 0, then
       ``record`` periods recorded;
-    - ``method`` ``dp5`` | ``dop853`` | ``rk4`` with tolerances ``rtol``, ``atol``;
+    - with ``settle=True``, the transient ends early once the stroboscopic points repeat
+      to the periodicity tolerance over ``settle_window`` periods, after at least
+      ``settle_min`` (the library's ``SettleOptions``); ``transient_used`` says how many
+      periods it took;
+    - ``method`` ``dop853`` (the default) | ``vern6`` | ``tsit5`` | ``dp5`` | ``rk4`` with
+      tolerances ``rtol``, ``atol``;
     - ``section`` ``impact`` (x1 = b, x1' > 0, the paper's map), ``strobe`` (phase
       ``strobe_phase``, default τ) or ``plane`` (``plane_normal · y = plane_offset``
       crossed ``rising`` | ``falling`` | ``both``);
@@ -328,9 +355,11 @@ def simulate(
     message; a failed integration raises :class:`IntegrationFailed`.
 
     >>> import wheelrail as wr
-    >>> sim = wr.simulate(transient=300, record=20)   # paper preset, ω = 1.15
-    >>> sim.q, str(sim.motion)
-    ('1/1', '1/1 periodic')
+    >>> sim = wr.simulate(transient=300, record=20)   # paper preset, ω = 1.15, DOP853
+    >>> sim.q, str(sim.motion)                        # the 2/2 orbit beside the paper's 1/1
+    ('2/2', '2/2 periodic')
+    >>> wr.simulate(transient=300, record=20, method="dp5").q   # DP5 from rest: the 1/1
+    '1/1'
     >>> sim.impacts.columns
     ('t', 'phase', 'x1', 'v1', 'x2', 'v2')
     >>> sim.impacts.array.shape, sim.impacts.array.dtype
@@ -357,6 +386,9 @@ def simulate(
         periodicity_tol=periodicity_tol,
         n_max=n_max,
         dt=dt,
+        settle=settle,
+        settle_min=settle_min,
+        settle_window=settle_window,
     )
     spec = run_spec(m, **options)
     raw = _native.simulate_raw(spec, bool(lyapunov), float(lyapunov_d0))

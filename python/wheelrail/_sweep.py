@@ -8,6 +8,7 @@ import numpy as np
 
 from . import _wheelrail as _native
 from ._model import PARAMETERS
+from ._simulate import RUN_DEFAULTS as _D
 from ._simulate import SECTION_COLUMNS, ModelLike, Motion, _model, run_spec
 from ._table import Table
 
@@ -16,7 +17,8 @@ __all__ = ["sweep", "Sweep", "SweepPair", "POINT_COLUMNS", "SUMMARY_COLUMNS"]
 #: Columns of :attr:`Sweep.points` (the CLI's sweep.csv).
 POINT_COLUMNS = ("value",) + SECTION_COLUMNS
 #: Columns of :attr:`Sweep.summary` (the numeric columns of the CLI's summary.csv, and the
-#: contact fraction); NaN marks an empty or failed entry.
+#: contact fraction); NaN marks an empty or failed entry. ``transient_used`` is the number
+#: of transient periods run (fewer than ``transient`` where ``settle`` ended it early).
 SUMMARY_COLUMNS = (
     "value",
     "impacts_per_period",
@@ -26,6 +28,7 @@ SUMMARY_COLUMNS = (
     "ordinate_min",
     "ordinate_max",
     "contact_fraction",
+    "transient_used",
 )
 _STATE = ("x1", "v1", "x2", "v2")
 
@@ -82,8 +85,8 @@ class Sweep:
 
         >>> import wheelrail as wr
         >>> s = wr.sweep("omega", 1.15, 1.14, 3, transient=600, record=10)
-        >>> s.regimes()
-        [(1.15, 1.14, '1/1')]
+        >>> s.regimes()            # the 2/2 orbit from rest near 1.15, the 1/1 below
+        [(1.15, 1.145, '2/2'), (1.14, 1.14, '1/1')]
         """
         out: List[Tuple[float, float, str]] = []
         for v, q in zip(self.values.tolist(), self.q.tolist()):
@@ -182,25 +185,30 @@ def sweep(
     blocks: int = 8,
     threads: Optional[int] = None,
     ordinate: str = "v1",
-    transient: int = 500,
-    record: int = 100,
-    initial: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
-    rtol: float = 1e-9,
-    atol: float = 1e-12,
-    method: str = "dp5",
-    max_steps: int = 100_000_000,
-    interior_samples: int = 0,
-    section: str = "impact",
+    transient: int = _D["transient"],
+    record: int = _D["record"],
+    initial: Sequence[float] = tuple(_D["initial"]),
+    rtol: float = _D["rtol"],
+    atol: float = _D["atol"],
+    method: str = _D["method"],
+    max_steps: int = _D["max_steps"],
+    interior_samples: int = _D["interior_samples"],
+    section: str = _D["section"],
     strobe_phase: Optional[float] = None,
     plane_normal: Optional[Sequence[float]] = None,
     plane_offset: float = 0.0,
     plane_direction: str = "rising",
-    periodicity_tol: float = 1e-6,
-    n_max: int = 64,
+    periodicity_tol: float = _D["periodicity_tol"],
+    n_max: int = _D["n_max"],
+    settle: bool = _D["settle"],
+    settle_min: int = _D["settle_min"],
+    settle_window: int = _D["settle_window"],
 ) -> Any:
     """Sweeps ``param`` over ``points`` evenly spaced values from ``start`` to ``stop``
     (both included), exactly as ``wheelrail sweep --param P --from A --to B --points N``
-    does with the same options; every :func:`simulate` run option applies to each point.
+    does with the same options; every :func:`simulate` run option applies to each point
+    (``settle=True`` ends each point's transient early once it has settled, as
+    ``--settle`` does), with the library's defaults.
 
     - ``follow=None``: independent runs, each from ``initial`` at t = 0, in parallel;
     - ``follow="up"`` / ``"down"``: continuation in increasing / decreasing values (whatever
@@ -221,7 +229,7 @@ def sweep(
     >>> s.values
     array([1.15, 1.14, 1.13])
     >>> s.points.columns, s.summary.shape
-    (('value', 't', 'phase', 'x1', 'v1', 'x2', 'v2'), (3, 8))
+    (('value', 't', 'phase', 'x1', 'v1', 'x2', 'v2'), (3, 9))
     >>> wr.sweep("omega", 1.1, 1.2, 0)
     Traceback (most recent call last):
     ValueError: invalid value 0 for `points`: must be >= 1
@@ -255,6 +263,9 @@ def sweep(
         periodicity_tol=periodicity_tol,
         n_max=n_max,
         dt=None,
+        settle=settle,
+        settle_min=settle_min,
+        settle_window=settle_window,
     )
     spec = run_spec(m, **options)
     start, stop = float(start), float(stop)

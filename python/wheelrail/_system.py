@@ -8,6 +8,7 @@ from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _wheelrail as _native
+from ._simulate import RUN_DEFAULTS as _D
 from ._table import Table
 
 __all__ = ["System", "Plane", "Trajectory", "RHS_SIGNATURE", "SURFACE_SIGNATURE"]
@@ -76,7 +77,7 @@ class Trajectory:
 
     >>> import wheelrail as wr
     >>> tr = wr.System(1, lambda t, y, mode, p: (1.0,)).integrate((0.0,), 2.0, dt=0.5)
-    >>> tr.samples["y0"].tolist()
+    >>> tr.samples["y0"].round(12).tolist()
     [0.0, 0.5, 1.0, 1.5, 2.0]
     """
 
@@ -105,8 +106,8 @@ Callback = Union[Callable[..., Any], int, Any]
 class System:
     """A piecewise-smooth system of your own — a vector field per mode, switching surfaces
     and what happens at a crossing — integrated by the same engine as the wheel-rail model
-    (adaptive DP5/DOP853/RK4, every crossing located on the dense output, resets applied
-    exactly).
+    (adaptive DOP853 by default, or Vern6, Tsit5, DP5, RK4; every crossing located on the
+    dense output, resets applied exactly).
 
     - ``dim``: the state size (1 to 8).
     - ``rhs``: the vector field of each mode. Either a Python callable
@@ -204,11 +205,11 @@ class System:
         t_end: float,
         *,
         t0: float = 0.0,
-        method: str = "dp5",
-        rtol: float = 1e-9,
-        atol: float = 1e-12,
-        max_steps: int = 100_000_000,
-        interior_samples: int = 0,
+        method: str = _D["method"],
+        rtol: float = _D["rtol"],
+        atol: float = _D["atol"],
+        max_steps: int = _D["max_steps"],
+        interior_samples: int = _D["interior_samples"],
         dt: Optional[float] = None,
         record_from: Optional[float] = None,
         forcing: Optional[Tuple[float, float]] = None,
@@ -251,8 +252,8 @@ class System:
 
 def _reference_impact_oscillator(c: float, k: float, amplitude: float, omega: float,
                                  stop: float, restitution: float, y0: Sequence[float],
-                                 t_end: float, *, t0: float = 0.0, method: str = "dp5",
-                                 rtol: float = 1e-9, atol: float = 1e-12,
+                                 t_end: float, *, t0: float = 0.0, method: str = _D["method"],
+                                 rtol: float = _D["rtol"], atol: float = _D["atol"],
                                  dt: Optional[float] = None) -> Trajectory:
     """The library's built-in impact oscillator, integrated like a :class:`System`: the
     native baseline that the user-system benchmark and tests compare with.

@@ -31,6 +31,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::omega_from_speed, m)?)?;
     m.add_function(wrap_pyfunction!(model::speed_from_omega, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(run::method_names, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;

@@ -12,7 +12,7 @@ use wheelrail::analysis::lyapunov::LyapunovEstimate;
 use wheelrail::analysis::run_summary::{StateSpectra, lyapunov_after_run, state_spectra};
 use wheelrail::analysis::{MotionClass, Periodicity, PeriodicityOptions};
 use wheelrail::integrate::Stats;
-use wheelrail::run::{RunOutput, RunSpec, simulate};
+use wheelrail::run::{RunOutput, RunSpec, SettleOptions, simulate};
 use wheelrail::section::{PlaneDirection, SectionPoint, SectionSpec};
 use wheelrail::{Method, SolverOptions, Tolerances};
 
@@ -33,19 +33,35 @@ pub fn run_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("periodicity_tol", spec.periodicity.tol)?;
     d.set_item("n_max", spec.periodicity.n_max)?;
     d.set_item("contact", spec.contact.name())?;
+    let settle = SettleOptions::default();
+    d.set_item("settle", spec.settle.is_some())?;
+    d.set_item("settle_min", settle.min_transient)?;
+    d.set_item("settle_window", settle.window)?;
     Ok(d)
+}
+
+/// The names of the integration methods, in the library's order (the default first is not
+/// implied: see `run_defaults()["method"]`).
+#[pyfunction]
+pub fn method_names() -> Vec<&'static str> {
+    Method::ALL.iter().map(|m| m.name()).collect()
+}
+
+/// A method by name, or a `ValueError` naming it and listing the known ones.
+pub fn method_from(name: &str) -> PyResult<Method> {
+    Method::parse(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "unknown method `{name}`; known: {}",
+            method_names().join(", ")
+        ))
+    })
 }
 
 /// A checked [`RunSpec`] from the dictionary the Python layer builds (every key present).
 pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
     let params = params_from(&item::<Bound<PyDict>>(d, "params")?)?;
     let contact = contact_from(&item::<String>(d, "contact")?)?;
-    let method_name: String = item(d, "method")?;
-    let method = Method::parse(&method_name).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "unknown method `{method_name}`; known: dp5, dop853, rk4"
-        ))
-    })?;
+    let method = method_from(&item::<String>(d, "method")?)?;
     let tol = Tolerances::new(item(d, "rtol")?, item(d, "atol")?).map_err(param_error)?;
     let solver = SolverOptions {
         method,
@@ -104,7 +120,14 @@ pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
             tol: item(d, "periodicity_tol")?,
             n_max,
         },
-        settle: None,
+        settle: if item(d, "settle")? {
+            Some(SettleOptions {
+                min_transient: item(d, "settle_min")?,
+                window: item(d, "settle_window")?,
+            })
+        } else {
+            None
+        },
     };
     spec.validate().map_err(param_error)?;
     Ok(spec)
@@ -202,6 +225,7 @@ fn simulated_dict<'py>(
     d.set_item("final_mode", format!("{:?}", out.final_mode).to_lowercase())?;
     d.set_item("contact_fraction", out.contact_fraction)?;
     d.set_item("record_start", out.record_start)?;
+    d.set_item("transient_used", out.transient_used)?;
     d.set_item("period", out.period)?;
     d.set_item("elapsed_s", sim.elapsed)?;
     match &sim.spectra {

@@ -15,6 +15,9 @@ use wheelrail::analysis::sweep::{
     Cancelled, PointResult, SweepMode, SweepSpec, run_sweep_cancellable,
 };
 
+/// Columns of the per-point summary (`SUMMARY_COLUMNS` of the Python layer).
+const SUMMARY_WIDTH: usize = 9;
+
 /// How often the waiting thread looks for a signal (Ctrl-C) while a sweep runs.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
@@ -156,7 +159,7 @@ fn results_dict<'py>(
         let n = results.len();
         let mut rows = Vec::new();
         let mut point_index = Vec::new();
-        let mut summary = Vec::with_capacity(n * 12);
+        let mut summary = Vec::with_capacity(n * SUMMARY_WIDTH);
         let (mut starts, mut finals) = (Vec::with_capacity(4 * n), Vec::with_capacity(4 * n));
         let labels = PyList::empty(py);
         let qs = PyList::empty(py);
@@ -186,6 +189,7 @@ fn results_dict<'py>(
                         lo,
                         hi,
                         d.contact_fraction,
+                        d.transient_used as f64,
                     ]);
                     finals.extend_from_slice(&d.final_state);
                     labels.append(per.label.name())?;
@@ -200,6 +204,7 @@ fn results_dict<'py>(
                         f64::NAN,
                         0.0,
                         0.0,
+                        f64::NAN,
                         f64::NAN,
                         f64::NAN,
                         f64::NAN,
@@ -222,7 +227,7 @@ fn results_dict<'py>(
         )?;
         d.set_item("points", rows_array(py, rows))?;
         d.set_item("point_index", vec_array(py, point_index))?;
-        d.set_item("summary", flat_array(py, summary, 8))?;
+        d.set_item("summary", flat_array(py, summary, SUMMARY_WIDTH))?;
         d.set_item("start", flat_array(py, starts, 4))?;
         d.set_item("final_state", flat_array(py, finals, 4))?;
         d.set_item("accepted_steps", vec_array(py, steps))?;

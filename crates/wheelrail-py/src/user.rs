@@ -22,7 +22,7 @@ use wheelrail::integrate::{ActionKind, Crossing, Flow, Observer, Segment, Surfac
 use wheelrail::reference::ImpactOscillator;
 use wheelrail::section::Recorder;
 use wheelrail::system::{CrossingAction, CrossingDirection, PiecewiseSmooth, SurfaceGradient};
-use wheelrail::{Method, Solver, SolverOptions, Tolerances};
+use wheelrail::{Solver, SolverOptions, Tolerances};
 
 /// Largest state dimension a user system may have (the solver works on fixed-size arrays,
 /// one instance per dimension).
@@ -438,12 +438,7 @@ impl Job {
         strobe_phase: Option<f64>,
     ) -> PyResult<Job> {
         use crate::convert::item;
-        let method_name: String = item(options, "method")?;
-        let method = Method::parse(&method_name).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "unknown method `{method_name}`; known: dp5, dop853, rk4"
-            ))
-        })?;
+        let method = crate::run::method_from(&item::<String>(options, "method")?)?;
         let options = SolverOptions {
             method,
             tol: Tolerances::new(item(options, "rtol")?, item(options, "atol")?)

@@ -15,6 +15,16 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
+@pytest.fixture(autouse=True)
+def close_figures():
+    """Closes the figures a test drew (pyplot keeps them open otherwise)."""
+    yield
+    import sys
+
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
+
+
 @pytest.fixture(scope="session")
 def cli() -> pathlib.Path:
     """The release `wheelrail` binary of this checkout (``$WHEELRAIL_CLI`` overrides it)."""

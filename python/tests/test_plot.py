@@ -49,3 +49,57 @@ def test_bifurcation_overlays_both_directions():
 def test_unknown_column_names_the_columns(sim):
     with pytest.raises(KeyError, match="unknown column `v3`; columns: t, phase"):
         wr.plot.poincare(sim, y="v3")
+
+
+@pytest.fixture(scope="module")
+def continued():
+    return wr.continuation(wr.Model(), "omega", 1.15, 1.08, transient=300, record=20,
+                           method="dp5")
+
+
+def test_branch_diagram_draws_stable_solid_unstable_dashed_and_marks_bifurcations(continued):
+    ax = wr.plot.branch(continued)
+    b = continued.main
+    solid = [ln for ln in ax.lines if ln.get_linestyle() == "-"]
+    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--"]
+    # Stable above the first Neimark-Sacker point and below the second, unstable between.
+    assert len(solid) == 2 and len(dashed) == 1
+    ns1, ns2 = continued.bifurcations
+    x, y = dashed[0].get_data()
+    # The unstable part runs exactly from one located point to the other.
+    assert (x[0], x[-1]) == (ns1.value, ns2.value) and (y[0], y[-1]) == (ns1.state[0],
+                                                                         ns2.state[0])
+    inner = np.asarray(x[1:-1])
+    assert np.array_equal(inner, b.values[~b.stable])
+    # Every branch point is drawn once (the junctions are shared), and both points marked.
+    drawn = np.concatenate([ln.get_data()[0] for ln in solid + dashed])
+    assert set(b.values) <= set(drawn)
+    markers = [ln for ln in ax.lines if ln.get_marker() == "o"]
+    assert [(m.get_data()[0][0]) for m in markers] == [ns1.value, ns2.value]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["stable", "unstable", "Neimark-Sacker"]
+    assert ax.get_xlabel() == "ω"
+    ax = continued.plot(y="max_modulus")
+    assert ax.get_ylabel() == "largest |μ| (Floquet multiplier)"
+    with pytest.raises(ValueError, match="unknown ordinate `x3`"):
+        wr.plot.branch(continued, y="x3")
+
+
+def test_multiplier_plot_shows_the_unit_circle_and_the_multipliers(continued):
+    o = continued.start_orbit
+    ax = wr.plot.multipliers(o)
+    circle = ax.lines[0]
+    x, y = circle.get_data()
+    assert np.allclose(np.hypot(x, y), 1.0)
+    pts = np.asarray(ax.collections[0].get_offsets())
+    assert np.array_equal(pts[:, 0], o.multipliers.real)
+    assert np.array_equal(pts[:, 1], o.multipliers.imag)
+    assert "q = 1/1" in ax.get_title()
+    # Along a branch: every point's four multipliers, coloured by ω; the critical pairs of
+    # the two Neimark-Sacker points on the circle.
+    ax = wr.plot.multipliers(continued)
+    assert len(ax.collections[0].get_offsets()) == 4 * len(continued.main)
+    marked = [ln for ln in ax.lines if ln.get_marker() == "o"]
+    for ln in marked:
+        mx, my = ln.get_data()
+        assert len(mx) == 2 and np.allclose(np.hypot(mx, my), 1.0, atol=1e-6)

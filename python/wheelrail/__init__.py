@@ -10,8 +10,15 @@ output) behind a numpy interface:
 - :func:`sweep`: bifurcation sweeps, independent or continuation (a :class:`Sweep`);
 - :class:`System`: your own piecewise-smooth system (an impact oscillator, say) integrated
   by the same engine, from Python callables or compiled C functions (numba ``cfunc``);
+- :func:`orbit`: a periodic orbit by shooting, with its monodromy matrix and Floquet
+  multipliers (an :class:`Orbit`); :func:`stroboscopic_map` and :func:`impact_map`: the
+  map primitives (x′, DP, ∂P/∂p) for Newton's method and continuation in Python;
+- :func:`continuation`: pseudo-arclength continuation of an orbit with its located
+  bifurcations, branch switching at period doublings and two-parameter curves
+  (:func:`continue_bifurcation`);
+- :func:`lyapunov_spectrum` (with the Liouville check) and :func:`zero_one_test`;
 - :mod:`wheelrail.plot`: the five diagrams (bifurcation, Poincaré, phase plane, time
-  history, spectrum) with matplotlib.
+  history, spectrum), the branch diagram and the multipliers, with matplotlib.
 
 Every computation releases the GIL; sweeps run on the engine's own threads and stop
 cleanly on Ctrl-C. Bad input raises ``ValueError`` naming the value and its rule; a failed
@@ -53,6 +60,29 @@ from ._simulate import (
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
 from ._system import RHS_SIGNATURE, SURFACE_SIGNATURE, Plane, System, Trajectory
+from ._stability import (
+    STABILITY_DEFAULTS,
+    Bifurcation,
+    Branch,
+    Continuation,
+    Curve,
+    Floquet,
+    MapImage,
+    Orbit,
+    StabilityFailed,
+    continuation,
+    continue_bifurcation,
+    impact_map,
+    orbit,
+    stroboscopic_map,
+)
+from ._analysis import (
+    ANALYSIS_DEFAULTS,
+    LyapunovSpectrum,
+    ZeroOne,
+    lyapunov_spectrum,
+    zero_one_test,
+)
 from . import plot
 
 __all__ = [
@@ -88,4 +118,24 @@ __all__ = [
     "System",
     "Trajectory",
     "plot",
+    # Stability and analyses (phase 2).
+    "STABILITY_DEFAULTS",
+    "StabilityFailed",
+    "Floquet",
+    "Orbit",
+    "MapImage",
+    "Bifurcation",
+    "Branch",
+    "Curve",
+    "Continuation",
+    "orbit",
+    "stroboscopic_map",
+    "impact_map",
+    "continuation",
+    "continue_bifurcation",
+    "ANALYSIS_DEFAULTS",
+    "LyapunovSpectrum",
+    "ZeroOne",
+    "lyapunov_spectrum",
+    "zero_one_test",
 ]

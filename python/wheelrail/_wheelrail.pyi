@@ -90,3 +90,80 @@ class NativeSystem:
         forcing: Optional[Tuple[float, float]],
         strobe_phase: Optional[float],
     ) -> Dict[str, npt.NDArray[np.float64] | Any]: ...
+
+# Stability (wheelrail::stability) and analyses: wrapped by wheelrail._stability and
+# wheelrail._analysis.
+
+class StabilityFailed(RuntimeError):
+    """A stability computation found no answer: Newton's method did not converge, the
+    section was not reached, or a linear system was singular."""
+
+class BifurcationHandle:
+    """A located bifurcation kept whole, to hand back to the library."""
+    @property
+    def kind(self) -> str: ...
+    @property
+    def value(self) -> float: ...
+
+def stability_defaults() -> Dict[str, Any]: ...
+def orbit_raw(
+    spec: Dict[str, Any],
+    stability: Dict[str, Any],
+    start_state: Optional[Sequence[float]] = None,
+    period: Optional[int] = None,
+) -> Dict[str, Any]: ...
+def stroboscopic_map_raw(
+    params: Dict[str, float],
+    contact: str,
+    x: Sequence[float],
+    phase: float,
+    periods: int,
+    param: Optional[str],
+    stability: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def impact_map_raw(
+    params: Dict[str, float],
+    contact: str,
+    t: float,
+    state: Sequence[float],
+    mode: str,
+    iterates: int,
+    param: Optional[str],
+    stability: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def continuation_raw(
+    spec: Dict[str, Any],
+    stability: Dict[str, Any],
+    start_state: Optional[Sequence[float]],
+    period: Optional[int],
+    param: str,
+    start: float,
+    end: float,
+    continuation: Dict[str, Any],
+    switch: bool,
+    second: Optional[Tuple[str, float, float]],
+) -> Dict[str, Any]: ...
+def continue_bifurcation_raw(
+    params: Dict[str, float],
+    contact: str,
+    bifurcation: BifurcationHandle,
+    first: str,
+    first_range: Tuple[float, float],
+    second: str,
+    second_range: Tuple[float, float],
+    phase: float,
+    periods: int,
+    continuation: Dict[str, Any],
+    stability: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def analysis_defaults() -> Dict[str, Any]: ...
+def lyapunov_spectrum_raw(
+    spec: Dict[str, Any],
+    start_state: Optional[Sequence[float]],
+    periods: int,
+    settle_periods: int,
+    grazing_tol: float,
+) -> Dict[str, Any]: ...
+def zero_one_raw(
+    series: npt.NDArray[np.float64], frequencies: int, seed: int
+) -> Tuple[float, float, float, int]: ...

@@ -1,7 +1,8 @@
 """The five diagram types of the paper with matplotlib (an optional dependency:
 ``pip install matplotlib``): bifurcation diagram, Poincaré map, phase plane, time history
-and amplitude spectrum. Each function draws on ``ax`` (a new figure when ``None``) and
-returns the Axes, so a notebook shows a Poincaré map in one line::
+and amplitude spectrum; and for stability, the branch diagram of a continuation and the
+Floquet multipliers against the unit circle. Each function draws on ``ax`` (a new figure
+when ``None``) and returns the Axes, so a notebook shows a Poincaré map in one line::
 
     wr.plot.poincare(wr.simulate(wr.Model(omega=1.13)))
 
@@ -12,7 +13,8 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence, Union
 
-__all__ = ["bifurcation", "poincare", "phase_plane", "time_history", "spectrum", "label"]
+__all__ = ["bifurcation", "poincare", "phase_plane", "time_history", "spectrum", "branch",
+           "multipliers", "label"]
 
 _LABELS = {
     "v1": "ẋ₁ (wheelset velocity)",
@@ -30,6 +32,7 @@ _LABELS = {
     "mu_m": "μₘ",
     "zeta": "ζ",
     "tau": "τ",
+    "max_modulus": "largest |μ| (Floquet multiplier)",
 }
 
 
@@ -198,4 +201,170 @@ def bifurcation(sweeps: Union[Any, Sequence[Any]], y: Optional[str] = None, ax: 
     ax.set_title(f"Bifurcation diagram over {label(first.param)}")
     if labels is not None:
         ax.legend(loc="best", markerscale=6, fontsize="small")
+    return ax
+
+
+_BIFURCATION_STYLE = {
+    "neimark-sacker": ("o", "tab:red", "Neimark-Sacker"),
+    "period-doubling": ("s", "tab:blue", "period doubling"),
+    "fold": ("^", "tab:green", "fold"),
+    "branch-point": ("D", "tab:purple", "branch point"),
+    "grazing": ("X", "tab:orange", "grazing"),
+}
+_BRANCH_COLORS = ["k", "tab:blue", "tab:green", "tab:purple", "tab:brown"]
+_STATE_INDEX = {"x1": 0, "v1": 1, "x2": 2, "v2": 3}
+
+
+def _branches(obj: Any) -> list:
+    if hasattr(obj, "branches"):
+        return list(obj.branches)
+    if isinstance(obj, (list, tuple)):
+        return list(obj)
+    return [obj]
+
+
+def _ordinate(y: str, state: Any, moduli: Any) -> Any:
+    if y == "max_modulus":
+        return moduli
+    if y not in _STATE_INDEX:
+        raise ValueError(f"unknown ordinate `{y}`; known: x1, v1, x2, v2, max_modulus")
+    return state[..., _STATE_INDEX[y]]
+
+
+def branch(continued: Any, y: str = "x1", ax: Any = None, legend: bool = True,
+           **line: Any) -> Any:
+    """The branch diagram of a :class:`~wheelrail.Continuation` (every branch), a
+    :class:`~wheelrail.Branch` or a list of them: ``y`` of each orbit on the stroboscopic
+    section (``x1``, ``v1``, ``x2``, ``v2``), or ``max_modulus`` (the largest |μ|),
+    against the parameter; stable orbits solid, unstable dashed, and the located
+    bifurcation points marked by type (the line changes style at them). Returns the Axes.
+
+    >>> import wheelrail as wr
+    >>> c = wr.continuation(wr.Model(), "omega", 1.15, 1.08, transient=300, method="dp5")
+    >>> ax = wr.plot.branch(c)
+    >>> ax.get_xlabel(), ax.get_ylabel()
+    ('ω', 'x₁ (wheelset displacement)')
+    """
+    ax = _axes(ax)
+    items = _branches(continued)
+    seen = set()
+    for k, b in enumerate(items):
+        color = _BRANCH_COLORS[k % len(_BRANCH_COLORS)]
+        ys = _ordinate(y, b.states, b.points["mu1_abs"])
+        # The points in order, each located bifurcation inserted between its neighbours
+        # as a junction (stability None), so that the style changes exactly there.
+        nodes = []
+        cuts: dict = {}
+        for bf in b.bifurcations:
+            cuts.setdefault(bf.between[0], []).append(bf)
+        for i, (x, yi, st) in enumerate(zip(b.values, ys, b.stable)):
+            nodes.append((float(x), float(yi), bool(st)))
+            for bf in cuts.get(i, []) if i + 1 < len(b) else []:
+                nodes.append((bf.value, float(_ordinate(y, bf.state, bf.floquet.moduli[0])),
+                              None))
+        segments = []  # (stability, nodes)
+        current, state = [], None
+        for node in nodes:
+            st = node[2]
+            if st is None:
+                current.append(node)
+                segments.append((state, current))
+                current, state = [node], None
+            elif state is None or st == state:
+                current.append(node)
+                state = st
+            else:  # a change of stability without a located point: switch halfway
+                segments.append((state, current + [node]))
+                current, state = [current[-1], node], st
+        if current:
+            segments.append((state, current))
+        for st, seg in segments:
+            if len(seg) < 2:
+                continue
+            style = dict(color=color, lw=1.2, ls="-" if st else "--")
+            style.update(line)
+            key = (k, bool(st))
+            name = None
+            if key not in seen:
+                seen.add(key)
+                kind = "stable" if st else "unstable"
+                name = f"{b.name}, {kind}" if len(items) > 1 else kind
+            ax.plot([n[0] for n in seg], [n[1] for n in seg], label=name, **style)
+        for bf in b.bifurcations:
+            marker, mcolor, what = _BIFURCATION_STYLE[bf.kind]
+            yb = float(_ordinate(y, bf.state, bf.floquet.moduli[0]))
+            ax.plot([bf.value], [yb], marker=marker, color=mcolor, ms=7, ls="none",
+                    mfc="none", mew=1.5, label=None if bf.kind in seen else what, zorder=5)
+            seen.add(bf.kind)
+    if y == "max_modulus":
+        ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    first = items[0]
+    ax.set_xlabel(label(first.param))
+    ax.set_ylabel(label(y))
+    where = "" if y == "max_modulus" else " (stroboscopic section)"
+    ax.set_title(f"Continuation in {label(first.param)}{where}")
+    if legend:
+        ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def multipliers(obj: Any, ax: Any = None, cmap: str = "viridis", **scatter: Any) -> Any:
+    """The Floquet multipliers in the complex plane with the unit circle: of an
+    :class:`~wheelrail.Orbit`, a :class:`~wheelrail.Floquet` or a
+    :class:`~wheelrail.Bifurcation` (as points), or of every point of a
+    :class:`~wheelrail.Branch` or :class:`~wheelrail.Continuation` (coloured by the
+    parameter, the critical multipliers of the located bifurcations marked). A multiplier
+    outside the circle is an unstable direction. Returns the Axes.
+
+    >>> import wheelrail as wr
+    >>> o = wr.orbit(wr.Model(omega=1.15), transient=300, record=20, method="dp5")
+    >>> ax = wr.plot.multipliers(o)
+    >>> ax.get_xlabel(), ax.get_ylabel()
+    ('Re μ', 'Im μ')
+    """
+    import numpy as np
+
+    ax = _axes(ax)
+    theta = np.linspace(0.0, 2.0 * np.pi, 361)
+    ax.plot(np.cos(theta), np.sin(theta), color="0.5", lw=0.8, label="unit circle")
+    ax.axhline(0.0, color="0.85", lw=0.6, zorder=0)
+    ax.axvline(0.0, color="0.85", lw=0.6, zorder=0)
+    title = "Floquet multipliers"
+    if hasattr(obj, "branches") or (hasattr(obj, "bifurcations") and hasattr(obj, "points")):
+        items = _branches(obj)
+        values = np.concatenate([b.values for b in items])
+        mus = np.concatenate([b.multipliers for b in items])
+        style = dict(s=10, linewidths=0)
+        style.update(scatter)
+        sc = ax.scatter(mus.real.ravel(), mus.imag.ravel(), c=np.repeat(values, mus.shape[1]),
+                        cmap=cmap, **style)
+        ax.figure.colorbar(sc, ax=ax, label=label(items[0].param))
+        seen = set()
+        for b in items:
+            for bf in b.bifurcations:
+                marker, color, what = _BIFURCATION_STYLE[bf.kind]
+                # The critical multipliers: those nearest the unit circle.
+                m = bf.floquet.multipliers
+                dist = np.abs(bf.floquet.moduli - 1.0)
+                m = m[dist <= dist.min() + 1e-6]
+                ax.plot(m.real, m.imag, marker=marker, color=color, ls="none", mfc="none",
+                        mew=1.5, ms=7, label=None if bf.kind in seen else what, zorder=5)
+                seen.add(bf.kind)
+        title += f" along the branch in {label(items[0].param)}"
+    else:
+        floquet = getattr(obj, "floquet", obj)
+        m = floquet.multipliers
+        style = dict(s=30, color="k", zorder=4)
+        style.update(scatter)
+        ax.scatter(m.real, m.imag, label="μ", **style)
+        model = getattr(obj, "model", None)
+        if model is not None:
+            title += f", ω = {model.omega:g}"
+        if hasattr(obj, "q"):
+            title += f", q = {obj.q}"
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("Re μ")
+    ax.set_ylabel("Im μ")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize="small")
     return ax

@@ -4,9 +4,11 @@
 //! dictionaries out. The Pythonic API (the `Model`, result objects with named columns,
 //! plotting, pandas) is the pure-Python layer in `python/wheelrail`.
 
+mod analysis;
 mod convert;
 mod model;
 mod run;
+mod stability;
 mod sweep;
 mod user;
 
@@ -37,5 +39,20 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
     m.add_class::<user::NativeSystem>()?;
     m.add("MAX_DIM", user::MAX_DIM)?;
+    // Stability (issue 9, phase 2).
+    m.add(
+        "StabilityFailed",
+        m.py().get_type::<stability::StabilityFailed>(),
+    )?;
+    m.add_function(wrap_pyfunction!(stability::stability_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::orbit_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::stroboscopic_map_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::impact_map_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::continuation_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::continue_bifurcation_raw, m)?)?;
+    m.add_class::<stability::BifurcationHandle>()?;
+    m.add_function(wrap_pyfunction!(analysis::analysis_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::lyapunov_spectrum_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::zero_one_raw, m)?)?;
     Ok(())
 }

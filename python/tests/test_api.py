@@ -11,10 +11,11 @@ from wheelrail import _wheelrail
 
 def test_keyword_defaults_equal_the_library_defaults():
     lib = _wheelrail.run_defaults()
-    for fn in (wr.simulate, wr.sweep):
+    for fn in (wr.simulate, wr.sweep, wr.orbit, wr.continuation, wr.lyapunov_spectrum):
         sig = inspect.signature(fn)
         for name, value in lib.items():
-            if name == "contact":
+            # The stability functions run the impact section only.
+            if name == "contact" or (name == "section" and fn not in (wr.simulate, wr.sweep)):
                 continue
             default = sig.parameters[name].default
             assert (list(default) if name == "initial" else default) == value, (fn, name)
@@ -25,6 +26,32 @@ def test_keyword_defaults_equal_the_library_defaults():
         assert sig.parameters[name].default == lib[name], name
     assert wr.METHODS == tuple(_wheelrail.method_names()) == (
         "dp5", "dop853", "rk4", "tsit5", "vern6")
+
+
+def test_stability_defaults_equal_the_library_defaults():
+    lib = _wheelrail.stability_defaults()
+    # stability_map_options(), NewtonOptions::default(), ContinuationOptions::default(): the
+    # CLI's documented defaults of `orbit` and `continue`.
+    assert (lib["map_method"], lib["map_rtol"], lib["map_atol"], lib["newton_tol"]) == (
+        "dop853", 1e-11, 1e-14, 1e-10)
+    assert (lib["step"], lib["step_min"], lib["step_max"], lib["max_points"]) == (
+        0.02, 1e-9, 0.05, 2000)
+    for fn, names in (
+        (wr.orbit, ("map_method", "map_rtol", "map_atol", "newton_tol")),
+        (wr.continuation, ("map_method", "map_rtol", "map_atol", "newton_tol", "step",
+                           "step_min", "step_max", "max_points")),
+        (wr.stroboscopic_map, ("map_method", "map_rtol", "map_atol")),
+        (wr.impact_map, ("map_method", "map_rtol", "map_atol")),
+    ):
+        sig = inspect.signature(fn)
+        for name in names:
+            assert sig.parameters[name].default == lib[name], (fn, name)
+    a = _wheelrail.analysis_defaults()
+    sig = inspect.signature(wr.zero_one_test)
+    assert sig.parameters["frequencies"].default == a["zero_one_frequencies"] == 100
+    assert sig.parameters["seed"].default == a["zero_one_seed"]
+    sig = inspect.signature(wr.lyapunov_spectrum)
+    assert sig.parameters["settle_periods"].default == a["lyapunov_settle_periods"] == 20
 
 
 def test_the_stub_declares_every_native_name():

@@ -273,6 +273,27 @@ class Bifurcation:
     _handle: Any = field(repr=False, compare=False, default=None)
     _context: Dict[str, Any] = field(repr=False, compare=False, default_factory=dict)
 
+    def impact_states(self) -> Table:
+        """The impacts of the orbit at the located point over one period (``t, x1, v1, x2,
+        v2``: the state at the rail, before the crossing), from one stroboscopic map of its
+        state with the continuation's map options: the point on the impact section, where
+        the paper's diagrams are drawn.
+
+        >>> import wheelrail as wr
+        >>> c = wr.continuation(wr.Model(), "omega", 1.15, 1.08, transient=300, method="dp5")
+        >>> imp = c.bifurcations[0].impact_states()
+        >>> len(imp), bool(abs(imp["x1"][0] - wr.Model().b) < 1e-12)
+        (1, True)
+        """
+        ctx = self._context
+        stab = ctx["stability"]
+        img = stroboscopic_map(
+            ctx["model"].replace(**{self.param: self.value}), self.state, phase=ctx["phase"],
+            periods=ctx["periods"], map_method=stab["map_method"], map_rtol=stab["map_rtol"],
+            map_atol=stab["map_atol"])
+        rising = img.crossings["direction"] == 1
+        return Table(img.crossings.array[rising][:, [0, 4, 5, 6, 7]], ("t",) + _STATE)
+
     @classmethod
     def from_raw(cls, raw: Dict[str, Any], branch: str, param: str,
                  context: Dict[str, Any]) -> "Bifurcation":

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence, Union
 
+import numpy as np
+
 __all__ = ["bifurcation", "poincare", "phase_plane", "time_history", "spectrum", "branch",
            "multipliers", "label"]
 
@@ -231,13 +233,82 @@ def _ordinate(y: str, state: Any, moduli: Any) -> Any:
     return state[..., _STATE_INDEX[y]]
 
 
-def branch(continued: Any, y: str = "x1", ax: Any = None, legend: bool = True,
-           **line: Any) -> Any:
+def _branch_nodes(b: Any, y: str, section: str) -> tuple:
+    """The points of a branch in order, as (values, ordinates (k, m), stability), with
+    each located bifurcation inserted between its neighbours as a junction (stability
+    ``None``), so that the line style changes exactly there. ``m`` is 1 on the
+    stroboscopic section and the number of impacts per period on the impact section (NaN
+    where a point has fewer)."""
+
+    if section == "strobe":
+        ys = np.asarray(_ordinate(y, b.states, b.points["mu1_abs"]), dtype=float)[:, None]
+    elif section == "impact":
+        if y not in _STATE_INDEX:
+            raise ValueError(f"unknown ordinate `{y}` on the impact section; known: x1, v1, "
+                             "x2, v2")
+        imp = b.impact_points
+        idx = imp["point"].astype(int)
+        width = max(1, int(np.bincount(idx, minlength=len(b)).max()) if len(idx) else 1)
+        ys = np.full((len(b), width), np.nan)
+        count = np.zeros(len(b), dtype=int)
+        for i, v in zip(idx, imp[y]):
+            ys[i, count[i]] = v
+            count[i] += 1
+    else:
+        raise ValueError(f"unknown section `{section}`; known: strobe, impact")
+    cuts: dict = {}
+    for bf in b.bifurcations:
+        cuts.setdefault(bf.between[0], []).append(bf)
+    xs, rows, stable, marks = [], [], [], []
+    for i in range(len(b)):
+        xs.append(float(b.values[i]))
+        rows.append(ys[i])
+        stable.append(bool(b.stable[i]))
+        for bf in cuts.get(i, []) if i + 1 < len(b) else []:
+            if section == "strobe":
+                yb = np.array([float(_ordinate(y, bf.state, bf.floquet.moduli[0]))])
+            else:
+                at = bf.impact_states()[y]
+                yb = np.full(ys.shape[1], np.nan)
+                yb[: min(len(at), len(yb))] = at[: len(yb)]
+            xs.append(bf.value)
+            rows.append(yb)
+            stable.append(None)
+            marks.append((bf, yb))
+    return np.array(xs), np.array(rows), stable, marks
+
+
+def _segments(nodes: list) -> list:
+    """Runs of equal stability (stable, [(x, y), …]); a junction (stability None) ends one
+    run and starts the next; a change of stability without a junction switches halfway."""
+    segments, current, state = [], [], None
+    for node in nodes:
+        st = node[2]
+        if st is None:
+            current.append(node)
+            segments.append((state, current))
+            current, state = [node], None
+        elif state is None or st == state:
+            current.append(node)
+            state = st
+        else:
+            segments.append((state, current + [node]))
+            current, state = [current[-1], node], st
+    if current:
+        segments.append((state, current))
+    return [(st, seg) for st, seg in segments if len(seg) >= 2]
+
+
+def branch(continued: Any, y: str = "x1", ax: Any = None, section: str = "strobe",
+           legend: bool = True, **line: Any) -> Any:
     """The branch diagram of a :class:`~wheelrail.Continuation` (every branch), a
-    :class:`~wheelrail.Branch` or a list of them: ``y`` of each orbit on the stroboscopic
-    section (``x1``, ``v1``, ``x2``, ``v2``), or ``max_modulus`` (the largest |μ|),
-    against the parameter; stable orbits solid, unstable dashed, and the located
-    bifurcation points marked by type (the line changes style at them). Returns the Axes.
+    :class:`~wheelrail.Branch` or a list of them, against the parameter: stable orbits
+    solid, unstable dashed, the located bifurcation points marked by type (the line changes
+    style at them). ``y`` is a state coordinate (``x1``, ``v1``, ``x2``, ``v2``) of each
+    orbit on the ``section``: ``strobe`` (the stroboscopic section the orbits are computed
+    on) or ``impact`` (the impact map of the paper's diagrams: one line per impact in a
+    period, to draw over a sweep's bifurcation diagram); on the stroboscopic section also
+    ``max_modulus``, the largest |μ|. Returns the Axes.
 
     >>> import wheelrail as wr
     >>> c = wr.continuation(wr.Model(), "omega", 1.15, 1.08, transient=300, method="dp5")
@@ -250,59 +321,41 @@ def branch(continued: Any, y: str = "x1", ax: Any = None, legend: bool = True,
     seen = set()
     for k, b in enumerate(items):
         color = _BRANCH_COLORS[k % len(_BRANCH_COLORS)]
-        ys = _ordinate(y, b.states, b.points["mu1_abs"])
-        # The points in order, each located bifurcation inserted between its neighbours
-        # as a junction (stability None), so that the style changes exactly there.
-        nodes = []
-        cuts: dict = {}
-        for bf in b.bifurcations:
-            cuts.setdefault(bf.between[0], []).append(bf)
-        for i, (x, yi, st) in enumerate(zip(b.values, ys, b.stable)):
-            nodes.append((float(x), float(yi), bool(st)))
-            for bf in cuts.get(i, []) if i + 1 < len(b) else []:
-                nodes.append((bf.value, float(_ordinate(y, bf.state, bf.floquet.moduli[0])),
-                              None))
-        segments = []  # (stability, nodes)
-        current, state = [], None
-        for node in nodes:
-            st = node[2]
-            if st is None:
-                current.append(node)
-                segments.append((state, current))
-                current, state = [node], None
-            elif state is None or st == state:
-                current.append(node)
-                state = st
-            else:  # a change of stability without a located point: switch halfway
-                segments.append((state, current + [node]))
-                current, state = [current[-1], node], st
-        if current:
-            segments.append((state, current))
-        for st, seg in segments:
-            if len(seg) < 2:
-                continue
-            style = dict(color=color, lw=1.2, ls="-" if st else "--")
-            style.update(line)
-            key = (k, bool(st))
-            name = None
-            if key not in seen:
-                seen.add(key)
-                kind = "stable" if st else "unstable"
-                name = f"{b.name}, {kind}" if len(items) > 1 else kind
-            ax.plot([n[0] for n in seg], [n[1] for n in seg], label=name, **style)
-        for bf in b.bifurcations:
+        xs, rows, stable, marks = _branch_nodes(b, y, section)
+        for col in range(rows.shape[1]):
+            nodes = [(x, r[col], st) for x, r, st in zip(xs, rows, stable)]
+            for st, seg in _segments(nodes):
+                style = dict(color=color, lw=1.2, ls="-" if st else "--")
+                style.update(line)
+                key = (k, bool(st))
+                name = None
+                if key not in seen:
+                    seen.add(key)
+                    kind = "stable" if st else "unstable"
+                    name = f"{b.name}, {kind}" if len(items) > 1 else kind
+                ax.plot([n[0] for n in seg], [n[1] for n in seg], label=name, **style)
+        for bf, yb in marks:
             marker, mcolor, what = _BIFURCATION_STYLE[bf.kind]
-            yb = float(_ordinate(y, bf.state, bf.floquet.moduli[0]))
-            ax.plot([bf.value], [yb], marker=marker, color=mcolor, ms=7, ls="none",
+            ax.plot([bf.value] * len(yb), yb, marker=marker, color=mcolor, ms=7, ls="none",
                     mfc="none", mew=1.5, label=None if bf.kind in seen else what, zorder=5)
             seen.add(bf.kind)
+        for bf in b.bifurcations:
+            if all(bf is not m[0] for m in marks):  # at a branch end: no junction
+                marker, mcolor, what = _BIFURCATION_STYLE[bf.kind]
+                yb = (_ordinate(y, bf.state, bf.floquet.moduli[0]) if section == "strobe"
+                      else bf.impact_states()[y])
+                ax.plot([bf.value] * len(np.atleast_1d(yb)), np.atleast_1d(yb), marker=marker,
+                        color=mcolor, ms=7, ls="none", mfc="none", mew=1.5,
+                        label=None if bf.kind in seen else what, zorder=5)
+                seen.add(bf.kind)
     if y == "max_modulus":
         ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
     first = items[0]
     ax.set_xlabel(label(first.param))
     ax.set_ylabel(label(y))
-    where = "" if y == "max_modulus" else " (stroboscopic section)"
-    ax.set_title(f"Continuation in {label(first.param)}{where}")
+    where = {"strobe": " (stroboscopic section)", "impact": " (impact section)"}[section]
+    ax.set_title(f"Continuation in {label(first.param)}"
+                 + ("" if y == "max_modulus" else where))
     if legend:
         ax.legend(loc="best", fontsize="small")
     return ax
@@ -322,7 +375,6 @@ def multipliers(obj: Any, ax: Any = None, cmap: str = "viridis", **scatter: Any)
     >>> ax.get_xlabel(), ax.get_ylabel()
     ('Re μ', 'Im μ')
     """
-    import numpy as np
 
     ax = _axes(ax)
     theta = np.linspace(0.0, 2.0 * np.pi, 361)

@@ -103,3 +103,24 @@ def test_multiplier_plot_shows_the_unit_circle_and_the_multipliers(continued):
     for ln in marked:
         mx, my = ln.get_data()
         assert len(mx) == 2 and np.allclose(np.hypot(mx, my), 1.0, atol=1e-6)
+
+
+def test_branch_on_the_impact_section_runs_through_the_impacts(continued):
+    ax = wr.plot.branch(continued, y="v1", section="impact")
+    b = continued.main
+    lines = [ln for ln in ax.lines if ln.get_linestyle() in ("-", "--")]
+    drawn = {(float(x), float(y)) for ln in lines for x, y in zip(*ln.get_data())}
+    # Every impact of every branch point (one per period on the 1/1 branch) is drawn.
+    assert len(b.impact_points) == len(b)
+    for i, v in zip(b.impact_points["point"].astype(int), b.impact_points["v1"]):
+        assert (float(b.values[i]), float(v)) in drawn
+    # The Neimark-Sacker points sit at their own impact states (one map at the point).
+    for bf in continued.bifurcations:
+        imp = bf.impact_states()
+        assert len(imp) == 1 and abs(imp["x1"][0] - wr.Model().b) < 1e-12
+        assert (bf.value, float(imp["v1"][0])) in drawn
+    assert ax.get_title() == "Continuation in ω (impact section)"
+    with pytest.raises(ValueError, match="unknown section `poincare`"):
+        wr.plot.branch(continued, section="poincare")
+    with pytest.raises(ValueError, match="unknown ordinate `max_modulus` on the impact section"):
+        wr.plot.branch(continued, y="max_modulus", section="impact")

@@ -48,10 +48,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=20000.0)
     ap.add_argument("--repeat", type=int, default=5)
+    # BENCHMARKS.md was measured with DP5 (the package's default is the library's, DOP853).
+    ap.add_argument("--method", default="dp5")
     args = ap.parse_args()
     variants = {
         "native (Rust reference)": lambda: _reference_impact_oscillator(
-            C, K, A, W, D, R, (0.0, 0.0), args.t_end),
+            C, K, A, W, D, R, (0.0, 0.0), args.t_end, method=args.method),
     }
     try:
         import numba
@@ -64,12 +66,13 @@ def main():
         fast = wr.System(2, compiled_rhs, surfaces=[wr.Plane([1, 0], D)], on_crossing=impact,
                          params=(C, K, A, W))
         variants[f"numba cfunc (numba {numba.__version__})"] = lambda: fast.integrate(
-            (0.0, 0.0), args.t_end)
+            (0.0, 0.0), args.t_end, method=args.method)
     except ImportError:
         print("numba not installed: pip install numba (skipping the compiled variant)")
     slow = wr.System(2, python_rhs, surfaces=[wr.Plane([1, 0], D)], on_crossing=impact,
                      params=(C, K, A, W))
-    variants["Python callbacks"] = lambda: slow.integrate((0.0, 0.0), args.t_end)
+    variants["Python callbacks"] = lambda: slow.integrate((0.0, 0.0), args.t_end,
+                                                               method=args.method)
 
     rows, ref, base = [], None, None
     for name, fn in variants.items():
@@ -80,7 +83,7 @@ def main():
         steps = tr.stats["accepted_steps"] + tr.stats["rejected_steps"]
         rows.append((name, secs, 1e9 * secs / tr.stats["rhs_evals"], secs / base,
                      tr.stats["rhs_evals"], steps, tr.stats["resets"], same))
-    print(f"t_end = {args.t_end:g}, best of {args.repeat}\n")
+    print(f"t_end = {args.t_end:g}, {args.method}, best of {args.repeat}\n")
     print("| variant | time (s) | ns per f-eval | × native | f-evals | steps | impacts | same result |")
     print("|---|---|---|---|---|---|---|---|")
     for name, secs, ns, ratio, evals, steps, resets, same in rows:

@@ -1,6 +1,9 @@
 """lyapunov_spectrum() against Floquet theory, Liouville's formula and the two-orbit λ1;
 zero_one_test() on regular and chaotic series; shapes, dtypes and bad input."""
 
+import json
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -54,6 +57,38 @@ def test_liouville_check_with_the_jumps_of_a_rigid_impact():
     assert s.saltation_rate < -0.01
     assert s.liouville_error < 1e-8
     assert abs(s.sum - s.trace_average) > 0.01
+
+
+def cli_has(cli, flag):
+    out = subprocess.run([str(cli), "simulate", "--help"], capture_output=True, text=True)
+    return flag in out.stdout
+
+
+def test_spectrum_and_zero_one_equal_the_cli_bit_for_bit(cli, tmp_path):
+    # `wheelrail simulate --lyapunov-spectrum --zero-one` (issue 6): the spectrum over the
+    # recorded periods from the final state, the 0-1 test on the stroboscopic x1.
+    if not cli_has(cli, "--lyapunov-spectrum"):
+        pytest.skip("this CLI has no `simulate --lyapunov-spectrum` yet")
+    m = wr.Model(omega=1.105)
+    s = wr.lyapunov_spectrum(m, transient=300, record=120)
+    sim = wr.simulate(m, transient=300, record=120)
+    z = wr.zero_one_test(sim.strobe["x1"])
+    subprocess.run([str(cli), "simulate", "--set", "omega=1.105", "--transient", "300",
+                    "--record", "120", "--lyapunov-spectrum", "--zero-one", "--out",
+                    str(tmp_path)], check=True, capture_output=True)
+    run = json.loads((tmp_path / "run.json").read_text())
+    rec = run["lyapunov_spectrum"]
+    assert rec["spectrum"]["exponents"] == s.exponents.tolist()
+    ev = rec["spectrum"]["evidence"]
+    assert [e["standard_error"] for e in ev] == s.standard_errors.tolist()
+    assert [e["drift"] for e in ev] == s.drifts.tolist()
+    for key in ("time", "trace_average", "saltation_rate", "crossings"):
+        assert rec["spectrum"][key] == getattr(s, key), key
+    assert (rec["sum"], rec["liouville_sum"], rec["kaplan_yorke_dimension"]) == (
+        s.sum, s.liouville_sum, s.kaplan_yorke_dimension)
+    assert run["motion_class"]["class"] == s.motion.kind.replace(" ", "-")
+    zr = run["zero_one"]["result"]
+    assert (zr["k"], tuple(zr["k_range"]), zr["samples"]) == (z.k, (z.k_min, z.k_max), z.samples)
 
 
 def test_spectrum_shapes_types_and_start():

@@ -81,7 +81,7 @@ class LyapunovSpectrum:
 def lyapunov_spectrum(
     model: ModelLike = None,
     *,
-    periods: int = _D["record"],
+    periods: Optional[int] = None,
     settle_periods: int = _A["lyapunov_settle_periods"],
     start_state: Optional[Sequence[float]] = None,
     grazing_tol: float = _A["grazing_tol"],
@@ -103,11 +103,14 @@ def lyapunov_spectrum(
     (``wheelrail::analysis::lyapunov_spectrum``): the fundamental matrix is integrated with
     the state, jumps by the saltation matrix at every contact switch (Müller 1995), and is
     re-orthonormalised by Gram-Schmidt every forcing period (Benettin et al. 1980); the
-    exponents are averaged over ``periods`` periods after ``settle_periods``.
+    exponents are averaged over ``periods`` periods (default ``record``) after
+    ``settle_periods``.
 
     It starts at t = 0 (phase τ) from the end of the :func:`simulate` run of ``transient``
     + ``record`` periods with the run options given (the run ends after whole forcing
-    periods, as for λ1), or from ``start_state``. With a run, ``motion`` is the library's
+    periods, as for λ1), or from ``start_state``: with the defaults, what
+    ``wheelrail simulate --lyapunov-spectrum`` computes (``run_summary::
+    lyapunov_spectrum_after_run``). With a run, ``motion`` is the library's
     label (``analysis::classify``) of that run's periodicity with λ1 of the spectrum.
     Check ``liouville_error``: the exponents must sum to the mean of tr ∂f/∂y plus the mean
     ln |det S| per unit time. The GIL is released.
@@ -124,7 +127,8 @@ def lyapunov_spectrum(
     m = _model(model)
     spec = _spec(m, transient, record, initial, rtol, atol, method, max_steps,
                  interior_samples, periodicity_tol, n_max, settle, settle_min, settle_window)
-    n, k = _count("periods", periods), _count("settle_periods", settle_periods)
+    n = _count("periods", record if periods is None else periods)
+    k = _count("settle_periods", settle_periods)
     for name, v in (("periods", n), ("settle_periods", k)):
         if v < 0:
             raise ValueError(f"invalid value {v} for `{name}`: must be >= 0")

@@ -202,6 +202,7 @@ pub fn run(args: &OrbitCommand) -> Result<()> {
         "state": orbit.state,
         "phase": orbit.phase,
         "periods": orbit.periods,
+        "minimal_periods": orbit.minimal_periods,
         "impacts": image.impacts,
         "q": orbit.q(),
         "residual": orbit.residual,

@@ -250,3 +250,65 @@ fn shooting_converges_quadratically() {
         }
     }
 }
+
+/// A period-1 orbit found by shooting over two periods reports its minimal period: q = 1/1,
+/// not 2/2.
+#[test]
+fn shooting_reports_the_minimal_period() {
+    let sys = ImpactOscillator {
+        c: 0.1,
+        k: 1.0,
+        amplitude: 0.5,
+        omega: 1.2,
+        stop: 1.0,
+        restitution: 0.8,
+    };
+    let period = std::f64::consts::TAU / sys.omega;
+    let mut run = Solver::new(&sys, 0.0, [0.0, 0.0], SolverOptions::default()).unwrap();
+    run.integrate_to(60.0 * period, &mut ()).unwrap();
+    let opts = NewtonOptions::default();
+    let one = find_orbit(&sys, run.state(), 0.0, 1, &opts, &map_options(1e-12)).unwrap();
+    let two = find_orbit(&sys, run.state(), 0.0, 2, &opts, &map_options(1e-12)).unwrap();
+    assert_eq!((one.q(), one.minimal_periods), ("1/1".to_string(), 1));
+    assert_eq!((two.periods, two.minimal_periods), (2, 1));
+    assert_eq!(
+        two.image.impacts, 2,
+        "two impacts over the two periods solved"
+    );
+    assert_eq!(two.q(), "1/1");
+    // Its multipliers are the squares of the period-1 orbit's.
+    let m1 = one.floquet.leading().modulus;
+    assert!((two.floquet.leading().modulus - m1 * m1).abs() < 1e-8);
+}
+
+/// `Direction::Both` from a start on an end of the range adds nothing beyond that end, and
+/// the start appears once.
+#[test]
+fn both_directions_from_an_end_of_the_range_do_not_repeat_the_start() {
+    let ball = BouncingBall {
+        gamma: 1.2,
+        restitution: 0.5,
+    };
+    let (start, phase) = ball_start(&ball);
+    let spec = BranchSpec {
+        param: BouncingBallParam::Gamma,
+        from: 1.2,
+        to: 1.4,
+        phase,
+        periods: 1,
+    };
+    let opts = ContinuationOptions {
+        direction: wheelrail::stability::Direction::Both,
+        ..ContinuationOptions::default()
+    };
+    let branch = continue_orbit(&ball, start, &spec, &opts, &map_options(1e-12)).unwrap();
+    let starts = branch.points.iter().filter(|p| p.param == 1.2).count();
+    assert_eq!(
+        starts,
+        1,
+        "{:?}",
+        branch.points.iter().map(|p| p.param).collect::<Vec<_>>()
+    );
+    assert!(branch.points.windows(2).all(|w| w[1].param > w[0].param));
+    assert_eq!(branch.points.last().unwrap().param, 1.4);
+}

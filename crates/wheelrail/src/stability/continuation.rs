@@ -459,7 +459,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 if p < self.lo || p > self.hi {
                     // Leaving the range: end exactly on its boundary.
                     let bound = if p < self.lo { self.lo } else { self.hi };
-                    if let Some(e) = self.at_bound(a, b, bound) {
+                    // A branch that starts on the boundary and leaves at once has nothing
+                    // more to add there.
+                    let on_bound = a.point.p == bound;
+                    if let Some(e) = (!on_bound).then(|| self.at_bound(a, b, bound)).flatten() {
                         let ve = tangent(&e, va);
                         let he = h * (bound - a.point.p) / (p - a.point.p);
                         self.detect(a, va, &e, &ve, he, index, sign, bifurcations);

@@ -55,8 +55,11 @@ pub struct PeriodicOrbit<const N: usize, Mode> {
     pub state: [f64; N],
     /// The section's forcing phase.
     pub phase: f64,
-    /// Forcing periods per period of the orbit (the n of q = p/n).
+    /// Forcing periods the shooting was solved over.
     pub periods: usize,
+    /// The smallest number of forcing periods after which the orbit repeats: a divisor of
+    /// `periods` (a 1/1 orbit found with `periods = 2` has `minimal_periods = 1`).
+    pub minimal_periods: usize,
     /// One period of the orbit from `state`: the monodromy matrix, the crossings, the
     /// impacts (the p of q = p/n).
     pub image: MapImage<N, Mode>,
@@ -71,9 +74,10 @@ pub struct PeriodicOrbit<const N: usize, Mode> {
 }
 
 impl<const N: usize, Mode> PeriodicOrbit<N, Mode> {
-    /// q = p/n as text.
+    /// q = p/n as text, over the minimal period: p impacts in n forcing periods.
     pub fn q(&self) -> String {
-        format!("{}/{}", self.image.impacts, self.periods)
+        let n = self.minimal_periods;
+        format!("{}/{n}", self.image.impacts * n / self.periods)
     }
 }
 
@@ -117,7 +121,7 @@ pub fn find_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usiz
     let mut history = vec![norm];
     for iteration in 0..newton.max_iterations {
         if norm <= newton.tol * (1.0 + inf_norm(&x)) {
-            return finish(x, phase, periods, image, norm, iteration, history);
+            return finish(sys, x, phase, periods, image, norm, iteration, history, map);
         }
         let mut jac = image.jacobian;
         for (i, row) in jac.iter_mut().enumerate() {
@@ -158,6 +162,7 @@ pub fn find_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usiz
     }
     if norm <= newton.tol * (1.0 + inf_norm(&x)) {
         return finish(
+            sys,
             x,
             phase,
             periods,
@@ -165,6 +170,7 @@ pub fn find_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usiz
             norm,
             newton.max_iterations,
             history,
+            map,
         );
     }
     Err(StabilityError::NotConverged {
@@ -175,22 +181,38 @@ pub fn find_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usiz
     })
 }
 
-fn finish<const N: usize, Mode>(
+#[allow(clippy::too_many_arguments)]
+fn finish<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
     state: [f64; N],
     phase: f64,
     periods: usize,
-    image: MapImage<N, Mode>,
+    image: MapImage<N, S::Mode>,
     residual: f64,
     iterations: usize,
     residual_history: Vec<f64>,
-) -> Result<PeriodicOrbit<N, Mode>, StabilityError> {
+    map: &MapOptions,
+) -> Result<PeriodicOrbit<N, S::Mode>, StabilityError> {
     // The map was evaluated at `state` itself, so the monodromy belongs to the returned
     // point.
     let floquet = floquet_multipliers(&image.jacobian)?;
+    // The smallest divisor d of n after which the orbit already returns (to the residual
+    // scale of the solution, widened a hundredfold for the integration error).
+    let close = 100.0 * residual.max(1e-12) * (1.0 + inf_norm(&state));
+    let mut minimal_periods = periods;
+    for d in (1..periods).filter(|d| periods % d == 0) {
+        let back = stroboscopic_map(sys, state, phase, d, None, map)?;
+        let r: [f64; N] = std::array::from_fn(|i| back.coords[i] - state[i]);
+        if inf_norm(&r) <= close {
+            minimal_periods = d;
+            break;
+        }
+    }
     Ok(PeriodicOrbit {
         state,
         phase,
         periods,
+        minimal_periods,
         image,
         floquet,
         residual,

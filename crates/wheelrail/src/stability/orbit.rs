@@ -200,7 +200,7 @@ fn finish<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
     // scale of the solution, widened a hundredfold for the integration error).
     let close = 100.0 * residual.max(1e-12) * (1.0 + inf_norm(&state));
     let mut minimal_periods = periods;
-    for d in (1..periods).filter(|d| periods % d == 0) {
+    for d in (1..periods).filter(|d| periods.is_multiple_of(*d)) {
         let back = stroboscopic_map(sys, state, phase, d, None, map)?;
         let r: [f64; N] = std::array::from_fn(|i| back.coords[i] - state[i]);
         if inf_norm(&r) <= close {

@@ -3,7 +3,7 @@
 //! Every error names the value that was wrong and the rule it broke, or, for an integration
 //! failure, the time, the state and the tolerances at which it happened.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// A pair of integration tolerances: the local error of each component `i` is kept below
@@ -67,12 +67,16 @@ impl fmt::Display for Tolerances {
 
 /// A value that breaks a rule: a parameter out of its physical range, a non-finite number,
 /// an option out of bounds.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+///
+/// It serialises (as in a sweep journal) with a non-finite `value` written as the text
+/// `"NaN"`, `"inf"` or `"-inf"`, since JSON has no such numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize, Deserialize)]
 #[error("invalid value {value} for `{name}`: {rule}")]
 pub struct ParamError {
     /// The name of the value, as the user spells it.
     pub name: String,
     /// The offending value.
+    #[serde(with = "any_f64")]
     pub value: f64,
     /// The rule it breaks.
     pub rule: String,
@@ -133,7 +137,12 @@ pub fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<(), Param
 }
 
 /// Why an integration stopped before reaching its end time.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+///
+/// It serialises as an object tagged by `kind` (`max-steps`, `step-size-underflow`,
+/// `non-finite`, `chattering`, `grazing`, `invalid`), so that a failed run can be stored
+/// (a sweep journal, the evidence of a study) and read back as the same typed error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum IntegrationError {
     /// More step attempts than allowed.
     #[error("maximum step count {max_steps} exceeded at t = {t} (state {state:?}; {tol})")]
@@ -208,4 +217,43 @@ pub enum IntegrationError {
     /// An input to the integrator was invalid.
     #[error(transparent)]
     Invalid(#[from] ParamError),
+}
+
+/// Serde for an `f64` that may be non-finite: finite values as JSON numbers, the others as
+/// the text `"NaN"`, `"inf"` or `"-inf"` (JSON has no non-finite numbers).
+mod any_f64 {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else if v.is_nan() {
+            s.serialize_str("NaN")
+        } else if *v > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum NumberOrText {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match NumberOrText::deserialize(d)? {
+            NumberOrText::Number(v) => Ok(v),
+            NumberOrText::Text(t) => match t.as_str() {
+                "NaN" => Ok(f64::NAN),
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                other => Err(serde::de::Error::custom(format!(
+                    "`{other}` is not a number (expected a number, \"NaN\", \"inf\" or \"-inf\")"
+                ))),
+            },
+        }
+    }
 }

@@ -1,11 +1,14 @@
 //! One trajectory of the wheel-rail model, from a run specification to its section points,
 //! samples, counters and periodicity: what `wheelrail simulate` does.
 
+use crate::analysis::lyapunov::{LyapunovEstimate, LyapunovOptions, largest_exponent};
 use crate::analysis::{Periodicity, PeriodicityOptions, detect_period};
 use crate::error::{IntegrationError, ParamError};
 use crate::integrate::{Solver, SolverOptions, Stats};
 use crate::model::{CONTACT_SURFACE, ContactLaw, ContactMode, WheelRail, WheelRailParams};
-use crate::section::{PlaneDirection, Recorder, SectionPoint, SectionSpec, plane_of};
+use crate::section::{
+    PlaneDirection, Recorder, SectionPoint, SectionSpec, TrajectorySample, plane_of,
+};
 use serde::Serialize;
 
 /// Everything that defines one run.
@@ -58,6 +61,11 @@ pub struct RunOutput {
     pub strobe: Vec<SectionPoint<4>>,
     /// Uniform samples (t, state).
     pub samples: Vec<(f64, [f64; 4])>,
+    /// The contact mode at each uniform sample, aligned with `samples`.
+    pub sample_modes: Vec<ContactMode>,
+    /// The resolved trajectory of the last periods, when asked for (see
+    /// [`simulate_with_trajectory`]); empty otherwise.
+    pub trajectory: Vec<TrajectorySample<4, ContactMode>>,
     /// Work counters.
     pub stats: Stats,
     /// Final time.
@@ -76,7 +84,21 @@ pub struct RunOutput {
     pub period: f64,
 }
 
+/// Uniform time samples per forcing period when none is asked for: the default step of
+/// `wheelrail simulate`'s time series and of the runs of the paper study.
+pub const SAMPLES_PER_PERIOD: u32 = 64;
+
 impl RunSpec {
+    /// The default sample step: the forcing period over [`SAMPLES_PER_PERIOD`].
+    ///
+    /// ```
+    /// let spec = wheelrail::run::RunSpec::default();
+    /// assert_eq!(spec.default_sample_dt(), spec.params.forcing_period() / 64.0);
+    /// ```
+    pub fn default_sample_dt(&self) -> f64 {
+        self.params.forcing_period() / f64::from(SAMPLES_PER_PERIOD)
+    }
+
     /// Checks the whole specification.
     pub fn validate(&self) -> Result<WheelRail, ParamError> {
         let sys = WheelRail::new(self.params, self.contact)?;
@@ -131,6 +153,44 @@ impl RunSpec {
 /// assert_eq!(out.strobe.len(), 3);
 /// ```
 pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
+    simulate_with(spec, None)
+}
+
+/// A resolved trajectory over the last `last_periods` forcing periods of a run, with grid
+/// points every `dt` inside long segments (see [`TrajectorySample`]): the data of a phase
+/// plane with its contact phases drawn from the dense output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrajectoryRequest {
+    /// Forcing periods at the end of the run (at most the recorded ones).
+    pub last_periods: u64,
+    /// Largest spacing of the samples inside a segment.
+    pub dt: f64,
+}
+
+/// [`simulate`], also recording the resolved trajectory of the last periods.
+///
+/// ```
+/// use wheelrail::run::{RunSpec, TrajectoryRequest, simulate_with_trajectory};
+/// use wheelrail::ContactMode;
+/// let spec = RunSpec { transient_periods: 50, record_periods: 3, ..RunSpec::default() };
+/// let dt = spec.default_sample_dt();
+/// let out = simulate_with_trajectory(&spec, TrajectoryRequest { last_periods: 2, dt }).unwrap();
+/// // Every contact phase is sampled, entry and exit points included.
+/// let contact = out.trajectory.iter().filter(|s| s.mode == ContactMode::Contact).count();
+/// assert!(contact >= 2 * 2);
+/// ```
+pub fn simulate_with_trajectory(
+    spec: &RunSpec,
+    request: TrajectoryRequest,
+) -> Result<RunOutput, IntegrationError> {
+    crate::error::check_positive("trajectory dt", request.dt)?;
+    simulate_with(spec, Some(request))
+}
+
+fn simulate_with(
+    spec: &RunSpec,
+    trajectory: Option<TrajectoryRequest>,
+) -> Result<RunOutput, IntegrationError> {
     let sys = spec.validate()?;
     let period = spec.params.forcing_period();
     let record_start = spec.transient_periods as f64 * period;
@@ -154,6 +214,10 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
     }
     if let Some(dt) = spec.sample_dt {
         rec = rec.with_samples(dt);
+    }
+    if let Some(r) = trajectory {
+        let from = t_end - r.last_periods.min(spec.record_periods) as f64 * period;
+        rec = rec.with_trajectory(from, r.dt);
     }
     solver.integrate_to(t_end, &mut rec)?;
     let strobe_states: Vec<[f64; 4]> = rec.strobe.iter().map(|p| p.state).collect();
@@ -181,6 +245,8 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
         section,
         strobe: rec.strobe,
         samples: rec.samples,
+        sample_modes: rec.sample_modes,
+        trajectory: rec.trajectory,
         stats: solver.stats(),
         final_time: solver.time(),
         final_state: solver.state(),
@@ -190,4 +256,35 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
         record_start,
         period,
     })
+}
+
+/// The largest Lyapunov exponent of the motion from the end of `out` (the run of `spec`),
+/// renormalised every forcing period over `intervals` periods with the default options
+/// ([`LyapunovOptions::every_period`]). The final time of a run is a whole number of
+/// periods, so the estimate restarts at t = 0 with the same forcing phase.
+///
+/// ```
+/// use wheelrail::run::{RunSpec, largest_exponent_after, simulate};
+/// let spec = RunSpec { transient_periods: 100, record_periods: 5, ..RunSpec::default() };
+/// let out = simulate(&spec).unwrap();
+/// // The 1/1 motion at ω = 1.15 is stable: λ1 < 0.
+/// let l = largest_exponent_after(&spec, &out, 40).unwrap();
+/// assert!(l.exponent < 0.0);
+/// ```
+pub fn largest_exponent_after(
+    spec: &RunSpec,
+    out: &RunOutput,
+    intervals: u64,
+) -> Result<LyapunovEstimate, IntegrationError> {
+    largest_exponent_with(spec, out, LyapunovOptions::every_period(out.period, intervals))
+}
+
+/// [`largest_exponent_after`] with explicit options.
+pub fn largest_exponent_with(
+    spec: &RunSpec,
+    out: &RunOutput,
+    opts: LyapunovOptions,
+) -> Result<LyapunovEstimate, IntegrationError> {
+    let sys = WheelRail::new(spec.params, spec.contact)?;
+    largest_exponent(&sys, 0.0, out.final_state, spec.solver, opts)
 }

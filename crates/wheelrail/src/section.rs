@@ -1,8 +1,9 @@
 //! Poincaré sections: the impact section (x1 = b crossed with x1' > 0, the paper's map),
 //! the stroboscopic section (phase ωt + τ ≡ φ0 mod 2π), and user hyperplanes; and the
-//! [`Recorder`] observer that collects section points and uniform time samples.
+//! [`Recorder`] observer that collects section points, uniform time samples (with the mode
+//! each falls in) and, for phase planes, a resolved trajectory (see [`TrajectorySample`]).
 
-use crate::integrate::{Crossing, Flow, Observer, Segment, SurfaceId};
+use crate::integrate::{ActionKind, Crossing, Flow, Observer, Segment, SurfaceId};
 use crate::system::{CrossingDirection, Hyperplane};
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -43,6 +44,30 @@ mod serde_arrays {
         }
         seq.end()
     }
+}
+
+/// A point of a resolved trajectory: the state on the dense output, the mode of the
+/// segment it belongs to, and whether the state jumped (a reset) just before it.
+///
+/// A resolved trajectory holds the start and the end of every accepted segment, so every
+/// crossing point and every integration step, plus points every `dt` inside long segments.
+/// The integrator's steps are short where the motion is fast (the rail contact), so the
+/// contact phases are resolved without a fixed fine grid. At a switch the crossing point
+/// appears twice, once at the end of the segment in the old mode and once at the start of
+/// the segment in the new mode: a polyline per mode then joins at the crossing, and no
+/// line is drawn across a phase the samples skipped.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrajectorySample<const N: usize, M> {
+    /// Time.
+    pub t: f64,
+    /// State.
+    #[serde(with = "serde_arrays")]
+    pub state: [f64; N],
+    /// Mode of the segment the sample belongs to.
+    pub mode: M,
+    /// True for the first sample after a reset: the state jumped from the sample before,
+    /// so no line joins the two.
+    pub after_reset: bool,
 }
 
 /// Which crossings of a hyperplane count.
@@ -127,6 +152,9 @@ pub struct Recorder<const N: usize, M> {
     next_strobe: i64,
     sample_dt: Option<f64>,
     next_sample: u64,
+    trajectory_from: f64,
+    trajectory_dt: Option<f64>,
+    reset_pending: bool,
     /// Impacts: the state at the stop, before any reset.
     pub impacts: Vec<SectionPoint<N>>,
     /// Stroboscopic points.
@@ -135,6 +163,10 @@ pub struct Recorder<const N: usize, M> {
     pub plane: Vec<SectionPoint<N>>,
     /// Uniform samples (t, state).
     pub samples: Vec<(f64, [f64; N])>,
+    /// The mode of the segment each uniform sample fell in, aligned with `samples`.
+    pub sample_modes: Vec<M>,
+    /// The resolved trajectory, see [`Recorder::with_trajectory`].
+    pub trajectory: Vec<TrajectorySample<N, M>>,
     /// Time spent in segments whose mode satisfies the contact predicate.
     pub time_in_contact: f64,
     /// Total recorded time.
@@ -156,10 +188,15 @@ impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
             next_strobe: 0,
             sample_dt: None,
             next_sample: 0,
+            trajectory_from: f64::INFINITY,
+            trajectory_dt: None,
+            reset_pending: false,
             impacts: Vec::new(),
             strobe: Vec::new(),
             plane: Vec::new(),
             samples: Vec::new(),
+            sample_modes: Vec::new(),
+            trajectory: Vec::new(),
             time_in_contact: 0.0,
             time_recorded: 0.0,
             contact_mode: None,
@@ -196,6 +233,14 @@ impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
     /// Samples the dense output every `dt` from `record_from`.
     pub fn with_samples(mut self, dt: f64) -> Self {
         self.sample_dt = Some(dt);
+        self
+    }
+
+    /// Records a resolved trajectory (see [`TrajectorySample`]) from time `from` on: the
+    /// ends of every segment and points every `dt` (on the grid `from + k·dt`) inside them.
+    pub fn with_trajectory(mut self, from: f64, dt: f64) -> Self {
+        self.trajectory_from = from;
+        self.trajectory_dt = Some(dt);
         self
     }
 
@@ -263,13 +308,20 @@ impl<const N: usize, M: Copy + PartialEq> Observer<N, M> for Recorder<N, M> {
                 }
                 if ts >= seg.t_start {
                     self.samples.push((ts, seg.dense.state(ts)));
+                    self.sample_modes.push(seg.mode);
                 }
                 self.next_sample += 1;
             }
         }
+        if let Some(dt) = self.trajectory_dt {
+            self.sample_trajectory(seg, dt);
+        }
     }
 
     fn on_crossing(&mut self, c: &Crossing<N, M>) -> Flow {
+        if c.action == ActionKind::Reset {
+            self.reset_pending = true;
+        }
         if c.t < self.record_from {
             return Flow::Continue;
         }
@@ -290,6 +342,49 @@ impl<const N: usize, M: Copy + PartialEq> Observer<N, M> for Recorder<N, M> {
             _ => {}
         }
         Flow::Continue
+    }
+}
+
+impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
+    /// Appends the resolved samples of one segment: its start (unless it repeats the last
+    /// sample in the same mode), the grid points inside, and its end.
+    fn sample_trajectory(&mut self, seg: &Segment<'_, N, M>, dt: f64) {
+        let after_reset = std::mem::take(&mut self.reset_pending);
+        if seg.t_end < self.trajectory_from {
+            return;
+        }
+        let start = seg.t_start.max(self.trajectory_from);
+        let push = |t: f64, after_reset: bool, out: &mut Vec<TrajectorySample<N, M>>| {
+            out.push(TrajectorySample {
+                t,
+                state: seg.dense.state(t),
+                mode: seg.mode,
+                after_reset,
+            });
+        };
+        let repeats = self
+            .trajectory
+            .last()
+            .is_some_and(|last| last.t == start && last.mode == seg.mode && !after_reset);
+        if !repeats {
+            push(start, after_reset, &mut self.trajectory);
+        }
+        // Grid points strictly inside the segment.
+        let k0 = ((start - self.trajectory_from) / dt).floor() as u64 + 1;
+        let mut k = k0;
+        loop {
+            let t = self.trajectory_from + dt * k as f64;
+            if t >= seg.t_end {
+                break;
+            }
+            if t > start {
+                push(t, false, &mut self.trajectory);
+            }
+            k += 1;
+        }
+        if seg.t_end > start {
+            push(seg.t_end, false, &mut self.trajectory);
+        }
     }
 }
 

@@ -125,3 +125,49 @@ fn resumed_sweep_equals_uninterrupted() {
         assert_eq!(c, vec![2, 3, 5, 6], "only the missing points are computed");
     }
 }
+
+/// A failed point keeps its typed error through the journal's JSON, non-finite values
+/// included: a resumed sweep reads back the same failure it wrote.
+#[test]
+fn a_failed_point_round_trips_through_json_with_its_typed_error() {
+    use wheelrail::{IntegrationError, ParamError, Tolerances};
+    let s = SweepSpec {
+        base: RunSpec {
+            solver: wheelrail::SolverOptions {
+                max_steps: 50,
+                ..wheelrail::SolverOptions::default()
+            },
+            ..spec(SweepMode::Independent, 1).base
+        },
+        ..spec(SweepMode::Independent, 1)
+    };
+    let failed = s.run_point(0, [0.0; 4]);
+    assert!(
+        matches!(failed.outcome, Err(IntegrationError::MaxSteps { max_steps: 50, .. })),
+        "{:?}",
+        failed.outcome
+    );
+    let text = serde_json::to_string(&failed).unwrap();
+    assert!(text.contains(r#""kind":"max-steps""#), "{text}");
+    let back: PointResult = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, failed);
+    // A parameter error with a NaN value survives too (JSON has no NaN).
+    for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.5] {
+        let e = IntegrationError::Invalid(ParamError::new("zeta", value, "must be >= 0"));
+        let back: IntegrationError =
+            serde_json::from_str(&serde_json::to_string(&e).unwrap()).unwrap();
+        match back {
+            IntegrationError::Invalid(p) if value.is_nan() => assert!(p.value.is_nan()),
+            other => assert_eq!(other, e),
+        }
+    }
+    let e = IntegrationError::Chattering {
+        t: 1.5,
+        events: 32,
+        window: 1e-3,
+        state: vec![0.55, 0.0, 0.1, -0.2],
+        tol: Tolerances::default(),
+    };
+    let back: IntegrationError = serde_json::from_str(&serde_json::to_string(&e).unwrap()).unwrap();
+    assert_eq!(back, e);
+}

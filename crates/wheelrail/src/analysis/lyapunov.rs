@@ -46,7 +46,32 @@ pub struct LyapunovEstimate {
     pub evidence: ExponentEvidence,
 }
 
+/// Default separation d0 of the two orbits: large against an integration error of rtol =
+/// 1e-9, small against the attractor.
+pub const DEFAULT_D0: f64 = 1e-6;
+
+/// Default number of intervals run before averaging starts.
+pub const DEFAULT_SETTLE_INTERVALS: u64 = 20;
+
 impl LyapunovOptions {
+    /// Renormalised once per `period` over `intervals` intervals (at least 2), with
+    /// [`DEFAULT_D0`] and [`DEFAULT_SETTLE_INTERVALS`]: the options of `wheelrail simulate
+    /// --lyapunov` and of the paper study.
+    ///
+    /// ```
+    /// use wheelrail::analysis::lyapunov::LyapunovOptions;
+    /// let o = LyapunovOptions::every_period(5.0, 300);
+    /// assert_eq!((o.interval, o.intervals, o.d0), (5.0, 300, 1e-6));
+    /// ```
+    pub fn every_period(period: f64, intervals: u64) -> LyapunovOptions {
+        LyapunovOptions {
+            d0: DEFAULT_D0,
+            interval: period,
+            intervals: intervals.max(2),
+            settle_intervals: DEFAULT_SETTLE_INTERVALS,
+        }
+    }
+
     /// Checks the options.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_positive("d0", self.d0)?;

@@ -4,6 +4,7 @@ pub mod classify;
 pub mod lyapunov;
 pub mod periodicity;
 pub mod spectrum;
+pub mod state_spectra;
 pub mod sweep;
 
 pub use classify::{ExponentEvidence, MotionClass, classify};

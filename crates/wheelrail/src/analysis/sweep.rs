@@ -15,7 +15,7 @@
 //! computation depends only on its specification and its start state.
 
 use crate::analysis::Periodicity;
-use crate::error::{ParamError, check_finite};
+use crate::error::{IntegrationError, ParamError, check_finite};
 use crate::integrate::Stats;
 use crate::model::Param;
 use crate::run::{RunSpec, simulate};
@@ -111,8 +111,9 @@ pub struct PointResult {
     pub value: f64,
     /// State the run started from.
     pub start: [f64; 4],
-    /// The data, or the error that stopped the integration.
-    pub outcome: Result<PointData, String>,
+    /// The data, or the error that stopped the integration. In JSON (the sweep journal):
+    /// `{"Ok": {…}}` or `{"Err": {"kind": "max-steps", …}}`.
+    pub outcome: Result<PointData, IntegrationError>,
 }
 
 impl SweepSpec {
@@ -215,8 +216,7 @@ impl SweepSpec {
                 final_state: out.final_state,
                 stats: out.stats,
                 contact_fraction: out.contact_fraction,
-            })
-            .map_err(|e| e.to_string());
+            });
         PointResult {
             index,
             value,
@@ -264,4 +264,97 @@ pub fn run_sweep(
         })
         .collect();
     per_block.into_iter().flatten().collect()
+}
+
+/// What a sweep point shows, for grouping consecutive points into regimes: the q = p/n of
+/// the periodicity test, aperiodic, or failed. (Telling quasi-periodic from chaotic motion
+/// needs a Lyapunov exponent, see [`crate::analysis::classify`].)
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "label", rename_all = "kebab-case")]
+pub enum PointLabel {
+    /// Periodic with p impacts in n forcing periods.
+    Periodic {
+        /// Impacts per period of the motion.
+        p: usize,
+        /// Forcing periods per period of the motion.
+        n: usize,
+    },
+    /// No period n up to the largest tried.
+    Aperiodic,
+    /// The integration failed.
+    Failed,
+}
+
+impl PointLabel {
+    /// The label of a point.
+    pub fn of(point: &PointResult) -> PointLabel {
+        match &point.outcome {
+            Ok(d) if d.periodicity.label == crate::analysis::MotionLabel::Periodic => {
+                PointLabel::Periodic {
+                    p: d.periodicity.p,
+                    n: d.periodicity.n,
+                }
+            }
+            Ok(_) => PointLabel::Aperiodic,
+            Err(_) => PointLabel::Failed,
+        }
+    }
+
+    /// `p/n`, `aperiodic` or `failed`.
+    pub fn name(&self) -> String {
+        match self {
+            PointLabel::Periodic { p, n } => format!("{p}/{n}"),
+            PointLabel::Aperiodic => "aperiodic".into(),
+            PointLabel::Failed => "failed".into(),
+        }
+    }
+}
+
+/// A maximal run of consecutive sweep points with the same [`PointLabel`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Regime {
+    /// Parameter value of the first point of the run (in the order of the points).
+    pub from: f64,
+    /// Parameter value of the last point.
+    pub to: f64,
+    /// Position of the first point in the slice the regimes were read from.
+    pub first: usize,
+    /// Position of the last point.
+    pub last: usize,
+    /// The label shared by the run.
+    pub label: PointLabel,
+}
+
+/// The regimes of a sweep, in the order of `points` (the sweep direction).
+///
+/// ```
+/// use wheelrail::analysis::sweep::{regimes, PointLabel, PointResult};
+/// use wheelrail::IntegrationError;
+/// let failed = |value: f64| PointResult {
+///     index: 0, value, start: [0.0; 4],
+///     outcome: Err(IntegrationError::NonFinite { t: 0.0, state: vec![], tol: Default::default() }),
+/// };
+/// let r = regimes(&[failed(1.0), failed(1.1)]);
+/// assert_eq!(r.len(), 1);
+/// assert_eq!((r[0].from, r[0].to, r[0].label), (1.0, 1.1, PointLabel::Failed));
+/// ```
+pub fn regimes(points: &[PointResult]) -> Vec<Regime> {
+    let mut out: Vec<Regime> = Vec::new();
+    for (i, r) in points.iter().enumerate() {
+        let label = PointLabel::of(r);
+        match out.last_mut() {
+            Some(last) if last.label == label => {
+                last.to = r.value;
+                last.last = i;
+            }
+            _ => out.push(Regime {
+                from: r.value,
+                to: r.value,
+                first: i,
+                last: i,
+                label,
+            }),
+        }
+    }
+    out
 }

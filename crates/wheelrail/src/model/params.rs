@@ -126,6 +126,25 @@ impl WheelRailParams {
     pub fn forcing_period(&self) -> f64 {
         2.0 * std::f64::consts::PI / self.omega
     }
+
+    /// The restitution coefficient equivalent to the Kelvin-Voigt rail contact: a unit mass
+    /// on the contact spring μk3 and damper 2ζμc3 rebounds with r = exp(−πξ/sqrt(1 − ξ²)),
+    /// ξ = ζ μc3 / sqrt(μk3), the suspension forces neglected during the short contact
+    /// (the free response of an underdamped oscillator over half a damped period). An
+    /// overdamped contact (ξ >= 1) does not rebound: r = 0.
+    ///
+    /// ```
+    /// let r = wheelrail::WheelRailParams::paper().equivalent_restitution();
+    /// assert!((r - 0.99999).abs() < 1e-5);
+    /// ```
+    pub fn equivalent_restitution(&self) -> f64 {
+        let xi = self.zeta * self.mu_c3 / self.mu_k3.sqrt();
+        if xi >= 1.0 {
+            0.0
+        } else {
+            (-std::f64::consts::PI * xi / (1.0 - xi * xi).sqrt()).exp()
+        }
+    }
 }
 
 impl Default for WheelRailParams {

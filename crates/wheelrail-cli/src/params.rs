@@ -59,18 +59,6 @@ fn set_physical(p: &mut PhysicalInputs, text: &str) -> Result<()> {
     Ok(())
 }
 
-/// The restitution coefficient equivalent to the Kelvin-Voigt rail contact: a unit mass on
-/// the contact spring μk3 and damper 2ζμc3 rebounds with r = exp(−πξ/sqrt(1 − ξ²)),
-/// ξ = ζ μc3 / sqrt(μk3) (the suspension forces neglected during the short contact).
-pub fn equivalent_restitution(p: &WheelRailParams) -> f64 {
-    let xi = p.zeta * p.mu_c3 / p.mu_k3.sqrt();
-    if xi >= 1.0 {
-        0.0
-    } else {
-        (-std::f64::consts::PI * xi / (1.0 - xi * xi).sqrt()).exp()
-    }
-}
-
 /// Runs the command.
 pub fn run(args: &ParamsArgs) -> Result<()> {
     // The dimensionless set, as `simulate` would resolve it.
@@ -102,7 +90,7 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
             })
         })
         .collect();
-    let r_eq = equivalent_restitution(&params);
+    let r_eq = params.equivalent_restitution();
     if args.json {
         let v = json!({
             "preset": resolved.preset,

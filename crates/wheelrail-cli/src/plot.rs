@@ -16,7 +16,8 @@ pub struct PlotArgs {
     /// Input CSV (sweep.csv, section.csv, impacts.csv, timeseries.csv or spectrum.csv).
     #[arg(long, value_name = "FILE")]
     pub input: PathBuf,
-    /// Column on the abscissa [default: value, phase, x1, t, omega by kind].
+    /// Column on the abscissa [default: the swept parameter (first column), phase, x1, t,
+    /// omega by kind].
     #[arg(long)]
     pub x: Option<String>,
     /// Column on the ordinate [default: v1, v1, v1, x1, x1 by kind].
@@ -127,8 +128,10 @@ fn parse_zoom(text: &str) -> Result<Zoom> {
 
 /// Runs the command.
 pub fn run(args: &PlotArgs) -> Result<()> {
+    let main = Table::read(&args.input)?;
     let (dx, dy) = match args.kind.as_str() {
-        "bifurcation" => ("value", "v1"),
+        // sweep.csv names its first column after the swept parameter.
+        "bifurcation" => (main.header.first().map_or("", String::as_str), "v1"),
         "poincare" => ("phase", "v1"),
         "phase" => ("x1", "v1"),
         "time" => ("t", "x1"),
@@ -145,7 +148,6 @@ pub fn run(args: &PlotArgs) -> Result<()> {
         .split_once(',')
         .unwrap_or((args.labels.as_str(), "overlay"));
     let mut series = Vec::new();
-    let main = Table::read(&args.input)?;
     let xs = main.column(xname)?;
     let ys = main.column(yname)?;
     let overlay = args.overlay.is_some();

@@ -390,7 +390,7 @@ fn write_case(dir: &Path, r: &CaseResult) -> Result<Vec<String>> {
     let (omega, amp, peaks) = r
         .spectra
         .as_ref()
-        .map_or_else(Default::default, |s| s.x1_plot_data(6));
+        .map_or_else(Default::default, |s| s.first_plot_data(6));
     if let Some(s) = &r.spectra {
         crate::simulate::write_spectrum_csv(&cdir.join("spectrum.csv"), s)?;
     }

@@ -6,23 +6,11 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
-use wheelrail::analysis::spectrum::{
-    FrequencyBasis, FrequencyBasisOptions, Peak, PeakOptions, Spectrum, SpectrumOptions,
-    amplitude_spectrum, base_frequencies, find_peaks,
-};
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
 
-/// Spectra of the four coordinates of the time samples, with the peaks and base
-/// frequencies of x1.
-pub struct Spectra {
-    /// One spectrum per coordinate x1, v1, x2, v2.
-    pub coords: Vec<Spectrum>,
-    /// Peaks of the x1 spectrum.
-    pub peaks: Vec<Peak>,
-    /// Base frequencies of the x1 spectrum.
-    pub basis: FrequencyBasis,
-}
+/// The spectra of a run's state coordinates (the library's bundle).
+pub use wheelrail::analysis::state_spectra::StateSpectra as Spectra;
 
 /// Writes `omega,x1,v1,x2,v2`: the amplitude spectra of the four coordinates.
 pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
@@ -42,39 +30,11 @@ pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
     )
 }
 
-impl Spectra {
-    /// The x1 spectrum as (ω, amplitude) and its `peaks` strongest peaks, for plotting.
-    pub fn x1_plot_data(&self, peaks: usize) -> (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) {
-        (
-            self.coords[0].omega.clone(),
-            self.coords[0].amplitude.clone(),
-            self.peaks
-                .iter()
-                .take(peaks)
-                .map(|k| (k.omega, k.amplitude))
-                .collect(),
-        )
-    }
-}
-
 /// Spectra of the samples; `None` with fewer than 8 samples.
 pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
-    if samples.len() < wheelrail::analysis::spectrum::MIN_SAMPLES {
-        return Ok(None);
-    }
-    let opts = SpectrumOptions::default();
-    let mut coords = Vec::new();
-    for c in 0..4 {
-        let x: Vec<f64> = samples.iter().map(|(_, y)| y[c]).collect();
-        coords.push(amplitude_spectrum(&x, dt, &opts)?);
-    }
-    let peaks = find_peaks(&coords[0], &PeakOptions::default());
-    let basis = base_frequencies(&peaks, &FrequencyBasisOptions::for_spectrum(&coords[0]));
-    Ok(Some(Spectra {
-        coords,
-        peaks,
-        basis,
-    }))
+    Ok(wheelrail::analysis::state_spectra::state_spectra(
+        samples, dt,
+    )?)
 }
 
 /// Options of `wheelrail simulate`.
@@ -110,33 +70,39 @@ pub struct SimulateArgs {
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out`, averaged over
-/// `periods` forcing periods (after 20 settling periods), renormalised every period.
+/// `periods` forcing periods (after the default settling periods), renormalised every
+/// period.
 pub fn lyapunov(
     spec: &wheelrail::run::RunSpec,
     out: &RunOutput,
     periods: u64,
     d0: f64,
 ) -> Result<wheelrail::analysis::lyapunov::LyapunovEstimate> {
-    use wheelrail::analysis::lyapunov::{LyapunovOptions, largest_exponent};
-    let sys = wheelrail::WheelRail::new(spec.params, spec.contact)?;
-    let opts = LyapunovOptions {
+    let opts = wheelrail::analysis::lyapunov::LyapunovOptions {
         d0,
-        interval: out.period,
-        intervals: periods.max(2),
-        settle_intervals: 20,
+        ..wheelrail::analysis::lyapunov::LyapunovOptions::every_period(out.period, periods)
     };
-    // The final time is a whole number of periods: restart at t = 0 with the same phase.
-    Ok(largest_exponent(
-        &sys,
-        0.0,
-        out.final_state,
-        spec.solver,
-        opts,
-    )?)
+    Ok(wheelrail::run::largest_exponent_with(spec, out, opts)?)
 }
 
 /// Column header of section-point files.
 pub const SECTION_HEADER: &str = "t,phase,x1,v1,x2,v2";
+
+/// Column header of time-series files: the section columns and the contact state (1 in
+/// contact with the rail, 0 free).
+pub const TIMESERIES_HEADER: &str = "t,phase,x1,v1,x2,v2,contact";
+
+/// Rows [t, phase, x1, v1, x2, v2, contact] of the time samples.
+pub fn timeseries_rows(out: &RunOutput, omega: f64, tau: f64) -> Vec<[f64; 7]> {
+    sample_rows(out, omega, tau)
+        .iter()
+        .zip(&out.sample_modes)
+        .map(|(r, m)| {
+            let contact = f64::from(u8::from(*m == wheelrail::ContactMode::Contact));
+            [r[0], r[1], r[2], r[3], r[4], r[5], contact]
+        })
+        .collect()
+}
 
 fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + '_ {
     points.iter().map(SectionPoint::row)
@@ -145,8 +111,10 @@ fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let mut resolved = resolve(&args.model, &args.run)?;
-    let period = resolved.spec.params.forcing_period();
-    let dt = args.dt.or(resolved.file.dt()).unwrap_or(period / 64.0);
+    let dt = args
+        .dt
+        .or(resolved.file.dt())
+        .unwrap_or(resolved.spec.default_sample_dt());
     resolved.spec.sample_dt = Some(dt);
     resolved.spec.validate()?;
     let px = crate::sweep::ordinate_index(&args.poincare_x)?;
@@ -267,7 +235,7 @@ fn draw(
     )
     .map_err(map_err)?;
     count += 1;
-    let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.x1_plot_data(6));
+    let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.first_plot_data(6));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
     if !omega.is_empty() {
         wheelrail_plot::spectrum(
@@ -323,13 +291,10 @@ fn write_outputs(
         section_rows(&out.section),
     )?;
     let p = &resolved.spec.params;
-    let phase = |t: f64| (p.omega * t + p.tau).rem_euclid(std::f64::consts::TAU);
     write_csv(
         &dir.join("timeseries.csv"),
-        SECTION_HEADER,
-        out.samples
-            .iter()
-            .map(|(t, y)| [*t, phase(*t), y[0], y[1], y[2], y[3]]),
+        TIMESERIES_HEADER,
+        timeseries_rows(out, p.omega, p.tau),
     )?;
     let mut files = vec!["impacts.csv", "section.csv", "timeseries.csv", "run.json"];
     let mut record = run_record(resolved, out, elapsed);

@@ -63,10 +63,14 @@ pub struct SweepArgs {
     pub out: PathBuf,
 }
 
-/// Columns of sweep.csv.
-pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
-/// Columns of summary.csv.
-pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2";
+/// Columns of sweep.csv after the first, which is named after the swept parameter.
+pub const SWEEP_COLUMNS: &str = "t,phase,x1,v1,x2,v2";
+/// Columns of summary.csv after the first, which is named after the swept parameter.
+pub const SUMMARY_COLUMNS: &str = "impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2";
+
+/// Version of the point journal's format: 2 since a failed point keeps its typed error.
+/// A journal of another version is refused by `--resume` as a different specification.
+pub const JOURNAL_FORMAT: u32 = 2;
 
 /// Names of the columns of a section row, in order.
 pub const COLUMNS: [&str; 6] = ["t", "phase", "x1", "v1", "x2", "v2"];
@@ -215,6 +219,7 @@ pub fn run_plan(
     prepare_dir(&plan.dir)?;
     let spec_json = json!({
         "version": env!("CARGO_PKG_VERSION"),
+        "journal_format": JOURNAL_FORMAT,
         "spec": plan.spec,
         "points": plan.spec.points,
     });
@@ -242,14 +247,19 @@ pub fn run_plan(
     if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e.context("cannot journal a finished point"));
     }
-    write_results(&plan.dir, &results, ordinate)?;
+    write_results(&plan.dir, plan.spec.param, &results, ordinate)?;
     Ok(results)
 }
 
-/// Writes sweep.csv and summary.csv for `results`.
-pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Result<()> {
+/// Writes sweep.csv and summary.csv for `results`, their first column named after `param`.
+pub fn write_results(
+    dir: &Path,
+    param: Param,
+    results: &[PointResult],
+    ordinate: usize,
+) -> Result<()> {
     write_atomic(&dir.join("sweep.csv"), |w| {
-        writeln!(w, "{SWEEP_HEADER}")?;
+        writeln!(w, "{param},{SWEEP_COLUMNS}")?;
         for r in results {
             if let Ok(d) = &r.outcome {
                 for p in &d.section {
@@ -265,7 +275,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
         Ok(())
     })?;
     write_atomic(&dir.join("summary.csv"), |w| {
-        writeln!(w, "{SUMMARY_HEADER}")?;
+        writeln!(w, "{param},{SUMMARY_COLUMNS}")?;
         for r in results {
             let s = r.start;
             match &r.outcome {
@@ -313,18 +323,10 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
 
 /// Ranges of consecutive values with the same q, for the printed summary.
 pub fn regimes(results: &[PointResult]) -> Vec<(f64, f64, String)> {
-    let mut out: Vec<(f64, f64, String)> = Vec::new();
-    for r in results {
-        let q = match &r.outcome {
-            Ok(d) => d.periodicity.q(),
-            Err(_) => "failed".to_string(),
-        };
-        match out.last_mut() {
-            Some(last) if last.2 == q => last.1 = r.value,
-            _ => out.push((r.value, r.value, q)),
-        }
-    }
-    out
+    wheelrail::analysis::sweep::regimes(results)
+        .iter()
+        .map(|r| (r.from, r.to, r.label.name()))
+        .collect()
 }
 
 /// A rayon pool of `threads` workers (all cores when `None`), and its size.

@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 use std::path::PathBuf;
 
-use wheelrail_plot::{Axes, FigureSize, Panel, PlotError, Series, Zoom};
+use wheelrail_plot::{Axes, Branch, FigureSize, Panel, PlotError, Series, Zoom};
 
 /// Forced Duffing oscillator x″ + 0.25 x′ − x + x³ = 0.4 cos(ωt) (chaotic),
 /// integrated with RK4.
@@ -91,7 +91,40 @@ fn main() -> Result<(), PlotError> {
         }
     }
     let axes = Axes::new("Bifurcation diagram", "μ", "x₁ / mm");
-    wheelrail_plot::bifurcation(&dir.join("bifurcation"), &[up, down], &axes, size)?;
+    wheelrail_plot::bifurcation(&dir.join("bifurcation"), &[up.clone(), down], &axes, size)?;
+
+    // The logistic map's fixed point as a continuation branch (stable below its period
+    // doubling at μ = 3, dashed above) and the 2-cycle born there, over the sweep.
+    let mu: Vec<f64> = (0..=300).map(|i| 2.8 + i as f64 * 0.004).collect();
+    let fixed = Branch {
+        label: "fixed point".into(),
+        points: mu.iter().map(|&m| (m, 1.0 - 1.0 / m, m <= 3.0)).collect(),
+        marks: vec![(3.0, 2.0 / 3.0, "PD".into())],
+    };
+    let cycle = |sign: f64| Branch {
+        label: String::new(),
+        points: mu
+            .iter()
+            .filter(|&&m| (3.0..=3.5).contains(&m))
+            .map(|&m| {
+                let x = (m + 1.0 + sign * ((m + 1.0) * (m - 3.0)).sqrt()) / (2.0 * m);
+                (m, x, m <= 1.0 + 6f64.sqrt())
+            })
+            .collect(),
+        marks: if sign > 0.0 {
+            vec![(1.0 + 6f64.sqrt(), 0.8499, "PD".into())]
+        } else {
+            Vec::new()
+        },
+    };
+    let axes = Axes::new("", "μ", "x").with_x_secondary("μ / 4", 0.25, 0.0);
+    wheelrail_plot::bifurcation_with_branches(
+        &dir.join("branches"),
+        &[Series::new("", up.x, up.y)],
+        &[fixed, cycle(1.0), cycle(-1.0)],
+        &axes,
+        size,
+    )?;
 
     let Duffing { t, x, v, section } = duffing(3100, 100);
     let map = Series::from_points("", section);
@@ -138,7 +171,7 @@ fn main() -> Result<(), PlotError> {
     let (freq, amp) = amplitude_spectrum(&sig, dt);
     let spec = Series::new("", freq, amp);
     let peaks = [(5.0, 1.0), (12.5, 0.4), (31.0, 0.1)];
-    let axes = Axes::new("Amplitude spectrum", "f / Hz", "amplitude / mm");
+    let axes = Axes::new("Amplitude spectrum", "f / Hz", "amplitude / mm").with_y_log();
     wheelrail_plot::spectrum(&dir.join("spectrum"), &spec, &peaks, &axes, size)?;
 
     let (pa, sa, ta, fa) = (

@@ -8,11 +8,20 @@
 //! | function | draws |
 //! |---|---|
 //! | [`bifurcation`] | scatter of (parameter, section coordinate), several overlaid series |
+//! | [`bifurcation_with_branches`] | the same with continuation branches (stable solid, unstable dashed, bifurcation points marked) |
 //! | [`poincare`] | scatter of two section coordinates, optionally with a partial enlargement |
 //! | [`phase_plane`] | trajectory lines (x, x′) |
 //! | [`time_history`] | lines (t, x) |
 //! | [`spectrum`] | one line (frequency, amplitude) with labelled peaks |
-//! | [`panel`] | several of the above in one figure (e.g. the paper's Figs 10–19) |
+//! | [`panel`], [`panel_grid`] | several of the above in one figure (e.g. the paper's Figs 10–19) |
+//!
+//! # Print size
+//!
+//! Every figure is designed to be printed one journal column wide ([`PRINT_WIDTH_MM`] =
+//! 85 mm): tick labels, legends and peak labels are 8 pt there, axis titles and captions 9
+//! pt, the figure title 10 pt, data lines 0.4 pt, whatever the pixel size (which sets the
+//! resolution only; 1000 pixels is about 300 dpi). Markers follow one rule in every figure:
+//! a radius of 1.5 pt for at most 64 points in a chart, 0.6 pt up to 4000, 0.35 pt beyond.
 //!
 //! # Output
 //!
@@ -50,8 +59,8 @@
 //!
 //! # Ranges, data cleaning, colours
 //!
-//! Axis ranges follow the finite data with a 5 % margin (see [`data_range`])
-//! unless given in [`Axes`]; when only one range is given, the other follows
+//! Axis ranges follow the finite data with a 5 % margin (see [`data_range`]), so no point
+//! sits on the frame, unless given in [`Axes`]; when only one range is given, the other follows
 //! the data visible inside it. Points with a non-finite coordinate are skipped
 //! and counted in [`Written::non_finite`]; in lines they leave a gap. Points
 //! outside the ranges are not drawn and lines are clipped at the plot border.
@@ -137,7 +146,9 @@ impl Series {
 
 /// Title, axis labels and optional fixed axis ranges of one chart.
 ///
-/// Labels are plain Unicode text (`"ω / Hz"`, `"x₁′"`, `"ẋ₁"`).
+/// Labels are plain Unicode text (`"ω / Hz"`, `"x₁′"`, `"ẋ₁"`). An empty title draws no
+/// caption, so a figure without titles (a journal's captions go below it) is drawn by
+/// passing empty titles.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Axes {
     /// Caption above the chart; empty for none.
@@ -148,8 +159,62 @@ pub struct Axes {
     pub y_label: String,
     /// Fixed horizontal range `(min, max)`; `None` follows the data.
     pub x_range: Option<(f64, f64)>,
-    /// Fixed vertical range `(min, max)`; `None` follows the data.
+    /// Fixed vertical range `(min, max)`; `None` follows the data. With `y_log` it is in
+    /// data units, not decades.
     pub y_range: Option<(f64, f64)>,
+    /// A second horizontal scale drawn along the top edge (e.g. the speed in km/h beside
+    /// the dimensionless ω).
+    pub x_secondary: Option<SecondaryAxis>,
+    /// A logarithmic vertical axis (decades labelled 10ᵏ); values at or below zero, or
+    /// below [`LOG_FLOOR`] times the largest value, are drawn at that floor.
+    pub y_log: bool,
+}
+
+/// A second horizontal scale along the top edge of a chart: the value `scale · x + offset`
+/// of each abscissa x, with its own ticks and label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SecondaryAxis {
+    /// Label of the scale, e.g. `"v (km/h)"`.
+    pub label: String,
+    /// Slope of the map from the primary abscissa (must be finite and non-zero).
+    pub scale: f64,
+    /// Offset of the map.
+    pub offset: f64,
+}
+
+/// The lowest value a logarithmic axis shows, relative to the largest: 10⁻⁶.
+pub const LOG_FLOOR: f64 = 1e-6;
+
+/// Width in millimetres a figure is designed to be printed at: one journal column. All
+/// text is at least [`MIN_TEXT_PT`] points when the figure is scaled to this width.
+pub const PRINT_WIDTH_MM: f64 = 85.0;
+
+/// The smallest text size, in points, at [`PRINT_WIDTH_MM`].
+pub const MIN_TEXT_PT: f64 = 8.0;
+
+/// Pixels per typographic point for a figure `width` pixels wide printed at
+/// [`PRINT_WIDTH_MM`] (1 pt = 25.4/72 mm).
+///
+/// ```
+/// // 85 mm at 300 dpi is 1004 pixels: 1 pt is 300/72 pixels.
+/// let k = wheelrail_plot::pixels_per_point(1004);
+/// assert!((k - 300.0 / 72.0).abs() < 0.01);
+/// ```
+pub fn pixels_per_point(width: u32) -> f64 {
+    f64::from(width) / PRINT_WIDTH_MM * 25.4 / 72.0
+}
+
+/// A branch of periodic orbits from continuation, drawn over a bifurcation diagram: its
+/// points (parameter, section coordinate, stable) joined by a solid line where stable and
+/// a dashed line where unstable, and its bifurcation points marked and labelled.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Branch {
+    /// Legend text; empty for none.
+    pub label: String,
+    /// The points in continuation order: (parameter, section coordinate, stable).
+    pub points: Vec<(f64, f64, bool)>,
+    /// Marked points: (parameter, section coordinate, label such as `"PD"` or `"NS"`).
+    pub marks: Vec<(f64, f64, String)>,
 }
 
 impl Axes {
@@ -165,6 +230,8 @@ impl Axes {
             y_label: y_label.into(),
             x_range: None,
             y_range: None,
+            x_secondary: None,
+            y_log: false,
         }
     }
 
@@ -179,12 +246,29 @@ impl Axes {
         self.y_range = Some((min, max));
         self
     }
+
+    /// The same axes with a logarithmic vertical axis.
+    pub fn with_y_log(mut self) -> Self {
+        self.y_log = true;
+        self
+    }
+
+    /// The same axes with a second scale `scale · x + offset` along the top edge.
+    pub fn with_x_secondary(mut self, label: impl Into<String>, scale: f64, offset: f64) -> Self {
+        self.x_secondary = Some(SecondaryAxis {
+            label: label.into(),
+            scale,
+            offset,
+        });
+        self
+    }
 }
 
 /// Pixel size of a whole figure (PNG size and SVG view box).
 ///
 /// Both sides must lie in [`FigureSize::MIN`]`..=`[`FigureSize::MAX`].
-/// Text sizes scale gently with the size of each chart.
+/// Text sizes and line widths are set in points for the figure printed
+/// [`PRINT_WIDTH_MM`] wide (see [`pixels_per_point`]), so they grow with the width.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FigureSize {
     /// Width in pixels.
@@ -250,6 +334,15 @@ pub enum Panel<'a> {
     Bifurcation {
         /// Overlaid series.
         series: &'a [Series],
+        /// Texts and ranges.
+        axes: &'a Axes,
+    },
+    /// Scatter like [`bifurcation`] with continuation branches drawn over it.
+    Branches {
+        /// Overlaid series.
+        series: &'a [Series],
+        /// The branches.
+        branches: &'a [Branch],
         /// Texts and ranges.
         axes: &'a Axes,
     },
@@ -352,6 +445,20 @@ pub enum PlotError {
         /// The rejected window.
         zoom: Zoom,
     },
+    /// A secondary axis has a non-finite or zero scale, or a non-finite offset.
+    #[error(
+        "{figure} `{stem}`: invalid secondary axis {scale}·x + {offset} (need a finite, non-zero scale)"
+    )]
+    InvalidSecondaryAxis {
+        /// Which chart.
+        figure: String,
+        /// The figure's stem path.
+        stem: PathBuf,
+        /// The scale.
+        scale: f64,
+        /// The offset.
+        offset: f64,
+    },
     /// The figure size is outside [`FigureSize::MIN`]`..=`[`FigureSize::MAX`].
     #[error(
         "`{stem}`: figure size {width}×{height} outside {}..={} pixels per side",
@@ -372,8 +479,8 @@ pub enum PlotError {
         /// The rejected stem.
         stem: PathBuf,
     },
-    /// [`panel`] was called without charts.
-    #[error("panel figure `{stem}`: no panels given")]
+    /// [`panel`] was called without charts, or with more than the grid holds.
+    #[error("panel figure `{stem}`: no panels given, or more than the grid holds")]
     NoPanels {
         /// The figure's stem path.
         stem: PathBuf,
@@ -422,12 +529,49 @@ pub fn bifurcation(
     render::write(stem, size, &render::Layout::Single(chart))
 }
 
+/// Writes a bifurcation diagram with continuation branches over it: the scatter of
+/// [`bifurcation`], then each [`Branch`] as a black line, solid where stable and dashed
+/// where unstable, with its marked points as labelled diamonds.
+///
+/// ```
+/// use wheelrail_plot::{bifurcation_with_branches, Axes, Branch, FigureSize, Series};
+///
+/// let dir = std::env::temp_dir().join(format!("wheelrail-plot-doc-branch-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// // The logistic map's fixed point 1 − 1/μ: stable below μ = 3, a period doubling there.
+/// let mu: Vec<f64> = (0..101).map(|i| 2.5 + i as f64 * 0.01).collect();
+/// let fixed = Branch {
+///     label: "fixed point".into(),
+///     points: mu.iter().map(|&m| (m, 1.0 - 1.0 / m, m < 3.0)).collect(),
+///     marks: vec![(3.0, 2.0 / 3.0, "PD".into())],
+/// };
+/// let axes = Axes::new("", "μ", "x");
+/// bifurcation_with_branches(&dir.join("b"), &[Series::new("", mu.clone(), mu.iter().map(|m| 1.0 - 1.0 / m).collect())], &[fixed], &axes, FigureSize::default())?;
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), wheelrail_plot::PlotError>(())
+/// ```
+pub fn bifurcation_with_branches(
+    stem: &Path,
+    series: &[Series],
+    branches: &[Branch],
+    axes: &Axes,
+    size: FigureSize,
+) -> Result<Written, PlotError> {
+    let panel = Panel::Branches {
+        series,
+        branches,
+        axes,
+    };
+    let chart = prepare::prepare(stem, "bifurcation diagram", &panel, None)?;
+    render::write(stem, size, &render::Layout::Single(chart))
+}
+
 /// Writes a Poincaré map: a scatter of two section coordinates per series.
 ///
 /// Without `zoom` the figure is one chart. With `zoom` the figure is split
 /// into two side-by-side charts: on the left the whole map with the zoom
-/// window outlined, on the right the window enlarged (caption
-/// `"<title> (partial enlargement)"`), so both views share one file; choose
+/// window outlined, on the right the window enlarged (caption `"partial
+/// enlargement"`, none when the title is empty), so both views share one file; choose
 /// a wide `size` (e.g. 1600 × 750). For the enlargement alone, pass the window
 /// as `axes.x_range` / `axes.y_range` and no zoom. The zoom window must be
 /// finite with min < max on both axes; it may be empty of points. Points are
@@ -466,10 +610,11 @@ pub fn poincare(
             let mut full = prepare::prepare(stem, "Poincaré map", &panel, None)?;
             full.mark = Some(zoom);
             let mut enlarged = prepare::prepare(stem, "Poincaré map", &panel, Some(zoom))?;
+            // The enlarged view's caption stays short: a half-width chart at print size.
             enlarged.title = if axes.title.is_empty() {
-                "partial enlargement".to_string()
+                String::new()
             } else {
-                format!("{} (partial enlargement)", axes.title)
+                "partial enlargement".to_string()
             };
             // Both charts read the same input: count skipped points once.
             enlarged.non_finite = 0;
@@ -600,7 +745,38 @@ pub fn panel(
     panels: &[Panel<'_>],
     size: FigureSize,
 ) -> Result<Written, PlotError> {
-    if panels.is_empty() {
+    let n = panels.len();
+    let cols = match n {
+        1..=3 => n,
+        4 => 2,
+        _ => (n as f64).sqrt().ceil() as usize,
+    };
+    panel_grid(stem, title, panels, (n.div_ceil(cols.max(1)), cols), size)
+}
+
+/// [`panel`] with the charts in a grid of `(rows, cols)`, filled row by row: e.g.
+/// `(2, 1)` stacks an up and a down sweep, `(3, 1)` three maps in one column.
+///
+/// ```
+/// use wheelrail_plot::{panel_grid, Axes, FigureSize, Panel, Series};
+///
+/// let dir = std::env::temp_dir().join(format!("wheelrail-plot-doc-grid-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let s = [Series::new("", vec![0.0, 1.0, 2.0], vec![1.0, 0.0, 1.0])];
+/// let (a, b) = (Axes::new("(a) up", "μ", "x"), Axes::new("(b) down", "μ", "x"));
+/// let charts = [Panel::Bifurcation { series: &s, axes: &a }, Panel::Bifurcation { series: &s, axes: &b }];
+/// panel_grid(&dir.join("pair"), "", &charts, (2, 1), FigureSize::new(1000, 1100))?;
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), wheelrail_plot::PlotError>(())
+/// ```
+pub fn panel_grid(
+    stem: &Path,
+    title: &str,
+    panels: &[Panel<'_>],
+    (rows, cols): (usize, usize),
+    size: FigureSize,
+) -> Result<Written, PlotError> {
+    if panels.is_empty() || rows * cols < panels.len() {
         return Err(PlotError::NoPanels {
             stem: stem.to_path_buf(),
         });
@@ -610,13 +786,6 @@ pub fn panel(
         let figure = format!("panel {} ({})", i + 1, prepare::kind_name(p));
         charts.push(prepare::prepare(stem, &figure, p, None)?);
     }
-    let n = charts.len();
-    let cols = match n {
-        1..=3 => n,
-        4 => 2,
-        _ => (n as f64).sqrt().ceil() as usize,
-    };
-    let rows = n.div_ceil(cols);
     render::write(
         stem,
         size,

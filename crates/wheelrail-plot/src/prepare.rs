@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::{Panel, PlotError, Zoom};
+use crate::{Branch, LOG_FLOOR, Panel, PlotError, SecondaryAxis, Zoom};
 
 /// How a chart's series are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +30,16 @@ pub(crate) struct CleanSeries {
     pub runs: Vec<Vec<(f64, f64)>>,
 }
 
+/// A continuation branch reduced to what is drawn: pieces of constant stability, clipped.
+#[derive(Debug, Clone)]
+pub(crate) struct CleanBranch {
+    pub label: String,
+    /// (stable, polyline) pieces.
+    pub pieces: Vec<(bool, Vec<(f64, f64)>)>,
+    /// Marked points inside the ranges, with their labels.
+    pub marks: Vec<((f64, f64), String)>,
+}
+
 /// Everything needed to draw one chart, in either backend.
 #[derive(Debug, Clone)]
 pub(crate) struct Chart {
@@ -45,6 +55,12 @@ pub(crate) struct Chart {
     pub mark: Option<Zoom>,
     pub legend: Option<Corner>,
     pub non_finite: usize,
+    /// A second scale along the top edge.
+    pub secondary: Option<SecondaryAxis>,
+    /// The vertical axis is log10 of the data (ranges and points are in decades).
+    pub y_log: bool,
+    /// Continuation branches over the scatter.
+    pub branches: Vec<CleanBranch>,
 }
 
 /// Relative span below which data count as one value (guards plotters' tick
@@ -82,17 +98,28 @@ pub fn data_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     }
 }
 
-/// Vertical range of a spectrum: from 0 when no amplitude is negative, with
-/// 12 % head room above the highest value for the peak labels.
+/// Vertical range of a spectrum: from just below 0 (2 % of the highest value, so the
+/// baseline does not sit on the frame) when no amplitude is negative, with 25 % head room
+/// above the highest value for the peak labels.
 fn amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = finite_min_max(values)?;
     if lo < 0.0 {
         return data_range([lo, hi]);
     }
     if hi <= 0.0 {
-        return Some((0.0, 1.0));
+        return Some((-0.02, 1.0));
     }
-    Some((0.0, hi * 1.12))
+    Some((-0.02 * hi, hi * 1.25))
+}
+
+/// Vertical range of a logarithmic spectrum, in decades: the data's span with a margin of
+/// a fifth of a decade below and 0.8 decade above (room for the peak labels).
+fn log_amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = finite_min_max(values)?;
+    if hi - lo < 1e-9 {
+        return Some((lo - 1.0, hi + 1.0));
+    }
+    Some((lo - 0.2, hi + 0.8))
 }
 
 fn finite_min_max(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
@@ -128,7 +155,7 @@ pub(crate) fn check_zoom(stem: &Path, zoom: Zoom) -> Result<(), PlotError> {
 /// Human name of a panel's diagram type, used in error messages.
 pub(crate) fn kind_name(panel: &Panel<'_>) -> &'static str {
     match panel {
-        Panel::Bifurcation { .. } => "bifurcation diagram",
+        Panel::Bifurcation { .. } | Panel::Branches { .. } => "bifurcation diagram",
         Panel::Poincare { .. } => "Poincaré map",
         Panel::PhasePlane { .. } => "phase plane",
         Panel::TimeHistory { .. } => "time history",
@@ -145,8 +172,17 @@ pub(crate) fn prepare(
     panel: &Panel<'_>,
     view: Option<Zoom>,
 ) -> Result<Chart, PlotError> {
+    let mut branches: &[Branch] = &[];
     let (kind, series, axes, peaks, is_spectrum) = match *panel {
         Panel::Bifurcation { series, axes } | Panel::Poincare { series, axes } => {
+            (Kind::Scatter, series, axes, &[][..], false)
+        }
+        Panel::Branches {
+            series,
+            branches: b,
+            axes,
+        } => {
+            branches = b;
             (Kind::Scatter, series, axes, &[][..], false)
         }
         Panel::PhasePlane { series, axes } | Panel::TimeHistory { series, axes } => {
@@ -171,6 +207,46 @@ pub(crate) fn prepare(
         }
     }
 
+    if let Some(sec) = &axes.x_secondary {
+        if !(sec.scale.is_finite() && sec.scale != 0.0 && sec.offset.is_finite()) {
+            return Err(PlotError::InvalidSecondaryAxis {
+                figure: figure.to_string(),
+                stem: stem.to_path_buf(),
+                scale: sec.scale,
+                offset: sec.offset,
+            });
+        }
+    }
+    // A logarithmic axis draws log10(y), floored at LOG_FLOOR times the largest value.
+    let y_log = axes.y_log;
+    let log_floor = if y_log {
+        let top = series
+            .iter()
+            .flat_map(|s| s.y.iter())
+            .chain(peaks.iter().map(|p| &p.1))
+            .filter(|v| v.is_finite() && **v > 0.0)
+            .fold(0.0f64, |m, v| m.max(*v));
+        if top > 0.0 { top * LOG_FLOOR } else { 1.0 }
+    } else {
+        0.0
+    };
+    let ty = |y: f64| {
+        if !y_log {
+            y
+        } else if y.is_nan() {
+            y
+        } else {
+            y.max(log_floor).log10()
+        }
+    };
+    let given_y_range = axes.y_range.map(|(a, b)| {
+        if y_log {
+            (a.max(log_floor).log10(), b.max(log_floor).log10())
+        } else {
+            (a, b)
+        }
+    });
+
     // Split each series into runs of finite points; a non-finite point ends a run.
     let mut non_finite = 0;
     let mut raw: Vec<Vec<Vec<(f64, f64)>>> = Vec::with_capacity(series.len());
@@ -187,6 +263,7 @@ pub(crate) fn prepare(
         let mut runs = Vec::new();
         let mut run = Vec::new();
         for (&x, &y) in s.x.iter().zip(&s.y) {
+            let y = ty(y);
             if x.is_finite() && y.is_finite() {
                 run.push((x, y));
             } else {
@@ -209,6 +286,7 @@ pub(crate) fn prepare(
     }
     let mut clean_peaks = Vec::with_capacity(peaks.len());
     for &(f, a) in peaks {
+        let a = ty(a);
         if f.is_finite() && a.is_finite() {
             clean_peaks.push((f, a));
         } else {
@@ -220,9 +298,25 @@ pub(crate) fn prepare(
     // within the other axis' range (falling back to all data).
     let (given_x, given_y) = match view {
         Some(z) => (Some(z.x_range), Some(z.y_range)),
-        None => (axes.x_range, axes.y_range),
+        None => (axes.x_range, given_y_range),
     };
-    let points = || raw.iter().flatten().flatten().copied();
+    let branch_points: Vec<(f64, f64)> = branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| (p.0, p.1)))
+        .chain(
+            branches
+                .iter()
+                .flat_map(|b| b.marks.iter().map(|m| (m.0, m.1))),
+        )
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let points = || {
+        raw.iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .chain(branch_points.iter().copied())
+    };
     let x_range = match given_x {
         Some(r) => r,
         None => data_range(
@@ -243,7 +337,9 @@ pub(crate) fn prepare(
                     .map(|p| p.1)
             };
             let all = || points().map(|p| p.1);
-            if is_spectrum {
+            if is_spectrum && y_log {
+                log_amplitude_range(visible()).or_else(|| log_amplitude_range(all()))
+            } else if is_spectrum {
                 amplitude_range(visible()).or_else(|| amplitude_range(all()))
             } else {
                 data_range(visible()).or_else(|| data_range(all()))
@@ -272,10 +368,53 @@ pub(crate) fn prepare(
     }
     clean_peaks.retain(inside);
 
-    let legend = clean
+    let clean_branches: Vec<CleanBranch> = branches
         .iter()
-        .any(|s| !s.label.is_empty())
-        .then(|| emptiest_corner(&clean, &clean_peaks, x_range, y_range));
+        .map(|b| {
+            // Pieces of constant stability; each piece ends at the first point of the next,
+            // so the line has no gap where the stability changes.
+            let mut pieces: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+            let mut cur: Vec<(f64, f64)> = Vec::new();
+            let mut stable = None;
+            for &(x, y, st) in &b.points {
+                if !(x.is_finite() && y.is_finite()) {
+                    if let Some(s0) = stable.take() {
+                        pieces.push((s0, std::mem::take(&mut cur)));
+                    }
+                    continue;
+                }
+                if stable.is_some_and(|s0| s0 != st) {
+                    cur.push((x, y));
+                    pieces.push((stable.unwrap_or(st), std::mem::take(&mut cur)));
+                }
+                stable = Some(st);
+                cur.push((x, y));
+            }
+            if let Some(s0) = stable {
+                pieces.push((s0, cur));
+            }
+            let mut clipped = Vec::new();
+            for (st, piece) in pieces {
+                let mut out = Vec::new();
+                clip_run(&piece, x_range, y_range, &mut out);
+                clipped.extend(out.into_iter().map(|p| (st, p)));
+            }
+            CleanBranch {
+                label: b.label.clone(),
+                pieces: clipped,
+                marks: b
+                    .marks
+                    .iter()
+                    .filter(|m| inside(&(m.0, m.1)))
+                    .map(|m| ((m.0, m.1), m.2.clone()))
+                    .collect(),
+            }
+        })
+        .collect();
+
+    let legend = (clean.iter().any(|s| !s.label.is_empty())
+        || clean_branches.iter().any(|b| !b.label.is_empty()))
+    .then(|| emptiest_corner(&clean, &clean_peaks, x_range, y_range));
 
     Ok(Chart {
         title: axes.title.clone(),
@@ -289,6 +428,9 @@ pub(crate) fn prepare(
         mark: None,
         legend,
         non_finite,
+        secondary: axes.x_secondary.clone(),
+        y_log,
+        branches: clean_branches,
     })
 }
 
@@ -422,9 +564,10 @@ mod tests {
     }
 
     #[test]
-    fn amplitude_range_starts_at_zero() {
-        assert_eq!(amplitude_range([0.5, 2.0]), Some((0.0, 2.24)));
-        assert_eq!(amplitude_range([0.0]), Some((0.0, 1.0)));
+    fn amplitude_range_starts_just_below_zero() {
+        let (a, b) = amplitude_range([0.5, 2.0]).unwrap();
+        assert!((a + 0.04).abs() < 1e-12 && (b - 2.5).abs() < 1e-12);
+        assert_eq!(amplitude_range([0.0]), Some((-0.02, 1.0)));
         assert_eq!(amplitude_range([-1.0, 1.0]), Some((-1.1, 1.1)));
     }
 

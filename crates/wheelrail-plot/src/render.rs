@@ -13,7 +13,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::prepare::{Chart, Corner, Kind};
-use crate::{FONT_FAMILY, FigureSize, PALETTE, PlotError, Written};
+use crate::{FONT_FAMILY, FigureSize, MIN_TEXT_PT, PALETTE, PlotError, Written, pixels_per_point};
 
 static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static FONT_ONCE: Once = Once::new();
@@ -146,17 +146,30 @@ fn render_svg(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), Plot
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
+/// plotters draws a font of nominal size s with an em of s/1.24 pixels in both backends
+/// (its SVG backend writes `font-size` = s/1.24; measured in the bitmap: nominal 100 gives
+/// DejaVu Sans capitals 60 pixels high, an em of 60/0.729 = 82 pixels).
+const PLOTTERS_FONT_SCALE: f64 = 1.24;
+
+/// The font whose em is `size` pixels.
 fn font(size: f64) -> FontDesc<'static> {
-    FontDesc::new(FontFamily::Name(FONT_FAMILY), size, FontStyle::Normal)
+    FontDesc::new(
+        FontFamily::Name(FONT_FAMILY),
+        size * PLOTTERS_FONT_SCALE,
+        FontStyle::Normal,
+    )
 }
 
-/// Text and line scale of an area: 1 at 1000 × 750 pixels, growing like the
-/// square root of the size so small panels keep readable text.
-fn scale_of(w: u32, h: u32) -> f64 {
-    (f64::from(w) / 1000.0)
-        .min(f64::from(h) / 750.0)
-        .sqrt()
-        .clamp(0.6, 3.0)
+/// Text sizes in points at the print width (see the crate docs).
+pub(crate) mod pt {
+    /// Tick labels, legends, peak labels.
+    pub const TICK: f64 = super::MIN_TEXT_PT;
+    /// Axis titles and chart captions.
+    pub const LABEL: f64 = 9.0;
+    /// The figure title.
+    pub const TITLE: f64 = 10.0;
+    /// Line width of data lines.
+    pub const LINE: f64 = 0.4;
 }
 
 /// `raster` selects our own line rasteriser (bitmaps) over backend paths (SVG).
@@ -166,11 +179,13 @@ fn draw_layout<DB: DrawingBackend>(
     raster: bool,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
+    // Points to pixels for the whole figure printed at the print width.
+    let k = pixels_per_point(root.dim_in_pixel().0);
     match layout {
-        Layout::Single(chart) => draw_chart(root, chart, raster),
+        Layout::Single(chart) => draw_chart(root, chart, raster, k),
         Layout::Row(charts) => {
             for (area, chart) in root.split_evenly((1, charts.len())).iter().zip(charts) {
-                draw_chart(area, chart, raster)?;
+                draw_chart(area, chart, raster, k)?;
             }
             Ok(())
         }
@@ -183,14 +198,13 @@ fn draw_layout<DB: DrawingBackend>(
             let area = if title.is_empty() {
                 root.clone()
             } else {
-                let (w, h) = root.dim_in_pixel();
-                let s = scale_of(w, h);
                 // titled() puts the text flush with the top edge; leave a gap.
-                let top = (12.0 * s).round() as u32;
-                root.margin(top, 0, 0, 0).titled(title, font(30.0 * s))?
+                let top = (3.0 * k).round() as u32;
+                root.margin(top, 0, 0, 0)
+                    .titled(title, font(pt::TITLE * k))?
             };
             for (cell, chart) in area.split_evenly((*rows, *cols)).iter().zip(charts) {
-                draw_chart(cell, chart, raster)?;
+                draw_chart(cell, chart, raster, k)?;
             }
             Ok(())
         }
@@ -199,16 +213,24 @@ fn draw_layout<DB: DrawingBackend>(
 
 /// At most `max + 1` ticks at multiples of 1, 2 or 5 × 10^k inside `range`.
 fn nice_ticks((lo, hi): (f64, f64), max: usize) -> Vec<f64> {
-    let raw = (hi - lo) / max as f64;
-    let magnitude = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * magnitude)
-        .find(|&step| step >= raw)
-        .unwrap_or(10.0 * magnitude);
-    // Tolerance keeps ticks that sit on the range ends despite rounding.
-    let first = (lo / step - 1e-9).ceil() as i64;
-    let last = (hi / step + 1e-9).floor() as i64;
+    let ticks_at = |step: f64| {
+        // Tolerance keeps ticks that sit on the range ends despite rounding.
+        let first = (lo / step - 1e-9).ceil() as i64;
+        let last = (hi / step + 1e-9).floor() as i64;
+        (first, last)
+    };
+    // The finest step of 1, 2 or 5 × 10^k that gives at most max + 1 ticks: as many ticks
+    // as allowed, never a single one where the range holds two.
+    let raw = (hi - lo) / max.max(1) as f64;
+    let magnitude = 10f64.powf(raw.log10().floor() - 1.0);
+    let step = (0..12)
+        .map(|i| [1.0, 2.0, 5.0][i % 3] * magnitude * 10f64.powi((i / 3) as i32))
+        .find(|&step| {
+            let (a, b) = ticks_at(step);
+            b - a + 1 <= max as i64 + 1
+        })
+        .unwrap_or(10.0 * raw);
+    let (first, last) = ticks_at(step);
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
@@ -219,6 +241,36 @@ struct TickFormat {
     scientific: bool,
     decimals: usize,
     step: f64,
+    /// The values are decades: label v as 10^v.
+    log: bool,
+}
+
+/// Superscript digits and minus sign.
+fn superscript(k: i64) -> String {
+    let digits = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::new();
+    if k < 0 {
+        out.push('⁻');
+    }
+    for c in k.unsigned_abs().to_string().chars() {
+        out.push(digits[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    out
+}
+
+/// Ticks of a logarithmic axis (in decades): whole decades, every second or fifth one when
+/// there are many.
+fn log_ticks((lo, hi): (f64, f64), max: usize) -> Vec<f64> {
+    let (a, b) = (lo.ceil() as i64, hi.floor() as i64);
+    let n = (b - a + 1).max(1) as usize;
+    let every = [1usize, 2, 5, 10]
+        .into_iter()
+        .find(|e| n.div_ceil(*e) <= max.max(1) + 1)
+        .unwrap_or(10);
+    (a..=b)
+        .filter(|k| k.rem_euclid(every as i64) == 0)
+        .map(|k| k as f64)
+        .collect()
 }
 
 /// Smallest number of decimals (at most `max`) that writes `v` exactly
@@ -250,10 +302,23 @@ impl TickFormat {
             scientific,
             decimals,
             step,
+            log: false,
+        }
+    }
+
+    fn log() -> Self {
+        Self {
+            scientific: false,
+            decimals: 0,
+            step: 1.0,
+            log: true,
         }
     }
 
     fn format(&self, v: f64) -> String {
+        if self.log {
+            return format!("10{}", superscript(v.round() as i64));
+        }
         // Ticks at zero come out as ±1e-17 from floating-point steps.
         let v = if v.abs() < 1e-9 * self.step { 0.0 } else { v };
         if self.scientific && v == 0.0 {
@@ -301,23 +366,27 @@ fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &Chart,
     raster: bool,
+    k: f64,
 ) -> DrawResult<DB> {
     let (w, h) = area.dim_in_pixel();
-    let s = scale_of(w, h);
-    let px = |v: f64| (v * s).round().max(1.0) as u32;
-    // Text sizes in pixels, with floors that keep small panels legible.
-    let tick_size = (16.0 * s).max(12.0);
-    let desc_size = (21.0 * s).max(14.0);
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    let tick_size = pt::TICK * k;
+    let desc_size = pt::LABEL * k;
     let tick_font = font(tick_size);
     let desc_font = font(desc_size);
 
-    // Ticks known up front also size the label area.
-    let nx = (f64::from(w) / (120.0 * s)).clamp(3.0, 10.0) as usize;
-    let ny = (f64::from(h) / (75.0 * s)).clamp(3.0, 10.0) as usize;
+    // About one tick per 35 pt across and 25 pt up, at least three.
+    let nx = (f64::from(w) / (35.0 * k)).clamp(3.0, 8.0) as usize;
+    let ny = (f64::from(h) / (25.0 * k)).clamp(3.0, 8.0) as usize;
     let x_ticks = nice_ticks(c.x_range, nx);
-    let y_ticks = nice_ticks(c.y_range, ny);
+    let (y_ticks, yf) = if c.y_log {
+        (log_ticks(c.y_range, ny), TickFormat::log())
+    } else {
+        let t = nice_ticks(c.y_range, ny);
+        let f = TickFormat::new(&t, c.y_range);
+        (t, f)
+    };
     let xf = TickFormat::new(&x_ticks, c.x_range);
-    let yf = TickFormat::new(&y_ticks, c.y_range);
     let mut y_tick_width = 0;
     for v in &y_ticks {
         y_tick_width = y_tick_width.max(
@@ -326,14 +395,36 @@ fn draw_chart<DB: DrawingBackend>(
         );
     }
 
+    // The secondary scale's ticks along the top, in primary coordinates.
+    let secondary = c.secondary.as_ref().map(|sec| {
+        let map = |x: f64| sec.scale * x + sec.offset;
+        let (a, b) = (map(c.x_range.0), map(c.x_range.1));
+        let range = (a.min(b), a.max(b));
+        let ticks = nice_ticks(range, nx);
+        let format = TickFormat::new(&ticks, range);
+        let at: Vec<(f64, String)> = ticks
+            .iter()
+            .map(|v| ((v - sec.offset) / sec.scale, format.format(*v)))
+            .filter(|(x, _)| *x >= c.x_range.0 && *x <= c.x_range.1)
+            .collect();
+        (at, sec.label.clone())
+    });
+    let top_area = match &secondary {
+        Some(_) => (tick_size + desc_size + 8.0 * k).round() as u32,
+        None => 0,
+    };
+
     let mut builder = ChartBuilder::on(area);
+    // The secondary scale is drawn by hand in the top margin (a top label area would make
+    // plotters repeat the primary tick labels there).
     builder
-        .margin(px(12.0))
-        .margin_right(px(28.0))
-        .x_label_area_size((tick_size + desc_size + 26.0 * s).round() as u32)
-        .y_label_area_size(y_tick_width + (desc_size + 28.0 * s).round() as u32);
+        .margin(px(3.0))
+        .margin_top(px(3.0) + top_area)
+        .margin_right(px(8.0))
+        .x_label_area_size((tick_size + desc_size + 5.0 * k).round() as u32)
+        .y_label_area_size(y_tick_width + (desc_size + 5.0 * k).round() as u32);
     if !c.title.is_empty() {
-        builder.caption(&c.title, font((26.0 * s).max(15.0)));
+        builder.caption(&c.title, font(pt::LABEL * k));
     }
     let mut chart = builder.build_cartesian_2d(
         TickedAxis::new(c.x_range, x_ticks, xf),
@@ -344,21 +435,22 @@ fn draw_chart<DB: DrawingBackend>(
         .x_desc(c.x_label.as_str())
         .y_desc(c.y_label.as_str())
         .label_style(tick_font.clone())
-        .axis_desc_style(desc_font)
+        .axis_desc_style(desc_font.clone())
         .bold_line_style(GRID_COLOR)
         .axis_style(BLACK)
         .draw()?;
 
     match c.kind {
-        Kind::Scatter => draw_scatter(&mut chart, c, s)?,
-        Kind::Line => draw_lines(&mut chart, c, s, raster)?,
+        Kind::Scatter => draw_scatter(&mut chart, c, k)?,
+        Kind::Line => draw_lines(&mut chart, c, k, raster)?,
     }
+    draw_branches(&mut chart, c, k, raster)?;
 
     if !c.peaks.is_empty() {
-        let r = px(4.0);
+        let r = px(1.2);
         let label_style =
-            TextStyle::from(font((15.0 * s).max(11.0))).pos(Pos::new(HPos::Center, VPos::Bottom));
-        let lift = -((r + px(3.0)) as i32);
+            TextStyle::from(font(pt::TICK * k)).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let lift = -((r + px(1.0)) as i32);
         chart.draw_series(c.peaks.iter().map(|&(f, a)| {
             EmptyElement::at((f, a))
                 + Circle::new((0, 0), r, PEAK_COLOR.filled())
@@ -370,7 +462,7 @@ fn draw_chart<DB: DrawingBackend>(
         let corners = [(z.x_range.0, z.y_range.0), (z.x_range.1, z.y_range.1)];
         chart.draw_series(std::iter::once(Rectangle::new(
             corners,
-            BLACK.stroke_width(px(1.5)),
+            BLACK.stroke_width(px(0.8)),
         )))?;
     }
 
@@ -378,15 +470,33 @@ fn draw_chart<DB: DrawingBackend>(
     let frame = [(c.x_range.0, c.y_range.0), (c.x_range.1, c.y_range.1)];
     chart.draw_series(std::iter::once(Rectangle::new(
         frame,
-        BLACK.stroke_width(1),
+        BLACK.stroke_width(px(0.5)),
     )))?;
+
+    if let Some((ticks, label)) = &secondary {
+        // Ticks pointing into the plot from the top edge, labels above, the title above them.
+        let tick_len = (2.5 * k).round() as i32;
+        let style = TextStyle::from(tick_font.clone()).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let gap = (1.5 * k).round() as i32;
+        chart.draw_series(ticks.iter().map(|(x, text)| {
+            EmptyElement::at((*x, c.y_range.1))
+                + PathElement::new(vec![(0, 0), (0, tick_len)], BLACK.stroke_width(px(0.5)))
+                + Text::new(text.clone(), (0, -gap), style.clone())
+        }))?;
+        let mid = 0.5 * (c.x_range.0 + c.x_range.1);
+        let title_style = TextStyle::from(desc_font).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let lift = -(gap + (tick_size * 1.25).round() as i32);
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((mid, c.y_range.1)) + Text::new(label.clone(), (0, lift), title_style),
+        ))?;
+    }
 
     if let Some(corner) = c.legend {
         chart
             .configure_series_labels()
             .position(legend_position(corner))
-            .margin(px(12.0))
-            .label_font(font((17.0 * s).max(12.0)))
+            .margin(px(3.0))
+            .label_font(font(pt::TICK * k))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()?;
@@ -394,10 +504,142 @@ fn draw_chart<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Colour of continuation branches and their marks.
+const BRANCH_COLOR: RGBColor = RGBColor(0, 0, 0);
+
+/// Continuation branches: stable pieces solid, unstable ones dashed (dash 3 pt, gap 2 pt),
+/// bifurcation points as labelled diamonds.
+fn draw_branches<DB: DrawingBackend>(
+    chart: &mut Chart2d<'_, DB>,
+    c: &Chart,
+    k: f64,
+    raster: bool,
+) -> DrawResult<DB> {
+    let width = (1.0 * k).round().max(1.0) as u32;
+    for b in &c.branches {
+        let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
+        for (stable, piece) in &b.pieces {
+            if *stable {
+                segments.push(piece.clone());
+            } else {
+                segments.extend(dashes(chart, piece, 3.0 * k, 2.0 * k));
+            }
+        }
+        if raster {
+            let area = chart.plotting_area().strip_coord_spec();
+            let (ox, oy) = area.get_base_pixel();
+            let mut result = Ok(());
+            for seg in &segments {
+                for w in seg.windows(2) {
+                    let (a, b2) = (chart.backend_coord(&w[0]), chart.backend_coord(&w[1]));
+                    thick_line_pixels(a, b2, width, |x, y, alpha| {
+                        if result.is_ok() {
+                            result = area.draw_pixel((x - ox, y - oy), &BRANCH_COLOR.mix(alpha));
+                        }
+                    });
+                }
+            }
+            result?;
+        } else {
+            chart.draw_series(
+                segments
+                    .iter()
+                    .map(|seg| PathElement::new(seg.clone(), BRANCH_COLOR.stroke_width(width))),
+            )?;
+        }
+        if !b.label.is_empty() {
+            let dx = (6.0 * k).round() as i32;
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+                .label(b.label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + dx, y)], BRANCH_COLOR.stroke_width(width))
+                });
+        }
+        let r = (2.5 * k).round() as i32;
+        let style = TextStyle::from(font(pt::TICK * k)).pos(Pos::new(HPos::Left, VPos::Bottom));
+        chart.draw_series(b.marks.iter().map(|(p, label)| {
+            EmptyElement::at(*p)
+                + Polygon::new(vec![(0, -r), (r, 0), (0, r), (-r, 0)], WHITE.filled())
+                + PathElement::new(
+                    vec![(0, -r), (r, 0), (0, r), (-r, 0), (0, -r)],
+                    BRANCH_COLOR.stroke_width(width),
+                )
+                + Text::new(label.clone(), (r + 2, -r), style.clone())
+        }))?;
+    }
+    Ok(())
+}
+
+/// The dashes of a polyline: pieces `dash` pixels long separated by `gap` pixels, measured
+/// along the line in backend pixels.
+fn dashes<DB: DrawingBackend>(
+    chart: &Chart2d<'_, DB>,
+    line: &[(f64, f64)],
+    dash: f64,
+    gap: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    let mut on = true;
+    let mut left = dash;
+    for w in line.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let (a, b) = (chart.backend_coord(&p), chart.backend_coord(&q));
+        let len = f64::from(b.0 - a.0).hypot(f64::from(b.1 - a.1));
+        let mut t = 0.0;
+        if on && cur.is_empty() {
+            cur.push(p);
+        }
+        while len > 0.0 && (len - t) > left {
+            t += left;
+            let f = t / len;
+            let at = (p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1));
+            if on {
+                cur.push(at);
+                out.push(std::mem::take(&mut cur));
+                left = gap;
+            } else {
+                cur.push(at);
+                left = dash;
+            }
+            on = !on;
+        }
+        left -= len - t;
+        if on {
+            cur.push(q);
+        }
+    }
+    if cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
+/// [`line_pixels`] `width` pixels wide: parallel lines offset along the minor axis.
+fn thick_line_pixels(
+    a: BackendPixel,
+    b: BackendPixel,
+    width: u32,
+    mut put: impl FnMut(i32, i32, f64),
+) {
+    let steep = (b.1 - a.1).abs() > (b.0 - a.0).abs();
+    let w = width.max(1) as i32;
+    for o in 0..w {
+        let d = o - (w - 1) / 2;
+        let (a2, b2) = if steep {
+            ((a.0 + d, a.1), (b.0 + d, b.1))
+        } else {
+            ((a.0, a.1 + d), (b.0, b.1 + d))
+        };
+        line_pixels(a2, b2, &mut put);
+    }
+}
+
 /// Anti-aliased pixels `(x, y, coverage)` of the segment `a`–`b` (Wu's
 /// algorithm on integer end points): every column (or row, for steep
 /// segments) from `a` to `b` gets its pixel pair, so joined segments leave no gap.
-fn line_pixels(a: BackendPixel, b: BackendPixel, mut put: impl FnMut(i32, i32, f64)) {
+fn line_pixels(a: BackendPixel, b: BackendPixel, put: &mut impl FnMut(i32, i32, f64)) {
     let steep = (b.1 - a.1).abs() > (b.0 - a.0).abs();
     // Work along the major axis u, with the minor axis v.
     let (mut a, mut b) = if steep {
@@ -483,7 +725,7 @@ impl ValueFormatter<f64> for TickedAxis {
 fn draw_scatter<DB: DrawingBackend>(
     chart: &mut Chart2d<'_, DB>,
     c: &Chart,
-    s: f64,
+    k: f64,
 ) -> DrawResult<DB> {
     // Keep the first point per output pixel and series (see the crate docs).
     let kept: Vec<Vec<(f64, f64)>> = c
@@ -503,12 +745,7 @@ fn draw_scatter<DB: DrawingBackend>(
     // A few points (a periodic orbit's section) need big markers to be seen;
     // dense clouds need small ones to show structure.
     let total: usize = kept.iter().map(Vec::len).sum();
-    let base = match total {
-        0..=64 => 4.0,
-        65..=4000 => 2.0,
-        _ => 1.0,
-    };
-    let r = (base * s).round().max(1.0) as u32;
+    let r = (marker_radius_pt(total) * k).round().max(1.0) as u32;
     for (i, (series, points)) in c.series.iter().zip(kept).enumerate() {
         let color = series_color(i);
         let anno = chart.draw_series(
@@ -517,8 +754,8 @@ fn draw_scatter<DB: DrawingBackend>(
                 .map(|p| Circle::new(p, r, color.filled())),
         )?;
         if !series.label.is_empty() {
-            let lr = (4.0 * s).round() as u32;
-            let dx = (10.0 * s).round() as i32;
+            let lr = (1.8 * k).round() as u32;
+            let dx = (3.0 * k).round() as i32;
             anno.label(series.label.as_str())
                 .legend(move |(x, y)| Circle::new((x + dx, y), lr, color.filled()));
         }
@@ -526,12 +763,24 @@ fn draw_scatter<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The marker radius in points of a scatter chart with `points` drawn points: the one rule
+/// of every figure (a periodic orbit's few section points must be seen, a dense cloud must
+/// show its structure).
+pub(crate) fn marker_radius_pt(points: usize) -> f64 {
+    match points {
+        0..=64 => 1.5,
+        65..=4000 => 0.6,
+        _ => 0.35,
+    }
+}
+
 fn draw_lines<DB: DrawingBackend>(
     chart: &mut Chart2d<'_, DB>,
     c: &Chart,
-    s: f64,
+    k: f64,
     raster: bool,
 ) -> DrawResult<DB> {
+    let width = (pt::LINE * k).round().max(1.0) as u32;
     for (i, series) in c.series.iter().enumerate() {
         let color = series_color(i);
         let mut paths = Vec::new();
@@ -560,7 +809,7 @@ fn draw_lines<DB: DrawingBackend>(
             let mut result = Ok(());
             for path in &paths {
                 for w in path.windows(2) {
-                    line_pixels(w[0].1, w[1].1, |x, y, alpha| {
+                    thick_line_pixels(w[0].1, w[1].1, width, |x, y, alpha| {
                         if result.is_ok() {
                             result = area.draw_pixel((x - ox, y - oy), &color.mix(alpha));
                         }
@@ -573,17 +822,17 @@ fn draw_lines<DB: DrawingBackend>(
         let anno = chart.draw_series(svg_paths.map(|p| {
             PathElement::new(
                 p.into_iter().map(|q| q.0).collect::<Vec<_>>(),
-                color.stroke_width(1),
+                color.stroke_width(width),
             )
         }))?;
         if !series.label.is_empty() {
-            let (dx, sw) = ((22.0 * s).round() as i32, (2.0 * s).round().max(1.0) as u32);
+            let (dx, sw) = ((6.0 * k).round() as i32, (1.0 * k).round().max(1.0) as u32);
             anno.label(series.label.as_str()).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + dx, y)], color.stroke_width(sw))
             });
         }
         // A run reduced to one pixel (a single sample) still shows as a dot.
-        let r = (2.0 * s).round().max(1.0) as u32;
+        let r = (0.8 * k).round().max(1.0) as u32;
         chart.draw_series(dots.into_iter().map(|p| Circle::new(p, r, color.filled())))?;
     }
     Ok(())
@@ -619,7 +868,7 @@ mod tests {
         ] {
             let mut cols = std::collections::BTreeMap::new();
             let mut rows = std::collections::BTreeMap::new();
-            line_pixels(a, b, |x, y, c| {
+            line_pixels(a, b, &mut |x, y, c| {
                 *cols.entry(x).or_insert(0.0) += c;
                 *rows.entry(y).or_insert(0.0) += c;
             });
@@ -646,6 +895,8 @@ mod tests {
         assert!((t[6] - 4.0).abs() < 1e-12);
         assert_eq!(nice_ticks((-1.0, 1.0), 4), vec![-1.0, -0.5, 0.0, 0.5, 1.0]);
         assert!(nice_ticks((1.0, 1.0 + 1e-12), 10).len() <= 11);
+        // Never one tick where the range holds three at the finest allowed step.
+        assert_eq!(nice_ticks((-1.6, 1.6), 3), vec![-1.0, 0.0, 1.0]);
     }
 
     #[test]
@@ -655,6 +906,32 @@ mod tests {
         assert_eq!(peak_label(1234.56), "1235");
         assert_eq!(peak_label(0.0), "0");
         assert_eq!(peak_label(123456.0), "1.235e5");
+    }
+
+    /// A font of em `size` pixels draws DejaVu Sans capitals 0.729 em high in the bitmap,
+    /// so text sizes in points are the sizes printed.
+    #[test]
+    fn font_em_is_the_size_asked_for() {
+        FONT_ONCE.call_once(|| {
+            let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES);
+        });
+        let (w, h) = (400usize, 300usize);
+        let mut buf = vec![255u8; w * h * 3];
+        {
+            let root =
+                BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
+            let style = TextStyle::from(font(100.0)).color(&BLACK);
+            root.draw_text("HHHH", &style, (10, 10)).unwrap();
+            root.present().unwrap();
+        }
+        let dark: Vec<usize> = (0..h)
+            .filter(|y| (0..w).any(|x| buf[(y * w + x) * 3] < 128))
+            .collect();
+        let cap = (dark.last().unwrap() - dark.first().unwrap() + 1) as f64;
+        assert!(
+            (cap - 72.9).abs() <= 3.0,
+            "capital height {cap} px for a 100 px em"
+        );
     }
 
     #[test]

@@ -189,18 +189,17 @@ fn poincare_plain_and_with_partial_enlargement() {
     assert_written(&w, (1600, 700));
     let texts = svg_texts(&w.svg);
     assert!(
-        texts
-            .iter()
-            .any(|t| t == "Poincaré map (partial enlargement)"),
+        texts.iter().any(|t| t == "partial enlargement"),
         "{texts:?}"
     );
     assert!(texts.iter().any(|t| t == "Poincaré map"));
-    // Ticks of the enlarged view lie in the zoom window: 1.25 (or 1.3, 1.45) only fits there.
+    // Ticks of the enlarged view lie in the zoom window, off the full view's grid of 0.5
+    // (or coarser): e.g. 1.2 or 1.4.
     let numbers = svg_numbers(&w.svg);
     assert!(
         numbers
             .iter()
-            .any(|v| *v > 1.2 && *v < 1.5 && (*v * 100.0).round() % 10.0 != 0.0),
+            .any(|v| *v >= 1.2 && *v < 1.5 && (*v * 10.0).round() % 5.0 != 0.0),
         "{numbers:?}"
     );
 }
@@ -739,4 +738,201 @@ fn labels_are_escaped_in_svg() {
     let w = phase_plane(&dir.stem("e"), &[sine(100)], &axes, FigureSize::default()).unwrap();
     let svg = std::fs::read_to_string(&w.svg).unwrap();
     assert!(svg.contains("a &lt; b &amp; c") && svg.contains("&quot;x&quot;"));
+}
+
+/// The font sizes (pixels) of an SVG's texts.
+fn svg_font_sizes(path: &Path) -> Vec<f64> {
+    let svg = std::fs::read_to_string(path).unwrap();
+    svg.split("font-size=\"")
+        .skip(1)
+        .filter_map(|r| r.split('"').next()?.parse().ok())
+        .collect()
+}
+
+/// At one journal column (85 mm) every text of every kind of figure is at least 8 pt, for
+/// small and large pixel sizes alike.
+#[test]
+fn text_is_at_least_8_pt_at_one_column() {
+    use wheelrail_plot::{MIN_TEXT_PT, PRINT_WIDTH_MM, pixels_per_point};
+    let dir = TestDir::new("print");
+    for size in [
+        FigureSize::new(600, 450),
+        FigureSize::new(1000, 750),
+        FigureSize::new(1800, 1200),
+    ] {
+        let min_px = MIN_TEXT_PT * pixels_per_point(size.width);
+        // 8 pt = 2.82 mm: the pixel height of 8 pt text is 2.82/85 of the width.
+        assert!(
+            (min_px / f64::from(size.width) - 8.0 * 25.4 / 72.0 / PRINT_WIDTH_MM).abs() < 1e-12
+        );
+        let ax = Axes::new("title", "x", "y");
+        let written = [
+            bifurcation(&dir.stem("b"), &[logistic(50, 20)], &ax, size).unwrap(),
+            spectrum(
+                &dir.stem("s"),
+                &sine(500),
+                &[(1.0, 0.5)],
+                &ax.clone().with_y_log(),
+                size,
+            )
+            .unwrap(),
+            panel(
+                &dir.stem("p"),
+                "a panel",
+                &[
+                    Panel::Poincare {
+                        series: &[ring(300)],
+                        axes: &ax,
+                    },
+                    Panel::TimeHistory {
+                        series: &[sine(300)],
+                        axes: &ax,
+                    },
+                    Panel::PhasePlane {
+                        series: &[ring(300)],
+                        axes: &ax,
+                    },
+                    Panel::Bifurcation {
+                        series: &[logistic(20, 10)],
+                        axes: &ax,
+                    },
+                ],
+                size,
+            )
+            .unwrap(),
+        ];
+        for w in written {
+            let sizes = svg_font_sizes(&w.svg);
+            assert!(!sizes.is_empty());
+            for s in sizes {
+                assert!(
+                    s >= min_px - 1e-9,
+                    "{}: {s} px < {min_px} px\n{}",
+                    w.svg.display(),
+                    std::fs::read_to_string(&w.svg)
+                        .unwrap()
+                        .lines()
+                        .filter(|l| l.contains(&format!("font-size=\"{s}\"")))
+                        .collect::<Vec<_>>()
+                        .join("\n")
+                );
+            }
+        }
+    }
+}
+
+/// A logarithmic spectrum labels its decades as powers of ten.
+#[test]
+fn log_axis_labels_decades() {
+    let dir = TestDir::new("log");
+    let f: Vec<f64> = (0..400).map(|i| i as f64 * 0.05).collect();
+    let a: Vec<f64> = f
+        .iter()
+        .map(|f| {
+            1e-4 + 1.0 / (1.0 + 100.0 * (f - 5.0) * (f - 5.0))
+                + 1e-2 / (1.0 + 100.0 * (f - 12.0).powi(2))
+        })
+        .collect();
+    let axes = Axes::new("", "ω", "amplitude").with_y_log();
+    let w = spectrum(
+        &dir.stem("s"),
+        &Series::new("", f, a),
+        &[(5.0, 1.0), (12.0, 0.01)],
+        &axes,
+        FigureSize::default(),
+    )
+    .unwrap();
+    let texts = svg_texts(&w.svg);
+    for decade in ["10⁰", "10⁻²", "10⁻⁴"] {
+        assert!(texts.iter().any(|t| t == decade), "{decade} in {texts:?}");
+    }
+}
+
+/// The secondary scale along the top shows its label and its own ticks.
+#[test]
+fn secondary_axis_shows_the_mapped_scale() {
+    let dir = TestDir::new("secondary");
+    let s = Series::new("", vec![1.08, 1.1, 1.15], vec![1.0, 1.1, 1.2]);
+    let axes = Axes::new("", "ω", "ẋ₁").with_x_secondary("v (km/h)", 227.9, 0.0);
+    let w = bifurcation(&dir.stem("b"), &[s.clone()], &axes, FigureSize::default()).unwrap();
+    let texts = svg_texts(&w.svg);
+    assert!(texts.iter().any(|t| t == "v (km/h)"), "{texts:?}");
+    let numbers = svg_numbers(&w.svg);
+    // 227.9 × [1.08, 1.15] = [246.1, 262.1]: ticks such as 250 and 260 appear.
+    assert!(
+        numbers
+            .iter()
+            .any(|v| (248.0..=262.0).contains(v) && v.fract() == 0.0),
+        "{numbers:?}"
+    );
+    let bad = Axes::new("", "ω", "ẋ₁").with_x_secondary("v", 0.0, 0.0);
+    let e = bifurcation(&dir.stem("bad"), &[s], &bad, FigureSize::default()).unwrap_err();
+    assert!(matches!(e, PlotError::InvalidSecondaryAxis { .. }), "{e}");
+}
+
+/// The hook for continuation branches, on synthetic data: the logistic map's fixed point
+/// x = 1 − 1/μ, stable below its period doubling at μ = 3 and unstable above, and the
+/// stable 2-cycle born there. The stable parts are one solid line each, the unstable part
+/// is dashed (many short pieces), and the doubling point is a labelled diamond.
+#[test]
+fn continuation_branches_are_drawn_solid_dashed_and_marked() {
+    use wheelrail_plot::{Branch, bifurcation_with_branches};
+    let dir = TestDir::new("branches");
+    let mu: Vec<f64> = (0..=200).map(|i| 2.6 + i as f64 * 0.004).collect();
+    let fixed = Branch {
+        label: "fixed point".into(),
+        points: mu.iter().map(|&m| (m, 1.0 - 1.0 / m, m <= 3.0)).collect(),
+        marks: vec![(3.0, 2.0 / 3.0, "PD".into())],
+    };
+    // The 2-cycle x± = (μ + 1 ± sqrt((μ + 1)(μ − 3))) / (2μ), stable up to 1 + √6.
+    let cycle = |sign: f64| Branch {
+        label: String::new(),
+        points: mu
+            .iter()
+            .filter(|&&m| m >= 3.0)
+            .map(|&m| {
+                (
+                    m,
+                    (m + 1.0 + sign * ((m + 1.0) * (m - 3.0)).sqrt()) / (2.0 * m),
+                    true,
+                )
+            })
+            .collect(),
+        marks: Vec::new(),
+    };
+    let branches = [fixed, cycle(1.0), cycle(-1.0)];
+    let scatter = logistic(100, 30);
+    let axes = Axes::new("", "μ", "x");
+    let w = bifurcation_with_branches(
+        &dir.stem("b"),
+        &[scatter],
+        &branches,
+        &axes,
+        FigureSize::default(),
+    )
+    .unwrap();
+    let svg = std::fs::read_to_string(&w.svg).unwrap();
+    let black: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains("stroke=\"#000000\""))
+        .collect();
+    // Dashes: the unstable part (μ from 3 to 3.4) is cut into many pieces; the stable
+    // parts (below 3, and each half of the cycle) are one line each.
+    let long: Vec<&&str> = black
+        .iter()
+        .filter(|l| l.matches(',').count() > 30)
+        .collect();
+    assert!(long.len() >= 3, "{} long black polylines", long.len());
+    assert!(
+        black.len() >= long.len() + 10,
+        "{} black polylines: the unstable part is not dashed",
+        black.len()
+    );
+    assert!(svg_texts(&w.svg).iter().any(|t| t == "PD"));
+    assert!(
+        svg_texts(&w.svg).iter().any(|t| t == "fixed point"),
+        "legend entry"
+    );
+    assert!(svg.contains("<polygon"), "the diamond of the marked point");
+    assert!(w.png.exists());
 }

@@ -22,6 +22,7 @@ pub mod model;
 pub mod reference;
 pub mod run;
 pub mod section;
+pub mod study;
 pub mod system;
 
 pub use error::{IntegrationError, ParamError, Tolerances};

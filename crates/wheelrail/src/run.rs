@@ -276,7 +276,11 @@ pub fn largest_exponent_after(
     out: &RunOutput,
     intervals: u64,
 ) -> Result<LyapunovEstimate, IntegrationError> {
-    largest_exponent_with(spec, out, LyapunovOptions::every_period(out.period, intervals))
+    largest_exponent_with(
+        spec,
+        out,
+        LyapunovOptions::every_period(out.period, intervals),
+    )
 }
 
 /// [`largest_exponent_after`] with explicit options.

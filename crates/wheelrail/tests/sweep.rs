@@ -143,7 +143,10 @@ fn a_failed_point_round_trips_through_json_with_its_typed_error() {
     };
     let failed = s.run_point(0, [0.0; 4]);
     assert!(
-        matches!(failed.outcome, Err(IntegrationError::MaxSteps { max_steps: 50, .. })),
+        matches!(
+            failed.outcome,
+            Err(IntegrationError::MaxSteps { max_steps: 50, .. })
+        ),
         "{:?}",
         failed.outcome
     );

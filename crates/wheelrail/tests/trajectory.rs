@@ -37,7 +37,12 @@ fn trajectory_holds_every_crossing_and_resolves_the_contact() {
     assert!((tr.last().unwrap().t - out.final_time).abs() < 1e-9);
     assert!(tr.windows(2).all(|w| w[0].t <= w[1].t));
     let b = s.params.b;
-    let impacts: Vec<f64> = out.impacts.iter().map(|p| p.t).filter(|&t| t >= from).collect();
+    let impacts: Vec<f64> = out
+        .impacts
+        .iter()
+        .map(|p| p.t)
+        .filter(|&t| t >= from)
+        .collect();
     assert!(impacts.len() >= 4, "{impacts:?}");
     for t in &impacts {
         // The crossing point ends the free segment and starts the contact one.
@@ -58,7 +63,10 @@ fn trajectory_holds_every_crossing_and_resolves_the_contact() {
         assert!(contact.len() >= 4, "{} samples in contact", contact.len());
         assert!(contact.iter().all(|p| p.state[0] >= b - 1e-9));
     }
-    assert!(tr.iter().all(|p| !p.after_reset), "no resets in the one-sided law");
+    assert!(
+        tr.iter().all(|p| !p.after_reset),
+        "no resets in the one-sided law"
+    );
 }
 
 /// With the rigid law each impact resets the velocity: the sample after it is marked, so

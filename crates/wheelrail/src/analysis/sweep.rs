@@ -209,14 +209,13 @@ impl SweepSpec {
     pub fn run_point(&self, index: usize, start: [f64; 4]) -> PointResult {
         let value = self.values()[index];
         let spec = self.point_spec(value, start);
-        let outcome = simulate(&spec)
-            .map(|out| PointData {
-                section: out.section.iter().map(SectionPointRecord::from).collect(),
-                periodicity: out.periodicity,
-                final_state: out.final_state,
-                stats: out.stats,
-                contact_fraction: out.contact_fraction,
-            });
+        let outcome = simulate(&spec).map(|out| PointData {
+            section: out.section.iter().map(SectionPointRecord::from).collect(),
+            periodicity: out.periodicity,
+            final_state: out.final_state,
+            stats: out.stats,
+            contact_fraction: out.contact_fraction,
+        });
         PointResult {
             index,
             value,

@@ -1,16 +1,57 @@
-//! Figures drawn from results: bifurcation diagrams, the panels of one case, and the
-//! up/down comparison of a continuation sweep.
+//! Figures drawn from results: bifurcation diagrams (up and down sweeps stacked, the speed
+//! as a second scale, continuation branches over them when given), the 2×2 panel of one
+//! case, and the up/down comparison of a continuation sweep.
+//!
+//! Figures are sized for one 85 mm journal column (see `wheelrail_plot`'s print size):
+//! axis titles are symbols, and a figure without titles keeps only the panel letters.
 
 use crate::output::write_atomic;
 use anyhow::{Result, anyhow};
 use std::path::Path;
+use wheelrail::ContactMode;
+use wheelrail::Param;
 use wheelrail::analysis::sweep::PointResult;
-use wheelrail_plot::{Axes, FigureSize, Panel, Series, Written};
+use wheelrail::section::TrajectorySample;
+use wheelrail_plot::{Axes, Branch, FigureSize, Panel, Series, Written};
+
+/// Titles on or off (a journal puts its captions below the figure).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Style {
+    /// Figure titles and the words of the panel captions.
+    pub titles: bool,
+}
+
+impl Style {
+    /// A figure title, or none.
+    pub fn title(&self, text: impl Into<String>) -> String {
+        if self.titles {
+            text.into()
+        } else {
+            String::new()
+        }
+    }
+
+    /// A panel caption: the letter and the words, or the letter only.
+    pub fn caption(&self, letter: &str, words: &str) -> String {
+        if self.titles && !words.is_empty() {
+            format!("{letter} {words}")
+        } else {
+            letter.to_string()
+        }
+    }
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Style { titles: true }
+    }
+}
 
 /// Upper end of a spectrum's frequency axis: the paper's frequency-domain diagrams show the
-/// low harmonics, up to 6ω of the forcing (or the Nyquist frequency if lower).
+/// low harmonics; the axis ends half a harmonic after the sixth, so that it does not cut
+/// the last one (or at the Nyquist frequency if lower).
 pub fn spectrum_omega_max(forcing_omega: f64, omega: &[f64]) -> f64 {
-    (6.0 * forcing_omega).min(omega.last().copied().unwrap_or(1.0))
+    (6.5 * forcing_omega).min(omega.last().copied().unwrap_or(1.0))
 }
 
 /// Axis label of a coordinate or parameter name, in the paper's notation.
@@ -22,6 +63,20 @@ pub fn label(name: &str) -> String {
         "x2" => "x₂ (bogie displacement)".into(),
         "phase" => "phase ωt + τ (mod 2π)".into(),
         "t" => "t (dimensionless time)".into(),
+        other => symbol(other),
+    }
+}
+
+/// The short symbol of a coordinate or parameter name (the axis titles of print-size
+/// figures).
+pub fn symbol(name: &str) -> String {
+    match name {
+        "v1" => "ẋ₁".into(),
+        "x1" => "x₁".into(),
+        "v2" => "ẋ₂".into(),
+        "x2" => "x₂".into(),
+        "phase" => "ωt + τ (mod 2π)".into(),
+        "t" => "t".into(),
         "omega" => "ω".into(),
         "mu_k22" => "μₖ₂₂".into(),
         "mu_k21" => "μₖ₂₁".into(),
@@ -35,8 +90,23 @@ pub fn label(name: &str) -> String {
     }
 }
 
+/// The (parameter, section ordinate) points of a sweep's results.
+fn sweep_points(results: &[PointResult], ordinate: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = Vec::new();
+    let mut y = Vec::new();
+    for r in results {
+        if let Ok(d) = &r.outcome {
+            for p in &d.section {
+                x.push(r.value);
+                y.push(p.row()[ordinate]);
+            }
+        }
+    }
+    (x, y)
+}
+
 /// Draws a bifurcation diagram of section coordinate `ordinate` over the swept values, one
-/// series per (label, results).
+/// series per (label, results), overlaid (the `sweep` command's diagram).
 pub fn bifurcation_from_results(
     stem: &Path,
     series: &[(&str, &[PointResult])],
@@ -44,42 +114,109 @@ pub fn bifurcation_from_results(
     ordinate_name: &str,
     ordinate: usize,
 ) -> Result<Written> {
-    let mut out = Vec::new();
-    for (name, results) in series {
-        let mut x = Vec::new();
-        let mut y = Vec::new();
-        for r in *results {
-            if let Ok(d) = &r.outcome {
-                for p in &d.section {
-                    x.push(r.value);
-                    y.push(p.row()[ordinate]);
-                }
-            }
-        }
-        out.push(Series::new(if series.len() > 1 { *name } else { "" }, x, y));
-    }
+    let out: Vec<Series> = series
+        .iter()
+        .map(|(name, results)| {
+            let (x, y) = sweep_points(results, ordinate);
+            Series::new(if series.len() > 1 { *name } else { "" }, x, y)
+        })
+        .collect();
     let axes = Axes::new(
         format!(
             "Bifurcation diagram: {} over {}",
-            label(ordinate_name),
-            label(param)
+            symbol(ordinate_name),
+            symbol(param)
         ),
-        label(param),
-        label(ordinate_name),
+        symbol(param),
+        symbol(ordinate_name),
     );
-    wheelrail_plot::bifurcation(stem, &out, &axes, FigureSize::new(1400, 900))
+    wheelrail_plot::bifurcation(stem, &out, &axes, FigureSize::new(1000, 750))
         .map_err(|e| anyhow!("{e}"))
 }
 
-/// Writes value, q up, q down and whether they differ, for a sweep run both ways. Point i of
-/// the up sweep and point n−1−i of the down sweep share a value.
-pub fn write_hysteresis(path: &Path, up: &[PointResult], down: &[PointResult]) -> Result<()> {
+/// A bifurcation diagram with the up sweep above the down sweep on the same axes, so that
+/// neither hides the other, with an optional second scale (the speed) along the top and
+/// continuation branches drawn over both.
+pub struct UpDownDiagram<'a> {
+    /// The up sweep.
+    pub up: &'a [PointResult],
+    /// The down sweep.
+    pub down: &'a [PointResult],
+    /// The swept parameter's name.
+    pub param: &'a str,
+    /// The ordinate's name and its index in a section row.
+    pub ordinate: (&'a str, usize),
+    /// A second scale `(label, slope)` along the top of each chart.
+    pub secondary: Option<(&'a str, f64)>,
+    /// Branches from continuation (none until continuation results are wired in).
+    pub branches: &'a [Branch],
+    /// The figure's title.
+    pub title: &'a str,
+}
+
+/// Draws an [`UpDownDiagram`].
+pub fn up_down_bifurcation(stem: &Path, d: &UpDownDiagram<'_>, style: Style) -> Result<Written> {
+    let (ox, oy) = sweep_points(d.up, d.ordinate.1);
+    let (dx, dy) = sweep_points(d.down, d.ordinate.1);
+    let range = |v: &[f64], w: &[f64]| {
+        wheelrail_plot::data_range(v.iter().chain(w).copied()).unwrap_or((0.0, 1.0))
+    };
+    let (xr, yr) = (range(&ox, &dx), range(&oy, &dy));
+    let up = [Series::new("", ox, oy)];
+    let down = [Series::new("", dx, dy)];
+    let axes = |letter: &str, words: &str| {
+        let mut a = Axes::new(
+            style.caption(letter, words),
+            symbol(d.param),
+            symbol(d.ordinate.0),
+        )
+        .with_x_range(xr.0, xr.1)
+        .with_y_range(yr.0, yr.1);
+        if let Some((label, slope)) = d.secondary {
+            a = a.with_x_secondary(label, slope, 0.0);
+        }
+        a
+    };
+    let (au, ad) = (
+        axes("(a)", "sweep up (from rest at the lower end)"),
+        axes("(b)", "sweep down (from the end of the up sweep)"),
+    );
+    let panels = [
+        Panel::Branches {
+            series: &up,
+            branches: d.branches,
+            axes: &au,
+        },
+        Panel::Branches {
+            series: &down,
+            branches: d.branches,
+            axes: &ad,
+        },
+    ];
+    wheelrail_plot::panel_grid(
+        stem,
+        &style.title(d.title),
+        &panels,
+        (2, 1),
+        FigureSize::new(1000, 1250),
+    )
+    .map_err(|e| anyhow!("{e}"))
+}
+
+/// Writes `<param>,q_up,q_down,differ` for a sweep run both ways. Point i of the up sweep
+/// and point n−1−i of the down sweep share a value.
+pub fn write_hysteresis(
+    path: &Path,
+    param: Param,
+    up: &[PointResult],
+    down: &[PointResult],
+) -> Result<()> {
     let q = |r: &PointResult| match &r.outcome {
         Ok(d) => d.periodicity.q(),
         Err(_) => "failed".to_string(),
     };
     write_atomic(path, |w| {
-        writeln!(w, "value,q_up,q_down,differ")?;
+        writeln!(w, "{param},q_up,q_down,differ")?;
         for (i, u) in up.iter().enumerate() {
             let d = &down[down.len() - 1 - i];
             let (qu, qd) = (q(u), q(d));
@@ -89,28 +226,96 @@ pub fn write_hysteresis(path: &Path, up: &[PointResult], down: &[PointResult]) -
     })
 }
 
-/// The data of one case: section points, time samples and the spectrum of x1.
+/// The free and the contact phases of a resolved trajectory as two line series in the
+/// (`x`, `y`) state coordinates: each breaks (a NaN) where the other mode takes over and
+/// after a reset, and both hold the crossing points, so the lines meet there and no chord
+/// crosses a phase. `x` or `y` = 4 is the time.
+pub fn phase_series(
+    trajectory: &[TrajectorySample<4, ContactMode>],
+    x: usize,
+    y: usize,
+) -> (Series, Series) {
+    let coord = |s: &TrajectorySample<4, ContactMode>, i: usize| {
+        if i == 4 { s.t } else { s.state[i] }
+    };
+    let mut free = Series::new("", vec![], vec![]);
+    let mut contact = Series::new("", vec![], vec![]);
+    let mut last: Option<ContactMode> = None;
+    for s in trajectory {
+        let (own, other) = match s.mode {
+            ContactMode::Free => (&mut free, &mut contact),
+            ContactMode::Contact => (&mut contact, &mut free),
+        };
+        if last.is_some_and(|m| m != s.mode) {
+            other.x.push(f64::NAN);
+            other.y.push(f64::NAN);
+        }
+        if s.after_reset {
+            own.x.push(f64::NAN);
+            own.y.push(f64::NAN);
+        }
+        own.x.push(coord(s, x));
+        own.y.push(coord(s, y));
+        last = Some(s.mode);
+    }
+    (free, contact)
+}
+
+/// The data of one case: section points, the resolved trajectory of its last periods and
+/// the spectrum of x1.
 pub struct CaseData<'a> {
     /// Section points as rows [t, phase, x1, v1, x2, v2].
     pub section: &'a [[f64; 6]],
-    /// Time samples as rows [t, phase, x1, v1, x2, v2].
+    /// Uniform time samples as rows [t, phase, x1, v1, x2, v2], drawn when there is no
+    /// resolved trajectory.
     pub samples: &'a [[f64; 6]],
+    /// The resolved trajectory (preferred for the time history and the phase plane).
+    pub trajectory: &'a [TrajectorySample<4, ContactMode>],
     /// Spectrum (ω, amplitude) of x1.
     pub spectrum: (&'a [f64], &'a [f64]),
     /// Marked peaks (ω, amplitude).
     pub peaks: &'a [(f64, f64)],
     /// Upper end of the frequency axis.
     pub omega_max: f64,
+    /// A logarithmic amplitude axis (where sidebands matter).
+    pub log_spectrum: bool,
 }
 
-/// A 2×2 panel: Poincaré map (section coordinates `px`, `py`), amplitude spectrum of x1,
-/// time history of x1, phase plane (x1, ẋ1).
+/// Two series (free, contact) of the case's motion in state coordinates `x`, `y` (4 = t).
+fn motion(data: &CaseData<'_>, x: usize, y: usize) -> [Series; 2] {
+    if data.trajectory.is_empty() {
+        // Sample rows hold [t, phase, state]: state coordinate i is column i + 2.
+        let col = |i: usize| if i == 4 { 0 } else { i + 2 };
+        let s = Series::new(
+            "",
+            data.samples.iter().map(|r| r[col(x)]).collect(),
+            data.samples.iter().map(|r| r[col(y)]).collect(),
+        );
+        [s, Series::default()]
+    } else {
+        let (free, contact) = phase_series(data.trajectory, x, y);
+        [free, contact]
+    }
+}
+
+/// Drops empty series (a chart needs at least one point).
+fn present(series: &[Series; 2]) -> &[Series] {
+    if series[1].x.is_empty() {
+        &series[..1]
+    } else {
+        series
+    }
+}
+
+/// A 2×2 panel: Poincaré map (section columns `px`, `py`), amplitude spectrum of x1, time
+/// history of x1 and phase plane (x1, ẋ1), the last two with the contact phases in red.
 pub fn case_panel(
     stem: &Path,
     title: &str,
     data: &CaseData<'_>,
     px: usize,
     py: usize,
+    style: Style,
 ) -> Result<Written> {
     let names = crate::sweep::COLUMNS;
     let col = |rows: &[[f64; 6]], c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
@@ -119,18 +324,25 @@ pub fn case_panel(
         col(data.section, px),
         col(data.section, py),
     )];
-    let ax_p = Axes::new("(a) Poincaré map", label(names[px]), label(names[py]));
+    let ax_p = Axes::new(
+        style.caption("(a)", "Poincaré map"),
+        symbol(names[px]),
+        symbol(names[py]),
+    );
     let spec = Series::new("", data.spectrum.0.to_vec(), data.spectrum.1.to_vec());
-    let ax_s = Axes::new(
-        "(b) amplitude spectrum of x₁",
-        "angular frequency (rad per unit t)",
+    let mut ax_s = Axes::new(
+        style.caption("(b)", "spectrum of x₁"),
+        "angular frequency",
         "amplitude",
     )
-    .with_x_range(0.0, data.omega_max);
-    let time = [Series::new("", col(data.samples, 0), col(data.samples, 2))];
-    let ax_t = Axes::new("(c) time history", label("t"), label("x1"));
-    let phase = [Series::new("", col(data.samples, 2), col(data.samples, 3))];
-    let ax_ph = Axes::new("(d) phase plane", label("x1"), label("v1"));
+    .with_x_range(-0.02 * data.omega_max, data.omega_max);
+    if data.log_spectrum {
+        ax_s = ax_s.with_y_log();
+    }
+    let time = motion(data, 4, 0);
+    let ax_t = Axes::new(style.caption("(c)", "time history"), "t", "x₁");
+    let phase = motion(data, 0, 1);
+    let ax_ph = Axes::new(style.caption("(d)", "phase plane"), "x₁", "ẋ₁");
     let mut panels = Vec::new();
     if !data.section.is_empty() {
         panels.push(Panel::Poincare {
@@ -138,19 +350,183 @@ pub fn case_panel(
             axes: &ax_p,
         });
     }
-    panels.push(Panel::Spectrum {
-        series: &spec,
-        peaks: data.peaks,
-        axes: &ax_s,
-    });
+    if !data.spectrum.0.is_empty() {
+        panels.push(Panel::Spectrum {
+            series: &spec,
+            peaks: data.peaks,
+            axes: &ax_s,
+        });
+    }
     panels.push(Panel::TimeHistory {
-        series: &time,
+        series: present(&time),
         axes: &ax_t,
     });
     panels.push(Panel::PhasePlane {
-        series: &phase,
+        series: present(&phase),
         axes: &ax_ph,
     });
-    wheelrail_plot::panel(stem, title, &panels, FigureSize::new(1400, 1050))
-        .map_err(|e| anyhow!("{e}"))
+    wheelrail_plot::panel_grid(
+        stem,
+        &style.title(title),
+        &panels,
+        (2, 2),
+        FigureSize::new(1000, 1000),
+    )
+    .map_err(|e| anyhow!("{e}"))
+}
+
+/// One chart of a column of three (Figs 21, 22, 24, 25): a Poincaré map or a phase plane.
+pub struct Column<'a> {
+    /// Caption words (after the letter).
+    pub caption: String,
+    /// Section points [t, phase, x1, v1, x2, v2] (maps) or the trajectory (phase planes).
+    pub section: &'a [[f64; 6]],
+    /// The resolved trajectory.
+    pub trajectory: &'a [TrajectorySample<4, ContactMode>],
+}
+
+/// Three Poincaré maps (x₂, ẋ₂) or three phase planes (x₂, ẋ₂) in one column.
+pub fn column_of_three(
+    stem: &Path,
+    title: &str,
+    charts: &[Column<'_>],
+    phase: bool,
+    style: Style,
+) -> Result<Written> {
+    let letters = ["(a)", "(b)", "(c)", "(d)"];
+    let series: Vec<[Series; 2]> = charts
+        .iter()
+        .map(|c| {
+            if phase {
+                let (f, k) = phase_series(c.trajectory, 2, 3);
+                [f, k]
+            } else {
+                [
+                    Series::new(
+                        "",
+                        c.section.iter().map(|r| r[4]).collect(),
+                        c.section.iter().map(|r| r[5]).collect(),
+                    ),
+                    Series::default(),
+                ]
+            }
+        })
+        .collect();
+    let axes: Vec<Axes> = charts
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Axes::new(style.caption(letters[i.min(3)], &c.caption), "x₂", "ẋ₂"))
+        .collect();
+    let panels: Vec<Panel<'_>> = series
+        .iter()
+        .zip(&axes)
+        .filter(|(s, _)| !s[0].x.is_empty())
+        .map(|(s, a)| {
+            if phase {
+                Panel::PhasePlane {
+                    series: present(s),
+                    axes: a,
+                }
+            } else {
+                Panel::Poincare {
+                    series: &s[..1],
+                    axes: a,
+                }
+            }
+        })
+        .collect();
+    let rows = panels.len().max(1);
+    wheelrail_plot::panel_grid(
+        stem,
+        &style.title(title),
+        &panels,
+        (rows, 1),
+        FigureSize::new(1000, 450 * rows as u32 + 100),
+    )
+    .map_err(|e| anyhow!("{e}"))
+}
+
+/// A zoom window around the first section point: the bounding box of the points within a
+/// tenth of the attractor's span of it, padded.
+pub fn zoom_window(section: &[[f64; 6]], px: usize, py: usize) -> Option<wheelrail_plot::Zoom> {
+    let first = section.first()?;
+    let span = |c: usize| {
+        let (lo, hi) = section
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+                (a.min(r[c]), b.max(r[c]))
+            });
+        (hi - lo).max(1e-9)
+    };
+    let (sx, sy) = (span(px), span(py));
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for r in section.iter().filter(|r| {
+        ((r[px] - first[px]) / sx).abs() < 0.1 && ((r[py] - first[py]) / sy).abs() < 0.1
+    }) {
+        x0 = x0.min(r[px]);
+        x1 = x1.max(r[px]);
+        y0 = y0.min(r[py]);
+        y1 = y1.max(r[py]);
+    }
+    let pad_x = ((x1 - x0) * 0.3).max(sx * 0.01);
+    let pad_y = ((y1 - y0) * 0.3).max(sy * 0.01);
+    Some(wheelrail_plot::Zoom::new(
+        (x0 - pad_x, x1 + pad_x),
+        (y0 - pad_y, y1 + pad_y),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(
+        t: f64,
+        x: f64,
+        mode: ContactMode,
+        after_reset: bool,
+    ) -> TrajectorySample<4, ContactMode> {
+        TrajectorySample {
+            t,
+            state: [x, t, 0.0, 0.0],
+            mode,
+            after_reset,
+        }
+    }
+
+    /// The free line ends at the entry point and resumes at the exit point; the contact line
+    /// holds exactly the contact phase: no chord joins the free points across the contact.
+    #[test]
+    fn phase_series_break_at_the_contacts() {
+        use ContactMode::{Contact, Free};
+        let traj = [
+            sample(0.0, 0.0, Free, false),
+            sample(1.0, 1.0, Free, false),
+            sample(1.0, 1.0, Contact, false),
+            sample(1.1, 1.2, Contact, false),
+            sample(1.2, 1.0, Contact, false),
+            sample(1.2, 1.0, Free, false),
+            sample(2.0, 0.0, Free, false),
+            sample(3.0, 0.5, Free, true),
+        ];
+        let (free, contact) = phase_series(&traj, 4, 0);
+        let runs = |s: &Series| {
+            s.x.split(|v| v.is_nan())
+                .filter(|r| !r.is_empty())
+                .map(|r| r.to_vec())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            runs(&free),
+            vec![vec![0.0, 1.0], vec![1.2, 2.0], vec![3.0]],
+            "{:?}",
+            free.x
+        );
+        assert_eq!(runs(&contact), vec![vec![1.0, 1.1, 1.2]]);
+    }
 }

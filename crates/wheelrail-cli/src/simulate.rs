@@ -85,6 +85,9 @@ pub fn lyapunov(
     Ok(wheelrail::run::largest_exponent_with(spec, out, opts)?)
 }
 
+/// Forcing periods at the end of the record drawn in the phase planes of `--plot`.
+pub const PLOTTED_PERIODS: u64 = 30;
+
 /// Column header of section-point files.
 pub const SECTION_HEADER: &str = "t,phase,x1,v1,x2,v2";
 
@@ -121,7 +124,19 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
-    let out = simulate(&resolved.spec).context("integration failed")?;
+    // Figures draw the phase planes from the resolved trajectory of the last periods.
+    let out = if args.plot {
+        wheelrail::run::simulate_with_trajectory(
+            &resolved.spec,
+            wheelrail::run::TrajectoryRequest {
+                last_periods: PLOTTED_PERIODS,
+                dt: dt / 4.0,
+            },
+        )
+    } else {
+        simulate(&resolved.spec)
+    }
+    .context("integration failed")?;
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
     let lyap = if args.lyapunov {
@@ -213,14 +228,20 @@ fn draw(
         .map_err(map_err)?;
         count += 1;
     }
-    for (name, (a, b)) in [("phase_x1", (2, 3)), ("phase_x2", (4, 5))] {
+    for (name, (a, b)) in [("phase_x1", (0, 1)), ("phase_x2", (2, 3))] {
+        let (free, contact) = crate::figures::phase_series(&out.trajectory, a, b);
+        let series = if contact.x.is_empty() {
+            vec![free]
+        } else {
+            vec![free, contact]
+        };
         wheelrail_plot::phase_plane(
             &dir.join(name),
-            &[Series::new("", col(&samples, a), col(&samples, b))],
+            &series,
             &Axes::new(
                 format!("Phase plane, {title}"),
-                label(names[a]),
-                label(names[b]),
+                label(names[a + 2]),
+                label(names[b + 2]),
             ),
             size,
         )
@@ -247,7 +268,8 @@ fn draw(
                 "angular frequency (rad per unit t)",
                 "amplitude",
             )
-            .with_x_range(0.0, omega_max),
+            .with_x_range(-0.02 * omega_max, omega_max)
+            .with_y_log(),
             size,
         )
         .map_err(map_err)?;
@@ -258,12 +280,15 @@ fn draw(
             &CaseData {
                 section: &section,
                 samples: &samples,
+                trajectory: &out.trajectory,
                 spectrum: (&omega, &amp),
                 peaks: &peaks,
                 omega_max,
+                log_spectrum: true,
             },
             px,
             py,
+            crate::figures::Style::default(),
         )?;
         count += 1;
     }

@@ -356,6 +356,40 @@ pub fn progress_bar(total: usize, unit: &str) -> ProgressBar {
     progress
 }
 
+/// The run.json of one direction of a sweep: the specification, the timings, the counts,
+/// the failures with their errors and the regimes.
+pub fn run_record(
+    plan: &Plan,
+    results: &[PointResult],
+    preset: &str,
+    ordinate: &str,
+    threads: usize,
+    elapsed: f64,
+) -> serde_json::Value {
+    let failed = results.iter().filter(|r| r.outcome.is_err()).count();
+    let periodic = results
+        .iter()
+        .filter(|r| matches!(&r.outcome, Ok(d) if d.periodicity.label == MotionLabel::Periodic))
+        .count();
+    json!({
+        "tool": "wheelrail",
+        "version": env!("CARGO_PKG_VERSION"),
+        "command": "sweep",
+        "direction": plan.label,
+        "preset": preset,
+        "sweep": plan.spec,
+        "ordinate": ordinate,
+        "threads": threads,
+        "elapsed_s": elapsed,
+        "points_periodic": periodic,
+        "points_aperiodic": results.len() - periodic - failed,
+        "points_failed": failed,
+        "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
+        "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
+        "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
+    })
+}
+
 /// Runs the command.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let (plans, resolved) = plans(args)?;
@@ -387,28 +421,19 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     for (plan, results) in &all {
+        let record = run_record(
+            plan,
+            results,
+            &resolved.preset,
+            &args.ordinate,
+            threads,
+            elapsed,
+        );
         let failed = results.iter().filter(|r| r.outcome.is_err()).count();
         let periodic = results
             .iter()
             .filter(|r| matches!(&r.outcome, Ok(d) if d.periodicity.label == MotionLabel::Periodic))
             .count();
-        let record = json!({
-            "tool": "wheelrail",
-            "version": env!("CARGO_PKG_VERSION"),
-            "command": "sweep",
-            "direction": plan.label,
-            "preset": resolved.preset,
-            "sweep": plan.spec,
-            "ordinate": args.ordinate,
-            "threads": threads,
-            "elapsed_s": elapsed,
-            "points_periodic": periodic,
-            "points_aperiodic": results.len() - periodic - failed,
-            "points_failed": failed,
-            "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
-            "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
-            "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
-        });
         write_json(&plan.dir.join("run.json"), &record)?;
         println!(
             "{} sweep ({}): {} periodic, {} aperiodic, {} failed; wrote {}/{{sweep.csv, summary.csv, run.json}}",
@@ -435,14 +460,25 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     if all.len() == 2 {
         let (up, down) = (&all[0].1, &all[1].1);
-        crate::figures::write_hysteresis(&args.out.join("hysteresis.csv"), up, down)?;
+        crate::figures::write_hysteresis(
+            &args.out.join("hysteresis.csv"),
+            all[0].0.spec.param,
+            up,
+            down,
+        )?;
         if args.plot {
-            let w = crate::figures::bifurcation_from_results(
+            let w = crate::figures::up_down_bifurcation(
                 &args.out.join("bifurcation"),
-                &[("sweep up", up.as_slice()), ("sweep down", down.as_slice())],
-                &args.param,
-                &args.ordinate,
-                ordinate,
+                &crate::figures::UpDownDiagram {
+                    up,
+                    down,
+                    param: &args.param,
+                    ordinate: (&args.ordinate, ordinate),
+                    secondary: None,
+                    branches: &[],
+                    title: "Bifurcation diagram",
+                },
+                crate::figures::Style::default(),
             )?;
             println!("drew {} and {}", w.png.display(), w.svg.display());
         }

@@ -618,6 +618,13 @@ pub fn poincare(
             };
             // Both charts read the same input: count skipped points once.
             enlarged.non_finite = 0;
+            // The same markers in both views.
+            enlarged.marker_count = Some(
+                full.series
+                    .iter()
+                    .map(|s| s.runs.iter().map(Vec::len).sum::<usize>())
+                    .sum(),
+            );
             render::Layout::Row(vec![full, enlarged])
         }
     };

@@ -55,6 +55,9 @@ pub(crate) struct Chart {
     pub mark: Option<Zoom>,
     pub legend: Option<Corner>,
     pub non_finite: usize,
+    /// The point count the marker size is chosen for, when not this chart's own (the
+    /// enlarged view of a zoomed map uses the full map's, so both draw the same markers).
+    pub marker_count: Option<usize>,
     /// A second scale along the top edge.
     pub secondary: Option<SecondaryAxis>,
     /// The vertical axis is log10 of the data (ranges and points are in decades).
@@ -428,6 +431,7 @@ pub(crate) fn prepare(
         mark: None,
         legend,
         non_finite,
+        marker_count: None,
         secondary: axes.x_secondary.clone(),
         y_log,
         branches: clean_branches,

@@ -378,7 +378,6 @@ fn draw_chart<DB: DrawingBackend>(
     // About one tick per 35 pt across and 25 pt up, at least three.
     let nx = (f64::from(w) / (35.0 * k)).clamp(3.0, 8.0) as usize;
     let ny = (f64::from(h) / (25.0 * k)).clamp(3.0, 8.0) as usize;
-    let x_ticks = nice_ticks(c.x_range, nx);
     let (y_ticks, yf) = if c.y_log {
         (log_ticks(c.y_range, ny), TickFormat::log())
     } else {
@@ -386,13 +385,30 @@ fn draw_chart<DB: DrawingBackend>(
         let f = TickFormat::new(&t, c.y_range);
         (t, f)
     };
-    let xf = TickFormat::new(&x_ticks, c.x_range);
+    let text_width = |text: &str| -> Result<u32, DrawingAreaErrorKind<DB::ErrorType>> {
+        Ok(area
+            .estimate_text_size(text, &TextStyle::from(tick_font.clone()))?
+            .0)
+    };
     let mut y_tick_width = 0;
     for v in &y_ticks {
-        y_tick_width = y_tick_width.max(
-            area.estimate_text_size(&yf.format(*v), &TextStyle::from(tick_font.clone()))?
-                .0,
-        );
+        y_tick_width = y_tick_width.max(text_width(&yf.format(*v))?);
+    }
+    // As many x ticks as fit: each label and a gap of 4 pt within its share of the width.
+    let plot_width = f64::from(w) - f64::from(y_tick_width) - (pt::LABEL + 21.0) * k;
+    let mut x_ticks = nice_ticks(c.x_range, nx);
+    let mut xf = TickFormat::new(&x_ticks, c.x_range);
+    for max in (2..=nx).rev() {
+        x_ticks = nice_ticks(c.x_range, max);
+        xf = TickFormat::new(&x_ticks, c.x_range);
+        let mut widest = 0;
+        for v in &x_ticks {
+            widest = widest.max(text_width(&xf.format(*v))?);
+        }
+        let share = plot_width / x_ticks.len().max(1) as f64;
+        if f64::from(widest) + 4.0 * k <= share {
+            break;
+        }
     }
 
     // The secondary scale's ticks along the top, in primary coordinates.
@@ -414,6 +430,17 @@ fn draw_chart<DB: DrawingBackend>(
         None => 0,
     };
 
+    // The caption goes above everything, the secondary scale included.
+    let titled;
+    let area = if c.title.is_empty() {
+        area
+    } else {
+        let gap = (2.0 * k).round() as u32;
+        titled = area
+            .margin(gap, 0, 0, 0)
+            .titled(&c.title, font(pt::LABEL * k))?;
+        &titled
+    };
     let mut builder = ChartBuilder::on(area);
     // The secondary scale is drawn by hand in the top margin (a top label area would make
     // plotters repeat the primary tick labels there).
@@ -423,9 +450,6 @@ fn draw_chart<DB: DrawingBackend>(
         .margin_right(px(8.0))
         .x_label_area_size((tick_size + desc_size + 5.0 * k).round() as u32)
         .y_label_area_size(y_tick_width + (desc_size + 5.0 * k).round() as u32);
-    if !c.title.is_empty() {
-        builder.caption(&c.title, font(pt::LABEL * k));
-    }
     let mut chart = builder.build_cartesian_2d(
         TickedAxis::new(c.x_range, x_ticks, xf),
         TickedAxis::new(c.y_range, y_ticks, yf),
@@ -452,9 +476,32 @@ fn draw_chart<DB: DrawingBackend>(
             TextStyle::from(font(pt::TICK * k)).pos(Pos::new(HPos::Center, VPos::Bottom));
         let lift = -((r + px(1.0)) as i32);
         chart.draw_series(c.peaks.iter().map(|&(f, a)| {
-            EmptyElement::at((f, a))
-                + Circle::new((0, 0), r, PEAK_COLOR.filled())
-                + Text::new(peak_label(f), (0, lift), label_style.clone())
+            EmptyElement::at((f, a)) + Circle::new((0, 0), r, PEAK_COLOR.filled())
+        }))?;
+        // Labels in the order given (the strongest first), each only where it overlaps no
+        // label drawn before it.
+        let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+        let mut labels = Vec::new();
+        for &(f, a) in &c.peaks {
+            let text = peak_label(f);
+            let (tw, th) = area.estimate_text_size(&text, &label_style)?;
+            let (x, y) = chart.backend_coord(&(f, a));
+            let b = (
+                x - tw as i32 / 2 - px(1.0) as i32,
+                x + tw as i32 / 2 + px(1.0) as i32,
+                y + lift - th as i32,
+                y + lift,
+            );
+            if boxes
+                .iter()
+                .all(|o| b.1 < o.0 || b.0 > o.1 || b.3 < o.2 || b.2 > o.3)
+            {
+                boxes.push(b);
+                labels.push((f, a, text));
+            }
+        }
+        chart.draw_series(labels.into_iter().map(|(f, a, text)| {
+            EmptyElement::at((f, a)) + Text::new(text, (0, lift), label_style.clone())
         }))?;
     }
 
@@ -744,7 +791,9 @@ fn draw_scatter<DB: DrawingBackend>(
         .collect();
     // A few points (a periodic orbit's section) need big markers to be seen;
     // dense clouds need small ones to show structure.
-    let total: usize = kept.iter().map(Vec::len).sum();
+    let total: usize = c
+        .marker_count
+        .unwrap_or_else(|| kept.iter().map(Vec::len).sum());
     let r = (marker_radius_pt(total) * k).round().max(1.0) as u32;
     for (i, (series, points)) in c.series.iter().zip(kept).enumerate() {
         let color = series_color(i);

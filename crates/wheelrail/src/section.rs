@@ -49,13 +49,12 @@ mod serde_arrays {
 /// A point of a resolved trajectory: the state on the dense output, the mode of the
 /// segment it belongs to, and whether the state jumped (a reset) just before it.
 ///
-/// A resolved trajectory holds the start and the end of every accepted segment, so every
-/// crossing point and every integration step, plus points every `dt` inside long segments.
-/// The integrator's steps are short where the motion is fast (the rail contact), so the
-/// contact phases are resolved without a fixed fine grid. At a switch the crossing point
-/// appears twice, once at the end of the segment in the old mode and once at the start of
-/// the segment in the new mode: a polyline per mode then joins at the crossing, and no
-/// line is drawn across a phase the samples skipped.
+/// A resolved trajectory holds every crossing point, every integration step of the contact
+/// mode (where the motion is fast and the integrator's steps are short, so the contact
+/// phases are resolved without a fixed fine grid), and points every `dt` elsewhere. At a
+/// switch the crossing point appears twice, once at the end of the segment in the old mode
+/// and once at the start of the segment in the new mode: a polyline per mode then joins at
+/// the crossing, and no line is drawn across a phase the samples skipped.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrajectorySample<const N: usize, M> {
     /// Time.
@@ -236,8 +235,9 @@ impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
         self
     }
 
-    /// Records a resolved trajectory (see [`TrajectorySample`]) from time `from` on: the
-    /// ends of every segment and points every `dt` (on the grid `from + k·dt`) inside them.
+    /// Records a resolved trajectory (see [`TrajectorySample`]) from time `from` on: every
+    /// crossing point, the ends of every segment in the contact mode (all of them when no
+    /// contact mode is set) and points every `dt` on the grid `from + k·dt`.
     pub fn with_trajectory(mut self, from: f64, dt: f64) -> Self {
         self.trajectory_from = from;
         self.trajectory_dt = Some(dt);
@@ -322,6 +322,18 @@ impl<const N: usize, M: Copy + PartialEq> Observer<N, M> for Recorder<N, M> {
         if c.action == ActionKind::Reset {
             self.reset_pending = true;
         }
+        // The crossing point ends the segment before it in the old mode.
+        if self.trajectory_dt.is_some()
+            && c.t >= self.trajectory_from
+            && c.action != ActionKind::Record
+        {
+            self.push_trajectory(TrajectorySample {
+                t: c.t,
+                state: c.state_before,
+                mode: c.mode_before,
+                after_reset: false,
+            });
+        }
         if c.t < self.record_from {
             return Flow::Continue;
         }
@@ -346,44 +358,55 @@ impl<const N: usize, M: Copy + PartialEq> Observer<N, M> for Recorder<N, M> {
 }
 
 impl<const N: usize, M: Copy + PartialEq> Recorder<N, M> {
-    /// Appends the resolved samples of one segment: its start (unless it repeats the last
-    /// sample in the same mode), the grid points inside, and its end.
+    /// Appends `sample` unless it repeats the last one (same time and mode, no reset).
+    fn push_trajectory(&mut self, sample: TrajectorySample<N, M>) {
+        let repeats = self.trajectory.last().is_some_and(|last| {
+            last.t == sample.t && last.mode == sample.mode && !sample.after_reset
+        });
+        if !repeats {
+            self.trajectory.push(sample);
+        }
+    }
+
+    /// Appends the resolved samples of one segment: its start where a phase begins, the grid
+    /// points inside, and, in the contact mode (the fast one, where the integrator's steps
+    /// are short), its end.
     fn sample_trajectory(&mut self, seg: &Segment<'_, N, M>, dt: f64) {
         let after_reset = std::mem::take(&mut self.reset_pending);
         if seg.t_end < self.trajectory_from {
             return;
         }
         let start = seg.t_start.max(self.trajectory_from);
-        let push = |t: f64, after_reset: bool, out: &mut Vec<TrajectorySample<N, M>>| {
-            out.push(TrajectorySample {
-                t,
-                state: seg.dense.state(t),
-                mode: seg.mode,
-                after_reset,
-            });
+        let at = |t: f64, after_reset: bool| TrajectorySample {
+            t,
+            state: seg.dense.state(t),
+            mode: seg.mode,
+            after_reset,
         };
-        let repeats = self
+        // A segment's start is a new sample only at the window's start, after a crossing
+        // (a new mode) or after a reset; otherwise it is the end of the step before.
+        let new_phase = self
             .trajectory
             .last()
-            .is_some_and(|last| last.t == start && last.mode == seg.mode && !after_reset);
-        if !repeats {
-            push(start, after_reset, &mut self.trajectory);
+            .is_none_or(|last| last.mode != seg.mode);
+        if new_phase || after_reset {
+            self.push_trajectory(at(start, after_reset));
         }
         // Grid points strictly inside the segment.
-        let k0 = ((start - self.trajectory_from) / dt).floor() as u64 + 1;
-        let mut k = k0;
+        let mut k = ((start - self.trajectory_from) / dt).floor() as u64 + 1;
         loop {
             let t = self.trajectory_from + dt * k as f64;
             if t >= seg.t_end {
                 break;
             }
             if t > start {
-                push(t, false, &mut self.trajectory);
+                self.trajectory.push(at(t, false));
             }
             k += 1;
         }
-        if seg.t_end > start {
-            push(seg.t_end, false, &mut self.trajectory);
+        let fast = self.contact_mode.is_none_or(|m| m == seg.mode);
+        if fast && seg.t_end > start {
+            self.trajectory.push(at(seg.t_end, false));
         }
     }
 }

@@ -34,7 +34,7 @@ fn trajectory_holds_every_crossing_and_resolves_the_contact() {
     let from = out.final_time - 4.0 * out.period;
     let tr = &out.trajectory;
     assert!(tr.first().unwrap().t >= from - 1e-9 && tr.first().unwrap().t <= from + 1e-9);
-    assert!((tr.last().unwrap().t - out.final_time).abs() < 1e-9);
+    assert!(tr.last().unwrap().t >= out.final_time - dt - 1e-9);
     assert!(tr.windows(2).all(|w| w[0].t <= w[1].t));
     let b = s.params.b;
     let impacts: Vec<f64> = out

@@ -518,7 +518,7 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
         outcome,
     };
     let out = if task.keep {
-        let dt = task.spec.default_sample_dt() / 4.0;
+        let dt = task.spec.default_sample_dt() / 2.0;
         simulate_with_trajectory(
             &task.spec,
             TrajectoryRequest {
@@ -576,6 +576,12 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
         evidence: ev.clone(),
     });
     (ev, run)
+}
+
+/// A value with at most 5 decimals, for run names.
+fn short(v: f64) -> String {
+    let s = format!("{v:.5}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 fn with(spec: &RunSpec, param: Param, value: f64) -> Result<RunSpec, ParamError> {
@@ -841,7 +847,7 @@ fn probe_tasks(sweep: &SweepRun, o: &StudyOptions) -> Vec<(usize, Task)> {
             Some((
                 i,
                 Task {
-                    name: format!("probe-{}-{}", sweep.name, point.value),
+                    name: format!("probe-{}-{}", sweep.name, short(point.value)),
                     description: format!(
                         "the probe of the aperiodic band {} to {} of {}",
                         r.from, r.to, sweep.name
@@ -1040,10 +1046,18 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     }
     // Runs from rest at ω = 1.15 at three tolerances.
     let omega_hi = FIG9_RANGE.1;
-    let tols = [1.0, 0.1, 10.0].map(|f| Tolerances {
-        rtol: (base.solver.tol.rtol * f).clamp(1e-14, 1e-3),
-        atol: base.solver.tol.atol * f,
-    });
+    let t0 = base.solver.tol;
+    let tols = [
+        t0,
+        Tolerances {
+            rtol: (t0.rtol / 10.0).max(1e-15),
+            atol: t0.atol / 10.0,
+        },
+        Tolerances {
+            rtol: (t0.rtol * 10.0).min(1e-3),
+            atol: t0.atol * 10.0,
+        },
+    ];
     let first_rest = tasks.len();
     for tol in tols {
         let mut spec = with(&base, Param::Omega, omega_hi)?;
@@ -1139,8 +1153,9 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             param: Param::Omega,
             value: w,
             how: format!(
-                "the middle of the longest run of best-scoring ω (score {best}/{} on [{a:.4}, \
-                 {b:.4}]) of a scan that judges this section's state claims on runs from rest",
+                "a scan judges this section's state claims on runs from rest at each ω of \
+                 [1.08, 1.15]; the chosen ω is the middle of the longest run of best-scoring \
+                 ω, here a score of {best}/{} on [{a:.4}, {b:.4}]",
                 rows.first().map_or(0, |r| r.entries.len())
             ),
             fitted_to_claims: true,

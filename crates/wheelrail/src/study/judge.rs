@@ -29,7 +29,9 @@
 //!   k = 1 and 2 would be a fold and a period doubling); anything else is a jump. The end
 //!   nearest the paper's location decides: its mechanism must be the claimed kind, and its
 //!   value gives the shift. With continuation evidence the located point of the claimed kind
-//!   nearest the paper's location decides instead, and the sweep's reading is kept beside it.
+//!   nearest the paper's location decides instead (reproduced within the continuation's
+//!   tolerance), the sweep's reading is kept beside it, and a continuation that does not
+//!   reach the paper's location cannot judge.
 //! - *Boundary crisis*: the entry into a chaotic band nearest the paper's value; it is
 //!   sudden when the attractor's size on the section (the span of the sweep's ordinate)
 //!   grows by at least [`CRISIS_SIZE_RATIO`] from the point before.
@@ -244,6 +246,8 @@ pub enum Finding {
     },
     /// A bifurcation claim.
     Transition {
+        /// Whether the sweep has a band of the state before (always true for a crisis).
+        before_found: bool,
         /// The sweep's reading nearest the paper's location.
         sweep: Option<SweepTransition>,
         /// The located point that decided, with continuation evidence.
@@ -715,10 +719,10 @@ fn judge_from_continuation(
         }
         None => {
             let (lo, hi) = (c.from.min(c.to), c.from.max(c.to));
-            let bound = m.shift_bound * at.scale();
+            // The continuation must reach the paper's location to say it is not there.
             let (need_lo, need_hi) = match *at {
-                Location::At { value } => (value - bound, value + bound),
-                Location::Between { lo, hi } => (lo - bound, hi + bound),
+                Location::At { value } => (value, value),
+                Location::Between { lo, hi } => (lo, hi),
             };
             if lo > need_lo || hi < need_hi {
                 (
@@ -753,6 +757,10 @@ fn judge_bifurcation(
             .min_by(|a, b| at.distance(a.at).0.total_cmp(&at.distance(b.at).0));
         (sweep, all, nearest)
     });
+    let before_found = match (&sweep_reading, before) {
+        (Some((_, all, _)), Some(b)) => all.iter().any(|x| band_matches(x, b)),
+        _ => true,
+    };
     let locatable = matches!(
         kind,
         BifurcationKind::Torus
@@ -765,6 +773,7 @@ fn judge_bifurcation(
         return Judgement {
             verdict,
             finding: Finding::Transition {
+                before_found,
                 sweep: sweep_reading.and_then(|(_, _, t)| t),
                 located,
             },
@@ -816,6 +825,7 @@ fn judge_bifurcation(
     Judgement {
         verdict,
         finding: Finding::Transition {
+            before_found,
             sweep: nearest,
             located: None,
         },

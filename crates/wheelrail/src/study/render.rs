@@ -127,13 +127,30 @@ fn mechanism_text(m: &Mechanism) -> String {
 
 fn transition_text(t: &SweepTransition) -> String {
     let after: Vec<String> = t.after.iter().map(band_text).collect();
-    format!(
-        "{} ends at {}; then {}: {}",
-        band_text(&t.before),
-        num(t.at),
-        after.join(", then "),
-        mechanism_text(&t.mechanism)
-    )
+    match t.mechanism {
+        Mechanism::SuddenGrowth { .. } | Mechanism::GradualGrowth { .. } => format!(
+            "{}, then {}: chaos begins at {} with {}",
+            band_text(&t.before),
+            after.join(", then "),
+            num(t.at),
+            mechanism_text(&t.mechanism)
+        ),
+        _ => format!(
+            "{} ends at {}; then {}: {}",
+            band_text(&t.before),
+            num(t.at),
+            after.join(", then "),
+            mechanism_text(&t.mechanism)
+        ),
+    }
+}
+
+/// The state of a run: its class, or "aperiodic" where no λ1 was needed to say more.
+fn run_state(e: &CaseEvidence) -> String {
+    match (e.class(), &e.outcome) {
+        (Ok(MotionClass::Unclassified), Ok(m)) if m.lyapunov.is_none() => "aperiodic".into(),
+        (c, _) => class_text(&c),
+    }
 }
 
 /// "our evidence" of a row.
@@ -180,9 +197,14 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
                 num(*step)
             ),
         },
-        Finding::Transition { sweep: t, located } => {
+        Finding::Transition {
+            before_found,
+            sweep: t,
+            located,
+        } => {
             let mut s = match t {
                 Some(t) => format!("{sweep_name}: {}", transition_text(t)),
+                None if !before_found => format!("{sweep_name}: no band of the state before it"),
                 None => format!("{sweep_name}: the state before never ends within the sweep"),
             };
             if let Some(l) = located {
@@ -291,10 +313,7 @@ fn note(c: &JudgedClaim) -> String {
                     symbol(r.param),
                     num(r.value),
                     r.why,
-                    r.evidence.class().map_or_else(
-                        |e| format!("failed ({})", error_text(&e)),
-                        |c| class_name(&c)
-                    ),
+                    run_state(&r.evidence),
                     r.verdict.label()
                 )
             })
@@ -489,7 +508,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
         .iter()
         .map(|c| {
             format!(
-                "{} = {} for §{} ({})",
+                "{} = {} for §{}: {}",
                 symbol(c.param),
                 num(c.value),
                 c.section.name(),
@@ -592,7 +611,7 @@ fn coexistence_lines(r: &StudyReport, out: &mut String) {
     let rest: Vec<String> = c
         .from_rest
         .iter()
-        .map(|(t, e)| format!("rtol = {:e}: {}", t.rtol, q(e)))
+        .map(|(t, e)| format!("rtol = {:.0e}: {}", t.rtol, q(e)))
         .collect();
     line(
         out,
@@ -685,7 +704,7 @@ fn cases_table(r: &StudyReport, out: &mut String) {
                 num(c.value),
                 paper_words(&c.name, r),
                 start_text(&c.start),
-                class_text(&c.class()),
+                run_state(c),
                 lambda,
                 bases,
                 spectral
@@ -735,14 +754,7 @@ fn scans(r: &StudyReport, out: &mut String) {
                 .entries
                 .iter()
                 .map(|e| {
-                    let mut t = class_text(&e.evidence.class());
-                    if let Ok(m) = &e.evidence.outcome {
-                        if m.periodicity.label == crate::analysis::MotionLabel::Aperiodic
-                            && m.lyapunov.is_none()
-                        {
-                            t = "aperiodic".into();
-                        }
-                    }
+                    let mut t = run_state(&e.evidence);
                     if e.verdict == Verdict::Reproduced {
                         t.push_str(" ✓");
                     }

@@ -52,8 +52,20 @@ fn simulate_writes_all_files() {
     assert!(stdout.contains("impacts per forcing period"), "{stdout}");
     for f in ["impacts.csv", "section.csv", "timeseries.csv"] {
         let text = read(&dir.join(f));
-        assert!(text.starts_with("t,phase,x1,v1,x2,v2\n"), "{f}");
+        let header = if f == "timeseries.csv" {
+            "t,phase,x1,v1,x2,v2,contact\n"
+        } else {
+            "t,phase,x1,v1,x2,v2\n"
+        };
+        assert!(text.starts_with(header), "{f}");
         assert!(text.lines().count() > 1, "{f} has no rows");
+    }
+    // The contact column is 1 exactly where the wheelset is past the rail (x1 > b = 0.55).
+    for line in read(&dir.join("timeseries.csv")).lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        if (v[2] - 0.55).abs() > 1e-9 {
+            assert_eq!(v[6], f64::from(u8::from(v[2] > 0.55)), "{line}");
+        }
     }
     // 3 periods sampled every period/64, both ends included.
     assert_eq!(

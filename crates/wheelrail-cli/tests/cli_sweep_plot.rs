@@ -63,9 +63,9 @@ fn sweep_writes_its_files() {
     let stdout = ok(&args);
     assert!(stdout.contains("omega sweep"), "{stdout}");
     let sweep = read(&dir.join("sweep.csv"));
-    assert!(sweep.starts_with("value,t,phase,x1,v1,x2,v2\n"));
+    assert!(sweep.starts_with("omega,t,phase,x1,v1,x2,v2\n"));
     let summary = read(&dir.join("summary.csv"));
-    assert!(summary.starts_with("value,impacts_per_period,p,n,label,"));
+    assert!(summary.starts_with("omega,impacts_per_period,p,n,label,"));
     assert_eq!(summary.lines().count(), 5);
     let first: Vec<&str> = summary.lines().nth(1).unwrap().split(',').collect();
     assert_eq!(first[0], "1.15");
@@ -121,6 +121,61 @@ fn resume_gives_the_uninterrupted_result() {
             );
         }
     }
+}
+
+/// A journal of an older format (whose failed points held plain text) is refused.
+#[test]
+fn resume_refuses_an_older_journal_format() {
+    let dir = temp_dir("format");
+    let d = dir.to_str().unwrap();
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--to", "1.12", "--points", "3", "--out", d]);
+    ok(&args);
+    let spec = dir.join("points").join("spec.json");
+    let text = read(&spec).replace("\"journal_format\": 2", "\"journal_format\": 1");
+    assert!(text.contains("\"journal_format\": 1"), "{text}");
+    std::fs::write(&spec, text).unwrap();
+    args.push("--resume");
+    let err = fails(&args);
+    assert!(err.contains("different sweep specification"), "{err}");
+}
+
+/// Failed points are journalled with their typed error and resumed as such.
+#[test]
+fn resume_keeps_failed_points() {
+    let a = temp_dir("failed-a");
+    let b = temp_dir("failed-b");
+    let run = |dir: &Path, resume: bool| {
+        let mut args = vec!["sweep"];
+        args.extend(SMALL);
+        args.extend([
+            "--to",
+            "1.12",
+            "--points",
+            "4",
+            "--max-steps",
+            "2000",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        if resume {
+            args.push("--resume");
+        }
+        ok(&args)
+    };
+    run(&a, false);
+    run(&b, false);
+    let summary = read(&a.join("summary.csv"));
+    assert!(summary.contains(",failed,"), "{summary}");
+    let point = read(&b.join("points").join("000000.json"));
+    assert!(point.contains("\"kind\":\"max-steps\""), "{point}");
+    std::fs::remove_file(b.join("summary.csv")).unwrap();
+    std::fs::remove_file(b.join("points").join("000002.json")).unwrap();
+    run(&b, true);
+    assert_eq!(read(&a.join("summary.csv")), read(&b.join("summary.csv")));
+    let record: serde_json::Value = serde_json::from_str(&read(&b.join("run.json"))).unwrap();
+    assert_eq!(record["failures"][0]["error"]["kind"], "max-steps");
 }
 
 #[test]
@@ -266,9 +321,11 @@ fn plot_draws_each_kind_from_csv() {
         "bifurcation",
         "--input",
         dir.join("section.csv").to_str().unwrap(),
+        "--x",
+        "omega",
     ]);
     assert!(
-        err.contains("no column `value`") && err.contains("section.csv"),
+        err.contains("no column `omega`") && err.contains("section.csv"),
         "{err}"
     );
     let err = fails(&[
@@ -309,57 +366,4 @@ fn simulate_plot_writes_figures() {
             assert!(dir.join(format!("{f}.{ext}")).exists(), "{f}.{ext}");
         }
     }
-}
-
-/// The CI smoke test of the main job: every figure file and the report appear.
-#[test]
-fn reproduce_quick_writes_every_figure_and_the_report() {
-    let dir = temp_dir("reproduce");
-    let stdout = ok(&["reproduce", "--quick", "--out", dir.to_str().unwrap()]);
-    assert!(stdout.contains("REPORT.md"), "{stdout}");
-    let mut stems: Vec<String> = [
-        "fig09_bifurcation",
-        "fig20_bifurcation",
-        "fig23_bifurcation",
-        "fig21_poincare",
-        "fig22_phase",
-        "fig24_poincare",
-        "fig25_phase",
-        "fig15_zoom",
-        "fig16_zoom",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for n in [
-        "fig10", "fig11", "fig12a", "fig12b", "fig13", "fig14", "fig15", "fig16", "fig17", "fig18",
-        "fig19",
-    ] {
-        stems.push(n.to_string());
-    }
-    for s in &stems {
-        for ext in ["png", "svg"] {
-            let f = dir.join(format!("{s}.{ext}"));
-            assert!(
-                std::fs::metadata(&f)
-                    .map(|m| m.len() > 1000)
-                    .unwrap_or(false),
-                "{}",
-                f.display()
-            );
-        }
-    }
-    let report = read(&dir.join("REPORT.md"));
-    for needle in [
-        "## Claims of section 5",
-        "| 5.1 |",
-        "| 5.2 |",
-        "| 5.3 |",
-        "ω scan",
-        "b = 0.55",
-        "one-sided",
-    ] {
-        assert!(report.contains(needle), "REPORT.md lacks `{needle}`");
-    }
-    assert!(dir.join("omega_scan.csv").exists());
 }

@@ -720,17 +720,32 @@ fn crisis_claim_reaches_every_verdict() {
 #[test]
 fn route_claim_reaches_every_verdict() {
     let c = claim("5.2-route"); // 2/2, 4/4, chaos as μk22 increases
-    let e = |states: Vec<S>| Evidence {
-        sweep: Some(sweep(Param::MuK22, 100.0, 5.0, &states, &[])),
-        ..Evidence::default()
+    let from = |start: f64| {
+        move |states: Vec<S>| Evidence {
+            sweep: Some(sweep(Param::MuK22, start, 5.0, &states, &[])),
+            ..Evidence::default()
+        }
     };
+    let e = from(800.0);
     let good = cat(&[
         run(S::Q(1, 1), 5),
         run(S::Q(2, 2), 5),
         run(S::Q(4, 4), 2),
         run(S::Chaos, 5),
     ]);
-    assert_eq!(verdict(&c, &e(good)), Verdict::Reproduced);
+    assert_eq!(verdict(&c, &e(good.clone())), Verdict::Reproduced);
+    // The same route far below the paper's span (750 to 1091, widened by 2 %) does not count.
+    assert_eq!(
+        verdict(&c, &from(100.0)(good.clone())),
+        Verdict::NotReproduced
+    );
+    // Chaos from 1065 (inside 1091 + 21.8): it counts.
+    assert_eq!(
+        verdict(&c, &from(1005.0)(good.clone())),
+        Verdict::Reproduced
+    );
+    // Chaos from 1120 (beyond 1112.82): it does not.
+    assert_eq!(verdict(&c, &from(1060.0)(good)), Verdict::NotReproduced);
     // Out of order: chaos before 4/4, and no chaos after it.
     let bad = cat(&[run(S::Q(2, 2), 5), run(S::Chaos, 5), run(S::Q(4, 4), 2)]);
     let j = judge(&c, &e(bad.clone()), &Rules::default());

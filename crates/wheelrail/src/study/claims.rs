@@ -230,10 +230,15 @@ pub enum ClaimKind {
         /// The state that follows.
         after: ClaimedState,
     },
-    /// The states occur in this order as the parameter moves in the claim's direction.
+    /// The states occur in this order as the parameter moves in the claim's direction,
+    /// within the span of values at which the paper shows them.
     Route {
         /// The states, in order.
         states: Vec<ClaimedState>,
+        /// The lowest value at which the paper shows a state of the route.
+        from: f64,
+        /// The highest.
+        to: f64,
     },
 }
 
@@ -447,6 +452,8 @@ pub fn paper_claims() -> Vec<Claim> {
             "Figs 9–19",
             K::Route {
                 states: vec![p(1, 1), S::QuasiPeriodic, S::Chaotic],
+                from: 1.0935,
+                to: 1.15,
             },
             "as ω decreases: 1/1, then quasi-periodic motion (a torus), then chaos",
         ),
@@ -501,6 +508,8 @@ pub fn paper_claims() -> Vec<Claim> {
             "Fig 20",
             K::Route {
                 states: vec![p(2, 2), p(4, 4), S::Chaotic],
+                from: 750.0,
+                to: 1091.0,
             },
             "as μk22 increases: 2/2, 4/4 by period doubling, then chaos",
         ),

@@ -35,7 +35,8 @@
 //! - *Boundary crisis*: the entry into a chaotic band nearest the paper's value; it is
 //!   sudden when the attractor's size on the section (the span of the sweep's ordinate)
 //!   grows by at least [`CRISIS_SIZE_RATIO`] from the point before.
-//! - *Route*: the states occur as bands in this order along the claim's direction.
+//! - *Route*: the states occur as bands in this order along the claim's direction, among
+//!   the bands within the paper's span of the route widened by the bound.
 
 use crate::analysis::classify::{ExponentEvidence, MotionClass};
 use crate::error::IntegrationError;
@@ -246,6 +247,8 @@ pub enum Finding {
     },
     /// A bifurcation claim.
     Transition {
+        /// The claimed kind.
+        kind: BifurcationKind,
         /// Whether the sweep has a band of the state before (always true for a crisis).
         before_found: bool,
         /// The sweep's reading nearest the paper's location.
@@ -295,7 +298,9 @@ pub fn judge(claim: &Claim, evidence: &Evidence, method: &Rules) -> Judgement {
             before,
             after,
         } => judge_bifurcation(*bifurcation, at, before.as_ref(), after, evidence, method),
-        ClaimKind::Route { states } => judge_route(states, evidence.sweep.as_ref()),
+        ClaimKind::Route { states, from, to } => {
+            judge_route(states, (*from, *to), evidence.sweep.as_ref(), method)
+        }
     };
     match (&claim.unmeasured, &j.verdict) {
         (Some(part), Verdict::Reproduced | Verdict::Shifted { .. }) => Judgement {
@@ -773,6 +778,7 @@ fn judge_bifurcation(
         return Judgement {
             verdict,
             finding: Finding::Transition {
+                kind,
                 before_found,
                 sweep: sweep_reading.and_then(|(_, _, t)| t),
                 located,
@@ -825,6 +831,7 @@ fn judge_bifurcation(
     Judgement {
         verdict,
         finding: Finding::Transition {
+            kind,
             before_found,
             sweep: nearest,
             located: None,
@@ -832,16 +839,30 @@ fn judge_bifurcation(
     }
 }
 
-fn judge_route(states: &[ClaimedState], sweep: Option<&SweepEvidence>) -> Judgement {
+fn judge_route(
+    states: &[ClaimedState],
+    (from, to): (f64, f64),
+    sweep: Option<&SweepEvidence>,
+    m: &Rules,
+) -> Judgement {
     let Some(sweep) = sweep else {
         return missing("a sweep along the route");
     };
     let all = bands(sweep);
+    // Only bands within the paper's span of the route, widened by the bound, count.
+    let (lo, hi) = (
+        from - m.shift_bound * from.abs(),
+        to + m.shift_bound * to.abs(),
+    );
+    let within = |b: &Band| {
+        let (a, c) = b.span();
+        c >= lo && a <= hi
+    };
     let mut matched = Vec::new();
     let mut next = 0;
     let mut missing_state = None;
     for s in states {
-        match (next..all.len()).find(|&j| band_matches(&all[j], s)) {
+        match (next..all.len()).find(|&j| within(&all[j]) && band_matches(&all[j], s)) {
             Some(j) => {
                 matched.push(summary(sweep, &all[j]));
                 next = j + 1;
@@ -857,7 +878,7 @@ fn judge_route(states: &[ClaimedState], sweep: Option<&SweepEvidence>) -> Judgem
     } else {
         match all[next.min(all.len())..]
             .iter()
-            .find(|b| b.class.is_err())
+            .find(|b| within(b) && b.class.is_err())
             .map(|b| b.from)
         {
             Some(v) => Verdict::CouldNotJudge {

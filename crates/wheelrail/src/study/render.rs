@@ -7,7 +7,7 @@ use crate::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
 use crate::error::IntegrationError;
 use crate::model::speed::empirical_fit;
 use crate::model::{ContactLaw, Param};
-use crate::study::claims::{ClaimKind, ClaimedState};
+use crate::study::claims::{BifurcationKind, ClaimKind, ClaimedState};
 use crate::study::evidence::{CaseEvidence, StartSource, SweepEvidence, SweepPointEvidence, bands};
 use crate::study::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport};
 use crate::study::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
@@ -198,12 +198,16 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             ),
         },
         Finding::Transition {
+            kind,
             before_found,
             sweep: t,
             located,
         } => {
             let mut s = match t {
                 Some(t) => format!("{sweep_name}: {}", transition_text(t)),
+                None if *kind == BifurcationKind::BoundaryCrisis => {
+                    format!("{sweep_name}: no chaotic band is entered from a non-chaotic one")
+                }
                 None if !before_found => format!("{sweep_name}: no band of the state before it"),
                 None => format!("{sweep_name}: the state before never ends within the sweep"),
             };
@@ -492,7 +496,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
             "*boundary crisis*: the entry into a chaotic band nearest the paper's value; sudden when the span of the sweep's ordinate on the section grows at least ×{} from the point before;",
             rules.crisis_size_ratio
         ),
-        "*route*: the states occur as bands in this order along the paper's direction.".to_string(),
+        "*route*: the states occur as bands in this order along the paper's direction, among the bands within the paper's span of the route widened by the bound.".to_string(),
     ] {
         line(out, format!("  - {rule}"));
     }

@@ -177,10 +177,7 @@ pub fn up_down_bifurcation(stem: &Path, d: &UpDownDiagram<'_>, style: Style) -> 
         }
         a
     };
-    let (au, ad) = (
-        axes("(a)", "sweep up (from rest at the lower end)"),
-        axes("(b)", "sweep down (from the end of the up sweep)"),
-    );
+    let (au, ad) = (axes("(a)", "sweep up"), axes("(b)", "sweep down"));
     let panels = [
         Panel::Branches {
             series: &up,

@@ -249,7 +249,11 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
         .as_ref()
         .map_or_else(Default::default, |s| s.first_plot_data(4));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
-    let name = run.name.replace("fig", "Fig ");
+    let name = if run.name.starts_with("probe-") {
+        "Probe".to_string()
+    } else {
+        run.name.replace("fig", "Fig ")
+    };
     let title = format!(
         "{name}: {}, ours {}",
         symbol_value(run.param, run.value),
@@ -316,18 +320,12 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Vec<String>>
         (
             "fig20_bifurcation",
             "fig20",
-            format!(
-                "Fig 20: x₂ over μₖ₂₂, ζ = 0.013, ω = {:.4} (chosen)",
-                chosen("5.2")
-            ),
+            format!("Fig 20: ζ = 0.013, ω = {:.4} (chosen)", chosen("5.2")),
         ),
         (
             "fig23_bifurcation",
             "fig23",
-            format!(
-                "Fig 23: x₂ over μₖ₂₂, ζ = 0.023, ω = {:.4} (chosen)",
-                chosen("5.3")
-            ),
+            format!("Fig 23: ζ = 0.023, ω = {:.4} (chosen)", chosen("5.3")),
         ),
     ] {
         let (Some(up), Some(down)) = (

@@ -66,6 +66,10 @@ pub(crate) struct Chart {
     pub branches: Vec<CleanBranch>,
 }
 
+/// A scatter of at most this many points is drawn with large markers (see the render
+/// rule) and gets a wider margin.
+pub(crate) const SPARSE_POINTS: usize = 64;
+
 /// Relative span below which data count as one value (guards plotters' tick
 /// computation against ranges lost in rounding).
 const DEGENERATE: f64 = 1e-9;
@@ -116,13 +120,13 @@ fn amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> 
 }
 
 /// Vertical range of a logarithmic spectrum, in decades: the data's span with a margin of
-/// a fifth of a decade below and 0.8 decade above (room for the peak labels).
+/// a fifth of a decade below and a decade above (room for the peak labels).
 fn log_amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = finite_min_max(values)?;
     if hi - lo < 1e-9 {
         return Some((lo - 1.0, hi + 1.0));
     }
-    Some((lo - 0.2, hi + 0.8))
+    Some((lo - 0.2, hi + 1.0))
 }
 
 fn finite_min_max(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
@@ -351,6 +355,19 @@ pub(crate) fn prepare(
         }
     };
 
+    // A few large markers (a periodic orbit's section points) need more room than the 5 %
+    // margin to stay off the frame: widen automatic ranges of such a scatter to 12 %.
+    let sparse = kind == Kind::Scatter && points().count() <= SPARSE_POINTS;
+    let widen = |r: (f64, f64), given: bool| {
+        if sparse && !given {
+            let pad = (r.1 - r.0) * (0.12 - 0.05) / 1.1;
+            (r.0 - pad, r.1 + pad)
+        } else {
+            r
+        }
+    };
+    let x_range = widen(x_range, given_x.is_some());
+    let y_range = widen(y_range, given_y.is_some());
     let inside = |p: &(f64, f64)| within(p.0, x_range) && within(p.1, y_range);
     let mut clean = Vec::with_capacity(raw.len());
     for (s, runs) in series.iter().zip(raw) {

@@ -394,7 +394,7 @@ fn draw_chart<DB: DrawingBackend>(
     for v in &y_ticks {
         y_tick_width = y_tick_width.max(text_width(&yf.format(*v))?);
     }
-    // As many x ticks as fit: each label and a gap of 4 pt within its share of the width.
+    // As many x ticks as fit: each label and a gap of 8 pt within its share of the width.
     let plot_width = f64::from(w) - f64::from(y_tick_width) - (pt::LABEL + 21.0) * k;
     let mut x_ticks = nice_ticks(c.x_range, nx);
     let mut xf = TickFormat::new(&x_ticks, c.x_range);
@@ -406,7 +406,7 @@ fn draw_chart<DB: DrawingBackend>(
             widest = widest.max(text_width(&xf.format(*v))?);
         }
         let share = plot_width / x_ticks.len().max(1) as f64;
-        if f64::from(widest) + 4.0 * k <= share {
+        if f64::from(widest) + 8.0 * k <= share {
             break;
         }
     }
@@ -817,7 +817,7 @@ fn draw_scatter<DB: DrawingBackend>(
 /// show its structure).
 pub(crate) fn marker_radius_pt(points: usize) -> f64 {
     match points {
-        0..=64 => 1.5,
+        0..=crate::prepare::SPARSE_POINTS => 1.5,
         65..=4000 => 0.6,
         _ => 0.35,
     }

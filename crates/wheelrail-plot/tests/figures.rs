@@ -936,3 +936,66 @@ fn continuation_branches_are_drawn_solid_dashed_and_marked() {
     assert!(svg.contains("<polygon"), "the diamond of the marked point");
     assert!(w.png.exists());
 }
+
+/// The attributes `name` of the SVG elements `tag`, as numbers.
+fn svg_elements(svg: &str, tag: &str, names: &[&str]) -> Vec<Vec<f64>> {
+    svg.split(&format!("<{tag} "))
+        .skip(1)
+        .map(|e| {
+            let e = &e[..e.find('>').unwrap_or(e.len())];
+            names
+                .iter()
+                .map(|n| {
+                    let key = format!(" {n}=\"");
+                    let start = format!(" {e}")
+                        .find(&key)
+                        .map(|i| i + key.len() - 1)
+                        .unwrap();
+                    let rest = &e[start..];
+                    rest[..rest.find('"').unwrap()].parse().unwrap()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Padded axes: the markers of a periodic orbit's few section points (the largest markers)
+/// lie inside the frame, clear of its edges.
+#[test]
+fn sparse_markers_stay_off_the_frame() {
+    let dir = TestDir::new("padding");
+    let two = Series::new("", vec![0.0975, 0.133], vec![-0.2, 0.21]);
+    let w = poincare(
+        &dir.stem("p"),
+        &[two],
+        &Axes::new("", "x₂", "ẋ₂"),
+        None,
+        FigureSize::new(1000, 330),
+    )
+    .unwrap();
+    let svg = std::fs::read_to_string(&w.svg).unwrap();
+    // The frame: the largest unfilled rectangle (the background is filled).
+    let unfilled: String = svg
+        .split("<rect ")
+        .skip(1)
+        .filter(|e| e[..e.find('>').unwrap()].contains("fill=\"none\""))
+        .map(|e| format!("<rect {e}"))
+        .collect();
+    let frame = svg_elements(&unfilled, "rect", &["x", "y", "width", "height"])
+        .into_iter()
+        .max_by(|a, b| (a[2] * a[3]).total_cmp(&(b[2] * b[3])))
+        .unwrap();
+    let circles = svg_elements(&svg, "circle", &["cx", "cy", "r"]);
+    assert_eq!(circles.len(), 2, "{circles:?}");
+    for c in circles {
+        let (x, y, r) = (c[0], c[1], c[2]);
+        assert!(
+            x - r > frame[0] + r && x + r < frame[0] + frame[2] - r,
+            "x {c:?} in {frame:?}"
+        );
+        assert!(
+            y - r > frame[1] + r && y + r < frame[1] + frame[3] - r,
+            "y {c:?} in {frame:?}"
+        );
+    }
+}

@@ -154,8 +154,13 @@ pub struct UpDownDiagram<'a> {
     pub title: &'a str,
 }
 
-/// Draws an [`UpDownDiagram`].
-pub fn up_down_bifurcation(stem: &Path, d: &UpDownDiagram<'_>, style: Style) -> Result<Written> {
+/// Draws an [`UpDownDiagram`]; a direction whose points all failed is left out, and
+/// nothing is drawn (`None`) when both did.
+pub fn up_down_bifurcation(
+    stem: &Path,
+    d: &UpDownDiagram<'_>,
+    style: Style,
+) -> Result<Option<Written>> {
     let (ox, oy) = sweep_points(d.up, d.ordinate.1);
     let (dx, dy) = sweep_points(d.down, d.ordinate.1);
     let range = |v: &[f64], w: &[f64]| {
@@ -178,25 +183,27 @@ pub fn up_down_bifurcation(stem: &Path, d: &UpDownDiagram<'_>, style: Style) -> 
         a
     };
     let (au, ad) = (axes("(a)", "sweep up"), axes("(b)", "sweep down"));
-    let panels = [
-        Panel::Branches {
-            series: &up,
+    let panels: Vec<Panel<'_>> = [(&up, &au), (&down, &ad)]
+        .into_iter()
+        .filter(|(s, _)| !s[0].x.is_empty())
+        .map(|(series, axes)| Panel::Branches {
+            series,
             branches: d.branches,
-            axes: &au,
-        },
-        Panel::Branches {
-            series: &down,
-            branches: d.branches,
-            axes: &ad,
-        },
-    ];
+            axes,
+        })
+        .collect();
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let rows = panels.len();
     wheelrail_plot::panel_grid(
         stem,
         &style.title(d.title),
         &panels,
-        (2, 1),
-        FigureSize::new(1000, 1250),
+        (rows, 1),
+        FigureSize::new(1000, 650 * rows as u32),
     )
+    .map(Some)
     .map_err(|e| anyhow!("{e}"))
 }
 
@@ -382,14 +389,15 @@ pub struct Column<'a> {
     pub trajectory: &'a [TrajectorySample<4, ContactMode>],
 }
 
-/// Three Poincaré maps (x₂, ẋ₂) or three phase planes (x₂, ẋ₂) in one column.
+/// Three Poincaré maps (x₂, ẋ₂) or three phase planes (x₂, ẋ₂) in one column; a chart
+/// without data is left out, and nothing is drawn (`None`) when none has any.
 pub fn column_of_three(
     stem: &Path,
     title: &str,
     charts: &[Column<'_>],
     phase: bool,
     style: Style,
-) -> Result<Written> {
+) -> Result<Option<Written>> {
     let letters = ["(a)", "(b)", "(c)", "(d)"];
     let series: Vec<[Series; 2]> = charts
         .iter()
@@ -432,7 +440,10 @@ pub fn column_of_three(
             }
         })
         .collect();
-    let rows = panels.len().max(1);
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let rows = panels.len();
     wheelrail_plot::panel_grid(
         stem,
         &style.title(title),
@@ -440,6 +451,7 @@ pub fn column_of_three(
         (rows, 1),
         FigureSize::new(1000, 450 * rows as u32 + 100),
     )
+    .map(Some)
     .map_err(|e| anyhow!("{e}"))
 }
 

@@ -297,9 +297,17 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
     Ok(files)
 }
 
-/// Draws every figure; returns the PNG file names in report order.
-fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Vec<String>> {
+/// The figures drawn (PNG file names in report order) and those left out, with why.
+#[derive(Default)]
+struct Drawn {
+    files: Vec<String>,
+    skipped: Vec<String>,
+}
+
+/// Draws every figure with data; a figure whose runs all failed is listed as not drawn.
+fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
     let mut files = Vec::new();
+    let mut skipped = Vec::new();
     let report = &outcome.report;
     // The speed scale of Fig 9: the paper's empirical mapping with Table 2's M1 and K1.
     let phys = PhysicalInputs::default();
@@ -355,7 +363,15 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Vec<String>>
             },
             style,
         )?;
-        files.push(file_name(&w.png));
+        match w {
+            Some(w) => files.push(file_name(&w.png)),
+            None => skipped.push(format!("{stem}: every sweep point failed")),
+        }
+    }
+    for (name, ..) in wheelrail::study::gather::OMEGA_FIGURES {
+        if outcome.case(name).is_none() {
+            skipped.push(format!("{name}: its run failed or had no start"));
+        }
     }
     for run in &outcome.cases {
         write_case_data(out, run)?;
@@ -395,9 +411,6 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Vec<String>>
         ),
     ] {
         let runs: Vec<&CaseRun> = names.iter().filter_map(|n| outcome.case(n)).collect();
-        if runs.is_empty() {
-            continue;
-        }
         let sections: Vec<Vec<[f64; 6]>> = runs.iter().map(|r| section_rows(r)).collect();
         let charts: Vec<Column<'_>> = runs
             .iter()
@@ -414,10 +427,12 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Vec<String>>
             "5.3"
         };
         let title = format!("{title}, ω = {:.4} (chosen)", chosen(section));
-        let w = column_of_three(&out.join(stem), &title, &charts, phase, style)?;
-        files.push(file_name(&w.png));
+        match column_of_three(&out.join(stem), &title, &charts, phase, style)? {
+            Some(w) => files.push(file_name(&w.png)),
+            None => skipped.push(format!("{stem}: its runs failed")),
+        }
     }
-    Ok(files)
+    Ok(Drawn { files, skipped })
 }
 
 /// Removes the point journals of every sweep folder.
@@ -464,11 +479,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     };
     let outcome = pool.install(|| run_study(&options, &hooks))?;
     progress.finish_and_clear();
+    let study_s = started.elapsed().as_secs_f64();
     let style = Style {
         titles: !args.no_titles,
     };
-    let files = pool.install(|| draw(out, &outcome, style))?;
+    let Drawn { files, skipped } = pool.install(|| draw(out, &outcome, style))?;
     let elapsed = started.elapsed().as_secs_f64();
+    let figures_s = elapsed - study_s;
     let command = std::iter::once("wheelrail".to_string())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
@@ -481,13 +498,16 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             elapsed_s: elapsed,
             threads,
             files: files.clone(),
+            skipped: skipped.clone(),
         },
     )?;
     write_json(
         &out.join("run.json"),
         &json!({
             "tool": "wheelrail", "version": env!("CARGO_PKG_VERSION"), "command": "reproduce",
-            "options": options, "elapsed_s": elapsed, "threads": threads, "figures": files,
+            "options": options, "elapsed_s": elapsed, "study_s": study_s,
+            "figures_and_data_s": figures_s, "threads": threads, "figures": files,
+            "figures_not_drawn": skipped,
             "chosen": outcome.report.chosen,
         }),
     )?;
@@ -501,10 +521,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         .map(|c| format!("ω for §{} = {:.4}", c.section.name(), c.value))
         .collect();
     println!(
-        "wheelrail reproduce: {} figures, REPORT.md and evidence.json in {} ({:.0} s); {}",
+        "wheelrail reproduce: {} figures, REPORT.md and evidence.json in {} ({:.0} s: runs {:.0} s, \
+         figures and data {:.0} s); {}",
         files.len(),
         out.display(),
         elapsed,
+        study_s,
+        figures_s,
         chosen.join(", ")
     );
     Ok(())

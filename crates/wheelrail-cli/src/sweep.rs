@@ -480,7 +480,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 },
                 crate::figures::Style::default(),
             )?;
-            println!("drew {} and {}", w.png.display(), w.svg.display());
+            match w {
+                Some(w) => println!("drew {} and {}", w.png.display(), w.svg.display()),
+                None => println!("no diagram: every point failed"),
+            }
         }
     }
     println!("finished in {elapsed:.1} s");

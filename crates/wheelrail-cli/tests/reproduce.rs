@@ -248,3 +248,36 @@ fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
         "the override is listed"
     );
 }
+
+/// When every run fails (a rigid stop with r = 0 chatters), reproduce still writes its report:
+/// every claim could not be judged, with the error, and no figure is drawn from nothing.
+#[test]
+fn failed_runs_are_explicit_verdicts_never_defaults() {
+    let dir = temp_dir("failing");
+    let d = dir.to_str().unwrap();
+    wheelrail(&[
+        "reproduce",
+        "--quick",
+        "--contact",
+        "rigid",
+        "--set",
+        "restitution=0",
+        "--out",
+        d,
+    ]);
+    let report: StudyReport = serde_json::from_str(&read(&dir.join("evidence.json"))).unwrap();
+    for c in &report.claims {
+        assert!(
+            matches!(c.judgement.verdict, Verdict::CouldNotJudge { .. }),
+            "{}: {:?}",
+            c.claim.id,
+            c.judgement.verdict
+        );
+    }
+    let md = read(&dir.join("REPORT.md"));
+    assert!(md.contains("could not be judged (of 22)"), "summary");
+    assert!(md.contains("chattering"), "the error is named");
+    assert!(md.contains("not drawn: fig09_bifurcation"));
+    assert!(md.contains("**Contact law**: rigid"));
+    assert_eq!(report.coexistence.coexisting(), None);
+}

@@ -28,6 +28,11 @@ pub enum StartSource {
         /// The run's name.
         run: String,
     },
+    /// Not started: every point of the sweep it would start from failed.
+    Unstarted {
+        /// The sweep.
+        sweep: String,
+    },
 }
 
 /// What a finished run showed.

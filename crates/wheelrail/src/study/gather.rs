@@ -47,13 +47,14 @@ pub struct ModelSetup {
 }
 
 impl ModelSetup {
-    /// The `paper` preset, the one-sided contact, DP5 at the default tolerances.
+    /// The `paper` preset, the one-sided contact, the default method and tolerances.
     pub fn paper() -> ModelSetup {
+        let solver = SolverOptions::default();
         ModelSetup {
             params: WheelRailParams::paper(),
             contact: ContactLaw::OneSided,
-            method: Method::Dp5,
-            tol: Tolerances::default(),
+            method: solver.method,
+            tol: solver.tol,
         }
     }
 
@@ -927,9 +928,8 @@ fn unstarted(
         param,
         value,
         params: spec.params,
-        start: StartSource::SweepPoint {
+        start: StartSource::Unstarted {
             sweep: sweep.name.clone(),
-            value,
         },
         outcome: Err(error),
     }

@@ -406,12 +406,15 @@ fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, m: &Rules) -> Ju
     let class = match case.class() {
         Ok(c) => c,
         Err(error) => {
+            let run = match &case.start {
+                StartSource::Unstarted { sweep } => {
+                    format!("{} (no start: every point of {sweep} failed)", case.name)
+                }
+                _ => case.name.clone(),
+            };
             return Judgement {
                 verdict: Verdict::CouldNotJudge {
-                    reason: NotJudged::RunFailed {
-                        run: case.name.clone(),
-                        error,
-                    },
+                    reason: NotJudged::RunFailed { run, error },
                 },
                 finding: Finding::State {
                     run: case.name.clone(),

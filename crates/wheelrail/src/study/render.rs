@@ -24,6 +24,8 @@ pub struct RenderContext {
     pub threads: usize,
     /// The figure files written, to list.
     pub files: Vec<String>,
+    /// The figures not drawn, each with why (e.g. every run behind it failed).
+    pub skipped: Vec<String>,
 }
 
 /// A number with at most 5 decimals, trailing zeros dropped.
@@ -87,6 +89,7 @@ fn start_text(s: &StartSource) -> String {
         StartSource::Rest => "from rest".into(),
         StartSource::SweepPoint { sweep, value } => format!("from {sweep} at {}", num(*value)),
         StartSource::Run { run } => format!("from the end of {run}"),
+        StartSource::Unstarted { sweep } => format!("no start: every point of {sweep} failed"),
     }
 }
 
@@ -530,8 +533,10 @@ fn method_lines(r: &StudyReport, out: &mut String) {
         out,
         format!(
             "- **Chosen parameters** (the paper does not state them; marked *chosen* in every row \
-             that uses them, with the claim's verdict at the ends of §5.1's ω range beside it): \
-             {}.",
+             that uses them; beside each state claim of §5.2 and §5.3, its verdict on the scan's \
+             runs from rest at the other plausible readings ω = 1.15 and ω = 1.08, the ends of \
+             §5.1's range; a bifurcation or route row would need a whole sweep per reading and \
+             has none): {}.",
             chosen.join("; ")
         ),
     );
@@ -897,6 +902,9 @@ pub fn render_markdown(r: &StudyReport, ctx: &RenderContext) -> String {
     line(&mut out, "");
     for f in &ctx.files {
         line(&mut out, format!("- [{f}]({f}) (and the .svg beside it)"));
+    }
+    for f in &ctx.skipped {
+        line(&mut out, format!("- not drawn: {f}"));
     }
     line(
         &mut out,

@@ -46,7 +46,12 @@ fn full_reproduce_keeps_the_reproduced_claims() {
         "5.3-pd",
         "5.3-fig24b",
     ] {
-        assert_eq!(verdict(id).verdict, Verdict::Reproduced, "{id}: {:?}", verdict(id));
+        assert_eq!(
+            verdict(id).verdict,
+            Verdict::Reproduced,
+            "{id}: {:?}",
+            verdict(id)
+        );
     }
     // The 1/1 range ends about 1 % below the paper's 1.1382, where a torus is born (after a
     // 5/5 lock): shifted, within the bound.

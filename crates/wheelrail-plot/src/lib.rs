@@ -526,7 +526,7 @@ pub fn bifurcation(
 ) -> Result<Written, PlotError> {
     let panel = Panel::Bifurcation { series, axes };
     let chart = prepare::prepare(stem, "bifurcation diagram", &panel, None)?;
-    render::write(stem, size, &render::Layout::Single(chart))
+    render::write(stem, size, &render::Layout::Single(Box::new(chart)))
 }
 
 /// Writes a bifurcation diagram with continuation branches over it: the scatter of
@@ -563,7 +563,7 @@ pub fn bifurcation_with_branches(
         axes,
     };
     let chart = prepare::prepare(stem, "bifurcation diagram", &panel, None)?;
-    render::write(stem, size, &render::Layout::Single(chart))
+    render::write(stem, size, &render::Layout::Single(Box::new(chart)))
 }
 
 /// Writes a Poincaré map: a scatter of two section coordinates per series.
@@ -604,7 +604,12 @@ pub fn poincare(
 ) -> Result<Written, PlotError> {
     let panel = Panel::Poincare { series, axes };
     let layout = match zoom {
-        None => render::Layout::Single(prepare::prepare(stem, "Poincaré map", &panel, None)?),
+        None => render::Layout::Single(Box::new(prepare::prepare(
+            stem,
+            "Poincaré map",
+            &panel,
+            None,
+        )?)),
         Some(zoom) => {
             prepare::check_zoom(stem, zoom)?;
             let mut full = prepare::prepare(stem, "Poincaré map", &panel, None)?;
@@ -654,7 +659,7 @@ pub fn phase_plane(
 ) -> Result<Written, PlotError> {
     let panel = Panel::PhasePlane { series, axes };
     let chart = prepare::prepare(stem, "phase plane", &panel, None)?;
-    render::write(stem, size, &render::Layout::Single(chart))
+    render::write(stem, size, &render::Layout::Single(Box::new(chart)))
 }
 
 /// Writes a time history: each series is a line (t, x).
@@ -682,7 +687,7 @@ pub fn time_history(
 ) -> Result<Written, PlotError> {
     let panel = Panel::TimeHistory { series, axes };
     let chart = prepare::prepare(stem, "time history", &panel, None)?;
-    render::write(stem, size, &render::Layout::Single(chart))
+    render::write(stem, size, &render::Layout::Single(Box::new(chart)))
 }
 
 /// Writes an amplitude spectrum: a line (frequency, amplitude) and, at each
@@ -717,7 +722,7 @@ pub fn spectrum(
         axes,
     };
     let chart = prepare::prepare(stem, "amplitude spectrum", &panel, None)?;
-    render::write(stem, size, &render::Layout::Single(chart))
+    render::write(stem, size, &render::Layout::Single(Box::new(chart)))
 }
 
 /// Writes several charts into one figure under a common `title` (empty for none).

@@ -238,9 +238,7 @@ pub(crate) fn prepare(
         0.0
     };
     let ty = |y: f64| {
-        if !y_log {
-            y
-        } else if y.is_nan() {
+        if !y_log || y.is_nan() {
             y
         } else {
             y.max(log_floor).log10()

@@ -24,7 +24,7 @@ const GRID_COLOR: RGBColor = RGBColor(228, 228, 228);
 
 /// Arrangement of the charts in a figure.
 pub(crate) enum Layout {
-    Single(Chart),
+    Single(Box<Chart>),
     /// Side by side, equal widths.
     Row(Vec<Chart>),
     /// A grid under a common title, filled row by row.
@@ -39,7 +39,7 @@ pub(crate) enum Layout {
 impl Layout {
     fn charts(&self) -> &[Chart] {
         match self {
-            Layout::Single(c) => std::slice::from_ref(c),
+            Layout::Single(c) => std::slice::from_ref(c.as_ref()),
             Layout::Row(cs) | Layout::Grid { charts: cs, .. } => cs,
         }
     }
@@ -227,7 +227,7 @@ fn nice_ticks((lo, hi): (f64, f64), max: usize) -> Vec<f64> {
         .map(|i| [1.0, 2.0, 5.0][i % 3] * magnitude * 10f64.powi((i / 3) as i32))
         .find(|&step| {
             let (a, b) = ticks_at(step);
-            b - a + 1 <= max as i64 + 1
+            b - a <= max as i64
         })
         .unwrap_or(10.0 * raw);
     let (first, last) = ticks_at(step);

@@ -854,7 +854,13 @@ fn secondary_axis_shows_the_mapped_scale() {
     let dir = TestDir::new("secondary");
     let s = Series::new("", vec![1.08, 1.1, 1.15], vec![1.0, 1.1, 1.2]);
     let axes = Axes::new("", "ω", "ẋ₁").with_x_secondary("v (km/h)", 227.9, 0.0);
-    let w = bifurcation(&dir.stem("b"), &[s.clone()], &axes, FigureSize::default()).unwrap();
+    let w = bifurcation(
+        &dir.stem("b"),
+        std::slice::from_ref(&s),
+        &axes,
+        FigureSize::default(),
+    )
+    .unwrap();
     let texts = svg_texts(&w.svg);
     assert!(texts.iter().any(|t| t == "v (km/h)"), "{texts:?}");
     let numbers = svg_numbers(&w.svg);

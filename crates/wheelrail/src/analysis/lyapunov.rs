@@ -42,7 +42,7 @@ pub struct LyapunovEstimate {
     pub second_half: f64,
     /// Time averaged over.
     pub time: f64,
-    /// The estimate with its error evidence, for [`crate::analysis::classify`].
+    /// The estimate with its error evidence, for [`crate::analysis::classify`](mod@crate::analysis::classify).
     pub evidence: ExponentEvidence,
 }
 

@@ -267,7 +267,7 @@ pub fn run_sweep(
 
 /// What a sweep point shows, for grouping consecutive points into regimes: the q = p/n of
 /// the periodicity test, aperiodic, or failed. (Telling quasi-periodic from chaotic motion
-/// needs a Lyapunov exponent, see [`crate::analysis::classify`].)
+/// needs a Lyapunov exponent, see [`crate::analysis::classify`](mod@crate::analysis::classify).)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "label", rename_all = "kebab-case")]
 pub enum PointLabel {

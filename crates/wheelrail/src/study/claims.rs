@@ -49,7 +49,7 @@ pub enum ClaimedState {
 
 impl ClaimedState {
     /// Whether a motion of class `class` is this state. The class comes from the one rule
-    /// of [`crate::analysis::classify`].
+    /// of [`crate::analysis::classify`](mod@crate::analysis::classify).
     ///
     /// ```
     /// use wheelrail::analysis::MotionClass;
@@ -265,7 +265,7 @@ pub struct Claim {
     /// The paper's words, shortened.
     pub statement: String,
     /// A part of the claim this program does not measure (e.g. the number of tori); such a
-    /// claim is never judged reproduced, see [`crate::study::judge`].
+    /// claim is never judged reproduced, see [`crate::study::judge`](mod@crate::study::judge).
     pub unmeasured: Option<String>,
 }
 

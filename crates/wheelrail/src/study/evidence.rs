@@ -56,7 +56,7 @@ pub struct CaseMeasure {
 }
 
 impl CaseMeasure {
-    /// The motion class by the one rule of [`crate::analysis::classify`]; the error of the
+    /// The motion class by the one rule of [`crate::analysis::classify`](mod@crate::analysis::classify); the error of the
     /// Lyapunov estimate when it failed for an aperiodic motion.
     pub fn class(&self) -> Result<MotionClass, IntegrationError> {
         match &self.lyapunov {
@@ -166,7 +166,7 @@ pub struct LocatedBifurcation {
 }
 
 /// The bifurcation points continuation located over a parameter interval. When a claim's
-/// evidence holds this, the judge prefers it to the sweep (see [`crate::study::judge`]).
+/// evidence holds this, the judge prefers it to the sweep (see [`crate::study::judge`](mod@crate::study::judge)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ContinuationEvidence {
     /// The interval continued.

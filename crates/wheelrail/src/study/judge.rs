@@ -2,7 +2,7 @@
 //! stated once in [`Rules`] and below.
 //!
 //! **Labels.** A motion is periodic, quasi-periodic, chaotic or not settled by the one rule
-//! of [`crate::analysis::classify`]. A sweep is read as [`bands`]: runs of consecutive
+//! of [`crate::analysis::classify`](mod@crate::analysis::classify). A sweep is read as [`bands`]: runs of consecutive
 //! points with the same q; an aperiodic band takes the class of its probe.
 //!
 //! **Verdicts** (the same bound for every claim):

@@ -1,6 +1,6 @@
 //! The paper study: the claims of section 5 of Jin, Li & Zhang as data
 //! ([`paper_claims`]), the runs that gather their evidence ([`run_study`]), a pure judge
-//! from a claim and its evidence to a verdict ([`judge`], rules in [`judge`](mod@judge)),
+//! from a claim and its evidence to a verdict ([`judge()`], rules in [`judge`](mod@judge)),
 //! and a Markdown renderer of the result ([`render_markdown`]).
 //!
 //! Inputs and outputs are plain serialisable data: [`StudyOptions`] in, a [`StudyReport`]

@@ -251,6 +251,8 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
     let name = if run.name.starts_with("probe-") {
         "Probe".to_string()
+    } else if run.name == "coexistence-confirmed" {
+        "Second motion".to_string()
     } else {
         run.name.replace("fig", "Fig ")
     };

@@ -66,9 +66,23 @@ pub(crate) struct Chart {
     pub branches: Vec<CleanBranch>,
 }
 
-/// A scatter of at most this many points is drawn with large markers (see the render
-/// rule) and gets a wider margin.
+/// A scatter of at most this many distinct points is drawn with large markers (see the
+/// render rule) and gets a wider margin.
 pub(crate) const SPARSE_POINTS: usize = 64;
+
+/// The number of distinct cells of a 1000 × 1000 grid over the ranges that the points fall
+/// in: a periodic orbit's section repeats a few points (up to rounding) many times.
+fn distinct_cells(
+    points: impl Iterator<Item = (f64, f64)>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> usize {
+    let cell = |v: f64, r: (f64, f64)| ((v - r.0) / (r.1 - r.0) * 1000.0).floor() as i64;
+    let mut cells: Vec<(i64, i64)> = points.map(|p| (cell(p.0, xr), cell(p.1, yr))).collect();
+    cells.sort_unstable();
+    cells.dedup();
+    cells.len()
+}
 
 /// Relative span below which data count as one value (guards plotters' tick
 /// computation against ranges lost in rounding).
@@ -120,13 +134,13 @@ fn amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> 
 }
 
 /// Vertical range of a logarithmic spectrum, in decades: the data's span with a margin of
-/// a fifth of a decade below and a decade above (room for the peak labels).
+/// a fifth of a decade below and a fifth of the span (at least a decade) above (room for the peak labels).
 fn log_amplitude_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = finite_min_max(values)?;
     if hi - lo < 1e-9 {
         return Some((lo - 1.0, hi + 1.0));
     }
-    Some((lo - 0.2, hi + 1.0))
+    Some((lo - 0.2, hi + (0.2 * (hi - lo)).max(1.0)))
 }
 
 fn finite_min_max(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
@@ -355,7 +369,8 @@ pub(crate) fn prepare(
 
     // A few large markers (a periodic orbit's section points) need more room than the 5 %
     // margin to stay off the frame: widen automatic ranges of such a scatter to 12 %.
-    let sparse = kind == Kind::Scatter && points().count() <= SPARSE_POINTS;
+    let sparse =
+        kind == Kind::Scatter && distinct_cells(points(), x_range, y_range) <= SPARSE_POINTS;
     let widen = |r: (f64, f64), given: bool| {
         if sparse && !given {
             let pad = (r.1 - r.0) * (0.12 - 0.05) / 1.1;

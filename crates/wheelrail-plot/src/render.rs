@@ -394,7 +394,7 @@ fn draw_chart<DB: DrawingBackend>(
     for v in &y_ticks {
         y_tick_width = y_tick_width.max(text_width(&yf.format(*v))?);
     }
-    // As many x ticks as fit: each label and a gap of 8 pt within its share of the width.
+    // As many x ticks as fit: each label and a gap of 8 pt within the spacing of the ticks.
     let plot_width = f64::from(w) - f64::from(y_tick_width) - (pt::LABEL + 21.0) * k;
     let mut x_ticks = nice_ticks(c.x_range, nx);
     let mut xf = TickFormat::new(&x_ticks, c.x_range);
@@ -405,7 +405,11 @@ fn draw_chart<DB: DrawingBackend>(
         for v in &x_ticks {
             widest = widest.max(text_width(&xf.format(*v))?);
         }
-        let share = plot_width / x_ticks.len().max(1) as f64;
+        let step = match x_ticks.as_slice() {
+            [a, b, ..] => b - a,
+            _ => c.x_range.1 - c.x_range.0,
+        };
+        let share = plot_width * step / (c.x_range.1 - c.x_range.0);
         if f64::from(widest) + 8.0 * k <= share {
             break;
         }

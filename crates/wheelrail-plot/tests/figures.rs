@@ -970,7 +970,18 @@ fn svg_elements(svg: &str, tag: &str, names: &[&str]) -> Vec<Vec<f64>> {
 #[test]
 fn sparse_markers_stay_off_the_frame() {
     let dir = TestDir::new("padding");
-    let two = Series::new("", vec![0.0975, 0.133], vec![-0.2, 0.21]);
+    // Two points, each repeated 200 times up to rounding (a 2/2 orbit's section).
+    let (x, y): (Vec<f64>, Vec<f64>) = (0..400)
+        .map(|i| {
+            let e = 1e-12 * i as f64;
+            if i % 2 == 0 {
+                (0.0975 + e, -0.2)
+            } else {
+                (0.133, 0.21 - e)
+            }
+        })
+        .unzip();
+    let two = Series::new("", x, y);
     let w = poincare(
         &dir.stem("p"),
         &[two],
@@ -992,7 +1003,7 @@ fn sparse_markers_stay_off_the_frame() {
         .max_by(|a, b| (a[2] * a[3]).total_cmp(&(b[2] * b[3])))
         .unwrap();
     let circles = svg_elements(&svg, "circle", &["cx", "cy", "r"]);
-    assert_eq!(circles.len(), 2, "{circles:?}");
+    assert!(!circles.is_empty() && circles.len() <= 4, "{circles:?}");
     for c in circles {
         let (x, y, r) = (c[0], c[1], c[2]);
         assert!(

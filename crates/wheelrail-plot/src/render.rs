@@ -286,8 +286,10 @@ fn decimals_for(v: f64, max: usize) -> usize {
 
 impl TickFormat {
     fn new(ticks: &[f64], range: (f64, f64)) -> Self {
+        // A single tick is written with the decimals of its own value.
         let step = match ticks {
             [a, b, ..] => (b - a).abs(),
+            [v] if *v != 0.0 => 10f64.powi(-(decimals_for(*v, 6) as i32)),
             _ => (range.1 - range.0).abs(),
         };
         let mag = ticks.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -394,26 +396,39 @@ fn draw_chart<DB: DrawingBackend>(
     for v in &y_ticks {
         y_tick_width = y_tick_width.max(text_width(&yf.format(*v))?);
     }
-    // As many x ticks as fit: each label and a gap of 8 pt within the spacing of the ticks.
+    // As many x ticks as fit (each label and a gap of 5 pt within the spacing of the ticks),
+    // but two at least where the range holds two: the finest fitting set, else the coarsest
+    // set of two or more.
     let plot_width = f64::from(w) - f64::from(y_tick_width) - (pt::LABEL + 21.0) * k;
-    let mut x_ticks = nice_ticks(c.x_range, nx);
-    let mut xf = TickFormat::new(&x_ticks, c.x_range);
-    for max in (2..=nx).rev() {
-        x_ticks = nice_ticks(c.x_range, max);
-        xf = TickFormat::new(&x_ticks, c.x_range);
+    let mut fitting = None;
+    let mut coarsest_two = None;
+    for max in (1..=nx).rev() {
+        let ticks = nice_ticks(c.x_range, max);
+        let format = TickFormat::new(&ticks, c.x_range);
         let mut widest = 0;
-        for v in &x_ticks {
-            widest = widest.max(text_width(&xf.format(*v))?);
+        for v in &ticks {
+            widest = widest.max(text_width(&format.format(*v))?);
         }
-        let step = match x_ticks.as_slice() {
+        let step = match ticks.as_slice() {
             [a, b, ..] => b - a,
             _ => c.x_range.1 - c.x_range.0,
         };
-        let share = plot_width * step / (c.x_range.1 - c.x_range.0);
-        if f64::from(widest) + 8.0 * k <= share {
-            break;
+        let spacing = plot_width * step / (c.x_range.1 - c.x_range.0);
+        let fits = f64::from(widest) + 5.0 * k <= spacing;
+        if ticks.len() >= 2 {
+            if fits && fitting.is_none() {
+                fitting = Some((ticks.clone(), format));
+            }
+            coarsest_two = Some((ticks, format));
+        } else if fitting.is_none() && coarsest_two.is_none() && max == 1 {
+            fitting = Some((ticks, format));
         }
     }
+    let (x_ticks, xf) = fitting.or(coarsest_two).unwrap_or_else(|| {
+        let t = nice_ticks(c.x_range, nx);
+        let f = TickFormat::new(&t, c.x_range);
+        (t, f)
+    });
 
     // The secondary scale's ticks along the top, in primary coordinates.
     let secondary = c.secondary.as_ref().map(|sec| {

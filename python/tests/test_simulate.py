@@ -110,8 +110,13 @@ def test_settle_ends_the_transient_early():
 def test_arrays_have_the_documented_shapes_and_dtypes():
     sim = wr.simulate(transient=100, record=10, lyapunov=True)
     assert sim.impacts.columns == wr.SECTION_COLUMNS == ("t", "phase", "x1", "v1", "x2", "v2")
-    for t in (sim.impacts, sim.section, sim.strobe, sim.timeseries):
+    for t in (sim.impacts, sim.section, sim.strobe):
         assert t.array.dtype == np.float64 and t.array.ndim == 2 and t.shape[1] == 6
+    assert sim.timeseries.columns == wr.TIMESERIES_COLUMNS == wr.SECTION_COLUMNS + ("contact",)
+    assert sim.timeseries.array.dtype == np.float64 and sim.timeseries.shape[1] == 7
+    # The contact flag is 0 or 1, and the motion spends part of its time in contact.
+    contact = sim.timeseries["contact"]
+    assert set(np.unique(contact)) <= {0.0, 1.0} and 0 < contact.mean() < 1
     # Strobe: one point per forcing period over the window (the end point is included when
     # the rounded end time reaches it).
     assert len(sim.strobe) in (10, 11)
@@ -127,7 +132,7 @@ def test_arrays_have_the_documented_shapes_and_dtypes():
     assert (sim.impacts["v1"] > 0).all()
     assert isinstance(sim.motion, wr.Motion) and isinstance(sim.lyapunov, wr.LyapunovEstimate)
     df = sim.to_dataframe()
-    assert list(df.columns) == list(wr.SECTION_COLUMNS) and len(df) == len(sim.timeseries)
+    assert list(df.columns) == list(wr.TIMESERIES_COLUMNS) and len(df) == len(sim.timeseries)
     assert "q = " in repr(sim)
 
 

@@ -17,11 +17,15 @@ __all__ = [
     "Motion",
     "LyapunovEstimate",
     "SECTION_COLUMNS",
+    "TIMESERIES_COLUMNS",
     "SPECTRUM_COLUMNS",
 ]
 
 #: Columns of impacts, section points, stroboscopic points and time series (the CSV files').
 SECTION_COLUMNS = ("t", "phase", "x1", "v1", "x2", "v2")
+#: Columns of :attr:`Simulation.timeseries`: the section columns and ``contact`` (1 in
+#: contact with the rail, 0 free), as ``timeseries.csv``.
+TIMESERIES_COLUMNS = SECTION_COLUMNS + ("contact",)
 #: Columns of the amplitude spectra: angular frequency and one spectrum per coordinate.
 SPECTRUM_COLUMNS = ("omega", "x1", "v1", "x2", "v2")
 _PEAK_COLUMNS = ("omega", "amplitude")
@@ -113,7 +117,8 @@ class Simulation:
       x1' > 0) in the recorded window, the state at the rail before any reset;
     - ``section``: the same columns for the chosen section (impact, strobe or plane);
     - ``strobe``: stroboscopic points (one per forcing period, used for q = p/n);
-    - ``timeseries``: samples every ``dt`` over the recorded window;
+    - ``timeseries``: ``t, phase, x1, v1, x2, v2, contact`` sampled every ``dt`` over the
+      recorded window (``contact`` is 1 in contact with the rail, 0 free);
     - ``spectrum``: ``omega, x1, v1, x2, v2`` one-sided amplitude spectra (Hann window; a
       sinusoid A sin(w t) gives a peak of height A at w), or ``None`` with < 8 samples;
     - ``peaks``: ``omega, amplitude`` of the x1 spectrum's peaks;
@@ -139,7 +144,7 @@ class Simulation:
         self.impacts = Table(raw["impacts"], SECTION_COLUMNS)
         self.section = Table(raw["section"], SECTION_COLUMNS)
         self.strobe = Table(raw["strobe"], SECTION_COLUMNS)
-        self.timeseries = Table(raw["timeseries"], SECTION_COLUMNS)
+        self.timeseries = Table(raw["timeseries"], TIMESERIES_COLUMNS)
         self.dt: float = raw["dt"]
         self.stats: Dict[str, int] = dict(raw["stats"])
         self.periodicity: Dict[str, Any] = dict(raw["periodicity"])

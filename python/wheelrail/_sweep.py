@@ -39,7 +39,8 @@ class Sweep:
     - ``param``, ``values`` (``(points,)`` float64, in run order), ``direction``
       (``independent``, ``up`` or ``down``), ``ordinate``;
     - ``points``: :class:`Table` ``value, t, phase, x1, v1, x2, v2``, one row per recorded
-      section point, and ``point_index`` (the index in ``values`` of each row);
+      section point, and ``point_index`` (the index in ``values`` of each row); the first
+      column is always ``value`` here, where ``sweep.csv`` names it after the parameter;
     - ``summary``: :class:`Table` of :data:`SUMMARY_COLUMNS`, one row per value;
     - ``label`` (``periodic``, ``aperiodic`` or ``failed``), ``q`` (``"p/n"``,
       ``"aperiodic"`` or ``"failed"``): string arrays, one per value; ``motion``: a

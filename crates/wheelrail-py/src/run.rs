@@ -209,7 +209,11 @@ fn simulated_dict<'py>(
             py,
             out.samples
                 .iter()
-                .map(|(t, y)| [*t, phase(*t), y[0], y[1], y[2], y[3]]),
+                .zip(&out.sample_modes)
+                .map(|((t, y), m)| {
+                    let contact = f64::from(u8::from(*m == wheelrail::ContactMode::Contact));
+                    [*t, phase(*t), y[0], y[1], y[2], y[3], contact]
+                }),
         ),
     )?;
     d.set_item("dt", dt)?;

@@ -214,7 +214,7 @@ fn results_dict<'py>(
                     finals.extend_from_slice(&[f64::NAN; 4]);
                     labels.append("failed")?;
                     qs.append("failed")?;
-                    errors.append(e.as_str())?;
+                    errors.append(e.to_string())?;
                     motions.append(py.None())?;
                     steps.push(f64::NAN);
                 }

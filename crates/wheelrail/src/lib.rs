@@ -43,6 +43,7 @@ pub mod reference;
 pub mod run;
 pub mod section;
 pub mod stability;
+pub mod study;
 pub mod system;
 pub mod tangent;
 

@@ -7,6 +7,7 @@ pub mod periodicity;
 pub mod run_summary;
 pub mod settling;
 pub mod spectrum;
+pub mod state_spectra;
 pub mod sweep;
 pub mod zero_one;
 

@@ -99,7 +99,7 @@ fn weighted_sum<const N: usize, const K: usize>(w: &[f64], k: &[[f64; N]; K], n:
 /// `n_err` components (see [`error_norm_sq`]).
 #[inline(always)]
 fn error_sq<const N: usize, const K: usize>(
-    w: &[f64; K],
+    w: &[f64],
     k: &[[f64; N]; K],
     h: f64,
     y0: &[f64; N],
@@ -133,6 +133,12 @@ macro_rules! stages {
     };
 }
 
+/// States up to this size keep the stages of a step in a local array (registers, see
+/// [`stages!`]); larger ones (a tangent state: 24 components for the wheel-rail model)
+/// write them in place in the work space, since copying a dozen stages of that size in and
+/// out of a local array at every step costs more than it saves.
+const LOCAL_STAGES_MAX: usize = 8;
+
 /// Attempts one step; fills `work.y1` and `work.k` and returns the square of the scaled
 /// error norm and the number of vector-field evaluations spent. `work.k[0]` must hold
 /// `f(t, y)`.
@@ -149,51 +155,53 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     work: &mut Work<N>,
 ) -> (f64, u64) {
     let n_err = sys.error_components();
-    match method {
+    // Stage storage: local for small states, the work space itself for large ones. N is a
+    // constant, so the choice is made at compile time.
+    let mut local = [[0.0; N]; 16];
+    let k: &mut [[f64; N]; 16] = if N <= LOCAL_STAGES_MAX {
+        local[0] = work.k[0];
+        &mut local
+    } else {
+        &mut work.k
+    };
+    let (err_sq, evals, stages) = match method {
         Method::Dp5 => {
-            let mut k = [work.k[0]; 7];
-            stages!(sys, mode, DP5, t, y, h, k; 1 2 3 4 5);
+            stages!(sys, mode, DP5, t, y, h, (*k); 1 2 3 4 5);
             // First same as last: row 6 of `a` is `b`, so the input of stage 6 is y1.
-            let y1 = combine(y, h, &DP5.b[..6], &k);
+            let y1 = combine(y, h, &DP5.b[..6], k);
             sys.rhs(mode, t + h, &y1, &mut k[6]);
-            let err_sq = error_sq(&DP5_ERROR, &k, h, y, &y1, tol, n_err);
+            let err_sq = error_sq(&DP5_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            work.k[..7].copy_from_slice(&k);
-            (err_sq, 6)
+            (err_sq, 6, 7)
         }
         Method::Tsit5 => {
-            let mut k = [work.k[0]; 7];
-            stages!(sys, mode, TSIT5, t, y, h, k; 1 2 3 4 5);
+            stages!(sys, mode, TSIT5, t, y, h, (*k); 1 2 3 4 5);
             // First same as last, as for DP5.
-            let y1 = combine(y, h, &TSIT5.b[..6], &k);
+            let y1 = combine(y, h, &TSIT5.b[..6], k);
             sys.rhs(mode, t + h, &y1, &mut k[6]);
-            let err_sq = error_sq(&TSIT5_ERROR, &k, h, y, &y1, tol, n_err);
+            let err_sq = error_sq(&TSIT5_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            work.k[..7].copy_from_slice(&k);
-            (err_sq, 6)
+            (err_sq, 6, 7)
         }
         Method::Vern6 => {
-            let mut k = [work.k[0]; 9];
-            stages!(sys, mode, VERN6, t, y, h, k; 1 2 3 4 5 6 7);
+            stages!(sys, mode, VERN6, t, y, h, (*k); 1 2 3 4 5 6 7);
             // First same as last: row 8 of `a` is `b`.
-            let y1 = combine(y, h, &VERN6.b[..8], &k);
+            let y1 = combine(y, h, &VERN6.b[..8], k);
             sys.rhs(mode, t + h, &y1, &mut k[8]);
-            let err_sq = error_sq(&VERN6_ERROR, &k, h, y, &y1, tol, n_err);
+            let err_sq = error_sq(&VERN6_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            work.k[..9].copy_from_slice(&k);
-            (err_sq, 8)
+            (err_sq, 8, 9)
         }
         Method::Dop853 => {
-            let mut k = [work.k[0]; 12];
-            stages!(sys, mode, DOP853, t, y, h, k; 1 2 3 4 5 6 7 8 9 10 11);
-            let y1 = combine(y, h, &DOP853.b, &k);
+            stages!(sys, mode, DOP853, t, y, h, (*k); 1 2 3 4 5 6 7 8 9 10 11);
+            let y1 = combine(y, h, &DOP853.b, k);
             // Hairer's combined estimate |h| err5² / sqrt(err5² + 0.01 err3²) (scaled RMS),
             // squared.
             let (mut e5, mut e3) = (0.0, 0.0);
             for n in 0..n_err {
                 let sc = tol.atol + tol.rtol * y[n].abs().max(y1[n].abs());
-                let s5 = weighted_sum(&DOP853_E5, &k, n) / sc;
-                let s3 = weighted_sum(&DOP853_E3, &k, n) / sc;
+                let s5 = weighted_sum(&DOP853_E5, k, n) / sc;
+                let s3 = weighted_sum(&DOP853_E3, k, n) / sc;
                 e5 += s5 * s5;
                 e3 += s3 * s3;
             }
@@ -204,19 +212,17 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
                 0.0
             };
             work.y1 = y1;
-            work.k[..12].copy_from_slice(&k);
-            (err_sq, 11)
+            (err_sq, 11, 12)
         }
         Method::Rk4 => {
             // One full step.
-            let mut full = [work.k[0]; 4];
+            let mut full = [k[0]; 4];
             stages!(sys, mode, RK4, t, y, h, full; 1 2 3);
             let w = combine(y, h, &RK4.b, &full);
-            // Two half steps; the first keeps its stages in `work.k`.
+            // Two half steps; the first keeps its stages in the storage (0..4).
             let hh = 0.5 * h;
-            let mut first = [work.k[0]; 4];
-            stages!(sys, mode, RK4, t, y, hh, first; 1 2 3);
-            let y_half = combine(y, hh, &RK4.b, &first);
+            stages!(sys, mode, RK4, t, y, hh, (*k); 1 2 3);
+            let y_half = combine(y, hh, &RK4.b, k);
             let mut second = [[0.0; N]; 4];
             sys.rhs(mode, t + hh, &y_half, &mut second[0]);
             stages!(sys, mode, RK4, t + hh, &y_half, hh, second; 1 2 3);
@@ -225,13 +231,16 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             for n in 0..N {
                 e[n] = (y1[n] - w[n]) / 15.0;
             }
-            work.k[..4].copy_from_slice(&first);
             work.y_half = y_half;
             work.f_half = second[0];
             work.y1 = y1;
-            (error_norm_sq(&e, y, &y1, tol, n_err), 10)
+            (error_norm_sq(&e, y, &y1, tol, n_err), 10, 4)
         }
+    };
+    if N <= LOCAL_STAGES_MAX {
+        work.k[..stages].copy_from_slice(&local[..stages]);
     }
+    (err_sq, evals)
 }
 
 /// Completes an accepted step: `work.f1 = f(t + h, y1)`. Returns the evaluations spent.

@@ -1,9 +1,16 @@
 #!/usr/bin/env python3
-"""Fig 9 sweep (omega 1.08..1.15, continuation up and down, 300 transient + 150 recorded
-periods, as `reproduce` runs it) with and without early exit on settled motion (`--settle`):
-wall times, the transient periods used, and whether every point gets the same q = p/n.
+"""A sweep with and without early exit on settled motion (`--settle`): wall times, the
+transient periods used, and whether every point gets the same label (label, p, n).
 
-Usage: python3 scripts/compare_settle.py [--points 351] [--threads 2] [--binary PATH]
+The default is the Fig 9 sweep as `reproduce` runs it: omega 1.08..1.15, continuation up
+and down (`--follow both --blocks 1`), 300 transient + 150 recorded periods. With
+`--independent` every point starts from rest instead (the 1000-point benchmark sweep is
+`--independent --points 1000 --transient 500 --record 100`). The two runs alternate
+`--repeat` times (full, settle, full, ...) so that both see the same load on a shared
+machine; the best time of each is reported, and the labels of the last pair compared.
+
+Usage: python3 scripts/compare_settle.py [--points 351] [--threads 2] [--repeat 1]
+       [--independent] [--transient 300] [--record 150] [--settle-args '...'] [--binary PATH]
 Needs a release build: cargo build --release -p wheelrail-cli. Standard library only.
 """
 import argparse
@@ -16,17 +23,19 @@ import tempfile
 import time
 
 
-def sweep(binary, out, points, threads, extra):
-    cmd = [binary, "sweep", "--param", "omega", "--from", "1.08", "--to", "1.15",
-           "--points", str(points), "--follow", "both", "--blocks", "1",
-           "--transient", "300", "--record", "150", "--threads", str(threads),
-           "--out", out] + extra
+def sweep(a, out, extra):
+    follow = [] if a.independent else ["--follow", "both", "--blocks", "1"]
+    cmd = [a.binary, "sweep", "--param", "omega", "--from", "1.08", "--to", "1.15",
+           "--points", str(a.points), *follow,
+           "--transient", str(a.transient), "--record", str(a.record),
+           "--threads", str(a.threads), "--out", out] + extra
     start = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     elapsed = time.perf_counter() - start
     rows = {}
     used = 0
-    for direction in ("up", "down"):
+    dirs = ["."] if a.independent else ["up", "down"]
+    for direction in dirs:
         with open(os.path.join(out, direction, "summary.csv")) as f:
             for r in csv.DictReader(f):
                 rows[(direction, r["value"])] = (r["label"], r["p"], r["n"])
@@ -38,23 +47,35 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=int, default=351)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=1, help="alternating pairs of runs")
+    ap.add_argument("--independent", action="store_true", help="every point from rest")
+    ap.add_argument("--transient", type=int, default=300)
+    ap.add_argument("--record", type=int, default=150)
     ap.add_argument("--settle-args", default="", help="extra options, e.g. '--settle-min 200'")
     ap.add_argument("--binary", default=os.path.join(os.path.dirname(__file__), "..",
                                                    "target", "release", "wheelrail"))
     a = ap.parse_args()
     if not os.path.exists(a.binary):
         sys.exit(f"no wheelrail binary at {a.binary}; run `cargo build --release -p wheelrail-cli`")
+    times_full, times_early = [], []
     with tempfile.TemporaryDirectory() as d:
-        t_full, full, used_full = sweep(a.binary, os.path.join(d, "full"), a.points, a.threads, [])
-        t_early, early, used_early = sweep(a.binary, os.path.join(d, "early"), a.points,
-                                           a.threads, ["--settle"] + a.settle_args.split())
+        for i in range(a.repeat):
+            t_full, full, used_full = sweep(a, os.path.join(d, f"full{i}"), [])
+            t_early, early, used_early = sweep(a, os.path.join(d, f"early{i}"),
+                                               ["--settle"] + a.settle_args.split())
+            times_full.append(t_full)
+            times_early.append(t_early)
+    t_full, t_early = min(times_full), min(times_early)
     differ = sorted(k for k in full if full[k] != early.get(k))
     n = len(full)
-    print(f"Fig 9 sweep, {a.points} points up and down ({n} runs), 300 + 150 periods, "
-          f"{a.threads} threads")
-    print(f"full transient:  {t_full:7.2f} s, {used_full} transient periods")
+    mode = "independent" if a.independent else "continuation up and down"
+    print(f"omega sweep 1.08..1.15, {a.points} points, {mode} ({n} runs), "
+          f"{a.transient} + {a.record} periods, {a.threads} threads, best of {a.repeat}")
+    print(f"full transient:  {t_full:7.2f} s, {used_full} transient periods "
+          f"(all: {' '.join(f'{t:.2f}' for t in times_full)})")
     print(f"--settle:        {t_early:7.2f} s, {used_early} transient periods "
-          f"({100 * used_early / max(used_full, 1):.0f} %), time {100 * t_early / t_full:.0f} %")
+          f"({100 * used_early / max(used_full, 1):.0f} %), time {100 * t_early / t_full:.0f} % "
+          f"(all: {' '.join(f'{t:.2f}' for t in times_early)})")
     print(f"labels (label, p, n) differing: {len(differ)} of {n}")
     for k in differ:
         print(f"  {k[0]} omega = {k[1]}: full {full[k]}, settle {early[k]}")

@@ -58,15 +58,53 @@ use crate::system::{CrossingAction, CrossingDirection, Forced, PiecewiseSmooth};
 /// # }
 /// impl TangentDim<2, 8> for MyOscillator {}
 /// ```
-pub trait TangentDim<const N: usize, const M: usize>: PiecewiseSmooth<N> {}
+pub trait TangentDim<const N: usize, const M: usize>: PiecewiseSmooth<N> {
+    /// Whether the trace of `∂f/∂y` is constant within each mode (independent of t and y),
+    /// as it is for every system here: damping terms linear in the velocities. The
+    /// [`TangentRecorder`] then integrates it exactly from one evaluation per segment
+    /// instead of a five-point Gauss rule on the dense output, so that a tangent run builds
+    /// the dense output only where a crossing needs it. False unless a system states it.
+    const MODE_CONSTANT_TRACE: bool = false;
 
-impl TangentDim<4, 24> for crate::model::WheelRail {}
-impl TangentDim<2, 8> for crate::reference::ImpactOscillator {}
-impl TangentDim<2, 8> for crate::reference::BouncingBall {}
-impl TangentDim<2, 8> for crate::reference::Duffing {}
-impl TangentDim<2, 8> for crate::reference::HarmonicOscillator {}
-impl TangentDim<2, 8> for crate::reference::FreeFall {}
-impl TangentDim<3, 15> for crate::reference::Lorenz {}
+    /// Rows of `∂f/∂y` that are a unit vector whatever the mode and state: `(i, j)` when
+    /// `f_i = y_j` (a position's rate is its velocity, in a mechanical system written in
+    /// first order). The tangent vector field copies component j of each column for row i
+    /// instead of a dot product with the row (the same number: the other terms are exact
+    /// zeros). Empty unless a system states it.
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[];
+}
+
+// tr ∂f/∂y per system: −2ζ(1 + μc3 H) − 2ζ(1 + μc2)/μm (wheel-rail), −c (impact
+// oscillator), 0 (harmonic oscillator, bouncing ball, free fall), −δ (Duffing),
+// −(σ + 1 + β) (Lorenz).
+// Kinematic rows: x1' = v1 and x2' = v2 (wheel-rail), x' = v (the oscillators).
+impl TangentDim<4, 24> for crate::model::WheelRail {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1), (2, 3)];
+}
+impl TangentDim<2, 8> for crate::reference::ImpactOscillator {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1)];
+}
+impl TangentDim<2, 8> for crate::reference::BouncingBall {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1)];
+}
+impl TangentDim<2, 8> for crate::reference::Duffing {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1)];
+}
+impl TangentDim<2, 8> for crate::reference::HarmonicOscillator {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1)];
+}
+impl TangentDim<2, 8> for crate::reference::FreeFall {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1)];
+}
+impl TangentDim<3, 15> for crate::reference::Lorenz {
+    const MODE_CONSTANT_TRACE: bool = true;
+}
 
 /// Which components of the tangent state enter the local error estimate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -253,14 +291,33 @@ impl<S: TangentDim<N, M>, const N: usize, const M: usize> PiecewiseSmooth<M>
         dz[..N].copy_from_slice(&f);
         let mut jac = [[0.0; N]; N];
         self.base.jacobian(mode, t, &y, &mut jac);
+        // Row i of J z_c is a copy of z_c[j] for a kinematic row (i, j), else the dot product
+        // summed over j in increasing order from 0: bit for bit the full product.
+        let kinematic: [Option<usize>; N] = std::array::from_fn(|i| {
+            S::KINEMATIC_ROWS
+                .iter()
+                .find(|(r, _)| *r == i)
+                .map(|(_, j)| *j)
+        });
         for c in 0..=N {
             let col = N + c * N;
+            let zc: [f64; N] = std::array::from_fn(|j| z[col + j]);
+            // An undriven sensitivity column that is zero stays zero (J·0 = 0): skip it.
+            if c == N && self.sensitivity.is_none() && zc.iter().all(|v| *v == 0.0) {
+                dz[col..col + N].fill(0.0);
+                continue;
+            }
             for i in 0..N {
-                let mut s = 0.0;
-                for j in 0..N {
-                    s += jac[i][j] * z[col + j];
-                }
-                dz[col + i] = s;
+                dz[col + i] = match kinematic[i] {
+                    Some(j) => zc[j],
+                    None => {
+                        let mut s = 0.0;
+                        for j in 0..N {
+                            s += jac[i][j] * zc[j];
+                        }
+                        s
+                    }
+                };
             }
         }
         if let Some(sens) = self.sensitivity {

@@ -163,13 +163,20 @@ impl<S: TangentDim<N, M>, const N: usize, const M: usize> Observer<M, S::Mode>
     fn on_segment(&mut self, seg: &Segment<'_, M, S::Mode>) {
         let (a, b) = (seg.t_start, seg.t_end);
         if b > a {
-            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-            let mut s = 0.0;
-            for (x, w) in GAUSS5 {
-                let t = mid + half * x;
-                s += w * self.trace(seg.mode, t, &state(&seg.dense.state(t)));
+            if S::MODE_CONSTANT_TRACE {
+                // Exact; and the state at the segment's start is the step's (or a
+                // crossing's), so no dense output is built for it.
+                self.trace_integral +=
+                    (b - a) * self.trace(seg.mode, a, &state(&seg.dense.state(a)));
+            } else {
+                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+                let mut s = 0.0;
+                for (x, w) in GAUSS5 {
+                    let t = mid + half * x;
+                    s += w * self.trace(seg.mode, t, &state(&seg.dense.state(t)));
+                }
+                self.trace_integral += half * s;
             }
-            self.trace_integral += half * s;
             if self.scan_extrema {
                 self.scan(seg);
             }

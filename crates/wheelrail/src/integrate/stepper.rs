@@ -155,44 +155,52 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
     work: &mut Work<N>,
 ) -> (f64, u64) {
     let n_err = sys.error_components();
-    // Stage storage: local for small states, the work space itself for large ones. N is a
-    // constant, so the choice is made at compile time.
-    let mut local = [[0.0; N]; 16];
-    let k: &mut [[f64; N]; 16] = if N <= LOCAL_STAGES_MAX {
-        local[0] = work.k[0];
-        &mut local
-    } else {
-        &mut work.k
-    };
-    let (err_sq, evals, stages) = match method {
-        Method::Dp5 => {
+    // Stage storage: a local array of `$len` stages for small states (then copied to the
+    // work space), the work space itself for large ones. N is a constant, so only one
+    // branch is compiled for each system.
+    macro_rules! with_stages {
+        ($len:literal, |$k:ident| $body:expr) => {
+            if N <= LOCAL_STAGES_MAX {
+                let mut local = [work.k[0]; $len];
+                let $k = &mut local;
+                let out = $body;
+                work.k[..$len].copy_from_slice(&local);
+                out
+            } else {
+                let $k = &mut work.k;
+                $body
+            }
+        };
+    }
+    match method {
+        Method::Dp5 => with_stages!(7, |k| {
             stages!(sys, mode, DP5, t, y, h, (*k); 1 2 3 4 5);
             // First same as last: row 6 of `a` is `b`, so the input of stage 6 is y1.
             let y1 = combine(y, h, &DP5.b[..6], k);
             sys.rhs(mode, t + h, &y1, &mut k[6]);
             let err_sq = error_sq(&DP5_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            (err_sq, 6, 7)
-        }
-        Method::Tsit5 => {
+            (err_sq, 6)
+        }),
+        Method::Tsit5 => with_stages!(7, |k| {
             stages!(sys, mode, TSIT5, t, y, h, (*k); 1 2 3 4 5);
             // First same as last, as for DP5.
             let y1 = combine(y, h, &TSIT5.b[..6], k);
             sys.rhs(mode, t + h, &y1, &mut k[6]);
             let err_sq = error_sq(&TSIT5_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            (err_sq, 6, 7)
-        }
-        Method::Vern6 => {
+            (err_sq, 6)
+        }),
+        Method::Vern6 => with_stages!(9, |k| {
             stages!(sys, mode, VERN6, t, y, h, (*k); 1 2 3 4 5 6 7);
             // First same as last: row 8 of `a` is `b`.
             let y1 = combine(y, h, &VERN6.b[..8], k);
             sys.rhs(mode, t + h, &y1, &mut k[8]);
             let err_sq = error_sq(&VERN6_ERROR, k, h, y, &y1, tol, n_err);
             work.y1 = y1;
-            (err_sq, 8, 9)
-        }
-        Method::Dop853 => {
+            (err_sq, 8)
+        }),
+        Method::Dop853 => with_stages!(12, |k| {
             stages!(sys, mode, DOP853, t, y, h, (*k); 1 2 3 4 5 6 7 8 9 10 11);
             let y1 = combine(y, h, &DOP853.b, k);
             // Hairer's combined estimate |h| err5² / sqrt(err5² + 0.01 err3²) (scaled RMS),
@@ -212,17 +220,18 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
                 0.0
             };
             work.y1 = y1;
-            (err_sq, 11, 12)
-        }
+            (err_sq, 11)
+        }),
         Method::Rk4 => {
             // One full step.
-            let mut full = [k[0]; 4];
+            let mut full = [work.k[0]; 4];
             stages!(sys, mode, RK4, t, y, h, full; 1 2 3);
             let w = combine(y, h, &RK4.b, &full);
-            // Two half steps; the first keeps its stages in the storage (0..4).
+            // Two half steps; the first keeps its stages in `work.k`.
             let hh = 0.5 * h;
-            stages!(sys, mode, RK4, t, y, hh, (*k); 1 2 3);
-            let y_half = combine(y, hh, &RK4.b, k);
+            let mut first = [work.k[0]; 4];
+            stages!(sys, mode, RK4, t, y, hh, first; 1 2 3);
+            let y_half = combine(y, hh, &RK4.b, &first);
             let mut second = [[0.0; N]; 4];
             sys.rhs(mode, t + hh, &y_half, &mut second[0]);
             stages!(sys, mode, RK4, t + hh, &y_half, hh, second; 1 2 3);
@@ -231,16 +240,13 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
             for n in 0..N {
                 e[n] = (y1[n] - w[n]) / 15.0;
             }
+            work.k[..4].copy_from_slice(&first);
             work.y_half = y_half;
             work.f_half = second[0];
             work.y1 = y1;
-            (error_norm_sq(&e, y, &y1, tol, n_err), 10, 4)
+            (error_norm_sq(&e, y, &y1, tol, n_err), 10)
         }
-    };
-    if N <= LOCAL_STAGES_MAX {
-        work.k[..stages].copy_from_slice(&local[..stages]);
     }
-    (err_sq, evals)
 }
 
 /// Completes an accepted step: `work.f1 = f(t + h, y1)`. Returns the evaluations spent.

@@ -7,7 +7,8 @@ and down (`--follow both --blocks 1`), 300 transient + 150 recorded periods. Wit
 `--independent` every point starts from rest instead (the 1000-point benchmark sweep is
 `--independent --points 1000 --transient 500 --record 100`). The two runs alternate
 `--repeat` times (full, settle, full, ...) so that both see the same load on a shared
-machine; the best time of each is reported, and the labels of the last pair compared.
+machine; the best wall and CPU (user + system) time of each is reported, and the labels
+of the last pair compared.
 
 Usage: python3 scripts/compare_settle.py [--points 351] [--threads 2] [--repeat 1]
        [--independent] [--transient 300] [--record 150] [--settle-args '...'] [--binary PATH]
@@ -17,6 +18,7 @@ import argparse
 import csv
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -29,9 +31,12 @@ def sweep(a, out, extra):
            "--points", str(a.points), *follow,
            "--transient", str(a.transient), "--record", str(a.record),
            "--threads", str(a.threads), "--out", out] + extra
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     elapsed = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     rows = {}
     used = 0
     dirs = ["."] if a.independent else ["up", "down"]
@@ -40,7 +45,7 @@ def sweep(a, out, extra):
             for r in csv.DictReader(f):
                 rows[(direction, r["value"])] = (r["label"], r["p"], r["n"])
                 used += int(r["transient_used"] or 0)
-    return elapsed, rows, used
+    return elapsed, cpu, rows, used
 
 
 def main():
@@ -57,29 +62,35 @@ def main():
     a = ap.parse_args()
     if not os.path.exists(a.binary):
         sys.exit(f"no wheelrail binary at {a.binary}; run `cargo build --release -p wheelrail-cli`")
-    times_full, times_early = [], []
+    times_full, times_early, cpu_full, cpu_early = [], [], [], []
     with tempfile.TemporaryDirectory() as d:
         for i in range(a.repeat):
-            t_full, full, used_full = sweep(a, os.path.join(d, f"full{i}"), [])
-            t_early, early, used_early = sweep(a, os.path.join(d, f"early{i}"),
-                                               ["--settle"] + a.settle_args.split())
+            t_full, c_full, full, used_full = sweep(a, os.path.join(d, f"full{i}"), [])
+            t_early, c_early, early, used_early = sweep(a, os.path.join(d, f"early{i}"),
+                                                        ["--settle"] + a.settle_args.split())
             times_full.append(t_full)
             times_early.append(t_early)
+            cpu_full.append(c_full)
+            cpu_early.append(c_early)
     t_full, t_early = min(times_full), min(times_early)
+    c_full, c_early = min(cpu_full), min(cpu_early)
     differ = sorted(k for k in full if full[k] != early.get(k))
     n = len(full)
     mode = "independent" if a.independent else "continuation up and down"
     print(f"omega sweep 1.08..1.15, {a.points} points, {mode} ({n} runs), "
           f"{a.transient} + {a.record} periods, {a.threads} threads, best of {a.repeat}")
-    print(f"full transient:  {t_full:7.2f} s, {used_full} transient periods "
-          f"(all: {' '.join(f'{t:.2f}' for t in times_full)})")
-    print(f"--settle:        {t_early:7.2f} s, {used_early} transient periods "
-          f"({100 * used_early / max(used_full, 1):.0f} %), time {100 * t_early / t_full:.0f} % "
-          f"(all: {' '.join(f'{t:.2f}' for t in times_early)})")
+    def times(ts):
+        return " ".join(f"{t:.2f}" for t in ts)
+    print(f"full transient:  wall {t_full:7.2f} s, CPU {c_full:7.2f} s, {used_full} transient "
+          f"periods (wall: {times(times_full)}; CPU: {times(cpu_full)})")
+    print(f"--settle:        wall {t_early:7.2f} s, CPU {c_early:7.2f} s, {used_early} transient "
+          f"periods ({100 * used_early / max(used_full, 1):.0f} %), wall {100 * t_early / t_full:.0f} %, "
+          f"CPU {100 * c_early / c_full:.0f} % (wall: {times(times_early)}; CPU: {times(cpu_early)})")
     print(f"labels (label, p, n) differing: {len(differ)} of {n}")
     for k in differ:
         print(f"  {k[0]} omega = {k[1]}: full {full[k]}, settle {early[k]}")
-    print(json.dumps({"t_full_s": t_full, "t_settle_s": t_early, "runs": n,
+    print(json.dumps({"t_full_s": t_full, "t_settle_s": t_early, "cpu_full_s": c_full,
+                      "cpu_settle_s": c_early, "runs": n,
                       "transient_full": used_full, "transient_settle": used_early,
                       "labels_differing": len(differ)}))
 

@@ -5,14 +5,16 @@
 //! minimum transient) when all of these hold:
 //! 1. the last `window + 1` stroboscopic points repeat with some period n, by the test of
 //!    [`detect_period`] at the periodicity tolerance ([`SettleWatch`]);
-//! 2. Newton's method on Pⁿ(x) = x for the stroboscopic map, with the run's own integrator,
-//!    converges from the newest point to a periodic orbit ([`find_orbit`]);
-//! 3. that orbit's own period, read by the same periodicity test from 2n + 1 stroboscopic
-//!    points of the orbit itself, is n. An approach to an orbit of period m whose
-//!    multipliers turn by nearly a rational angle repeats over a window with a multiple n of
-//!    m long before it repeats with m (a 1/1 orbit with a complex pair near e^(±2πi/5), or a
-//!    real multiplier near −1, looks 5/5 or 2/2 over the window); the full transient would
-//!    have ended closer to the orbit, on m;
+//! 2. Newton's method for the stroboscopic map, with the run's own integrator, converges
+//!    from the newest point to a periodic orbit ([`find_orbit`]): on Pᵐ(x) = x for the first
+//!    proper divisor m of n that gives a stable orbit within the window's spread of that
+//!    point (three undamped iterations each), else on Pⁿ(x) = x;
+//! 3. that orbit's own period, read by the same periodicity test from its stroboscopic
+//!    points, is n. An approach to an orbit of period m whose multipliers turn by nearly a
+//!    rational angle repeats over a window with a multiple n of m long before it repeats
+//!    with m (a 1/1 orbit with a complex pair near e^(±2πi/5), or a real multiplier near
+//!    −1, looks 5/5 or 2/2 over the window); the full transient would have ended closer to
+//!    the orbit, on m;
 //! 4. the orbit is stable: its largest Floquet multiplier has modulus below 1, so the motion
 //!    stays near it.
 //!
@@ -219,6 +221,15 @@ impl<const N: usize> SettleWatch<N> {
         *self.recent.back().expect("the watch holds its start point")
     }
 
+    /// The largest distance (∞-norm) of a point of the window from the newest one.
+    pub fn spread(&self) -> f64 {
+        let x = self.newest();
+        self.recent
+            .iter()
+            .map(|p| distance(p, &x))
+            .fold(0.0f64, f64::max)
+    }
+
     /// The time of period `k`, `t0 + k T`.
     pub fn time_of(&self, k: u64) -> f64 {
         self.t0 + k as f64 * self.period
@@ -310,12 +321,14 @@ where
 /// starts within a few tolerances of the orbit, where the iteration converges
 /// quadratically in two or three steps; a few more allow for a weakly hyperbolic orbit.
 /// The residual asked for lies two orders below the periodicity tolerance, above the
-/// floor that the run's integration tolerance sets on the map's smoothness.
-fn refinement_newton(periodicity: &PeriodicityOptions) -> NewtonOptions {
+/// floor that the run's integration tolerance sets on the map's smoothness. A trial at a
+/// proper divisor of the window's period (see [`SettleRule::refine`]) gets three
+/// undamped iterations: it only has to recognise an orbit that the window lies close to.
+fn refinement_newton(periodicity: &PeriodicityOptions, divisor_trial: bool) -> NewtonOptions {
     NewtonOptions {
-        max_iterations: 8,
+        max_iterations: if divisor_trial { 3 } else { 8 },
         tol: 1e-2 * periodicity.tol,
-        max_halvings: 3,
+        max_halvings: if divisor_trial { 0 } else { 3 },
     }
 }
 
@@ -371,19 +384,51 @@ impl<'a, S: Forced<N>, const N: usize> SettleRule<'a, S, N> {
             return false;
         }
         self.next_refinement = k + self.window;
-        let (evidence, known) = self.refine::<M>(watch.time_of(k), x, n);
+        let (evidence, known) = self.refine::<M>(watch.time_of(k), x, n, watch.spread());
         self.known = known;
         settle_verdict(n, &evidence) == SettleVerdict::Settled
     }
 
-    /// Newton's method from the window's newest point `x` at time `t` for the period-n
-    /// orbit, then the orbit's own period from its points and its leading multiplier.
+    /// The orbit the window points to, from its newest point `x` at time `t`. A slowly
+    /// turning approach to an orbit of period m repeats with a multiple n of m, so the
+    /// proper divisors m of n are tried first (a map over m periods costs m/n of one over
+    /// n): the first that gives a stable orbit within the window's spread of `x` is the
+    /// one; otherwise Newton's method for the period-n orbit decides. Each orbit found
+    /// comes with its own period, read from its points, and its leading multiplier.
     fn refine<const M: usize>(
         &self,
         t: f64,
         x: [f64; N],
         n: usize,
+        spread: f64,
     ) -> (OrbitEvidence, Option<KnownOrbit<N>>)
+    where
+        S: TangentDim<N, M>,
+    {
+        for m in (1..n).filter(|m| n.is_multiple_of(*m)) {
+            if let Some((evidence, known, d)) = self.orbit_of_period::<M>(t, x, m, true)
+                && d <= spread
+                && matches!(evidence, OrbitEvidence::Orbit { leading_modulus, .. } if leading_modulus < 1.0)
+            {
+                return (evidence, Some(known));
+            }
+        }
+        match self.orbit_of_period::<M>(t, x, n, false) {
+            Some((evidence, known, _)) => (evidence, Some(known)),
+            None => (OrbitEvidence::NoOrbit, None),
+        }
+    }
+
+    /// Newton's method from `x` at time `t` for an orbit of `n` sampling periods, its own
+    /// period from its 2n + 1 points and its leading multiplier; with the distance of `x`
+    /// from it. `None` where no orbit was found.
+    fn orbit_of_period<const M: usize>(
+        &self,
+        t: f64,
+        x: [f64; N],
+        n: usize,
+        divisor_trial: bool,
+    ) -> Option<(OrbitEvidence, KnownOrbit<N>, f64)>
     where
         S: TangentDim<N, M>,
     {
@@ -391,20 +436,18 @@ impl<'a, S: Forced<N>, const N: usize> SettleRule<'a, S, N> {
         let span = n as f64 * self.period;
         let periods = (span / forcing.period()).round();
         if periods < 1.0 || (span - periods * forcing.period()).abs() > 1e-9 * span {
-            return (OrbitEvidence::NoOrbit, None);
+            return None;
         }
         let map = MapOptions {
             solver: self.solver,
             ..MapOptions::default()
         };
         let phase = forcing.omega * t + forcing.tau;
-        let newton = refinement_newton(&self.periodicity);
-        let Ok(orbit) = find_orbit(self.sys, x, phase, periods as usize, &newton, &map) else {
-            return (OrbitEvidence::NoOrbit, None);
-        };
-        let Ok(points) = self.orbit_points(orbit.image.t_start, orbit.state, 2 * n) else {
-            return (OrbitEvidence::NoOrbit, None);
-        };
+        let newton = refinement_newton(&self.periodicity, divisor_trial);
+        let orbit = find_orbit(self.sys, x, phase, periods as usize, &newton, &map).ok()?;
+        let points = self
+            .orbit_points(orbit.image.t_start, orbit.state, 2 * n)
+            .ok()?;
         let own = detect_period(
             &points,
             orbit.image.t_start,
@@ -416,18 +459,19 @@ impl<'a, S: Forced<N>, const N: usize> SettleRule<'a, S, N> {
             },
         );
         if own.label != MotionLabel::Periodic {
-            return (OrbitEvidence::NoOrbit, None);
+            return None;
         }
         let evidence = OrbitEvidence::Orbit {
             period: own.n,
             leading_modulus: orbit.floquet.leading().modulus,
         };
+        let d = distance(&x, &orbit.state);
         let known = KnownOrbit {
             points: points[..own.n].to_vec(),
             evidence,
-            reach: 2.0 * distance(&x, &orbit.state),
+            reach: (2.0 * d).max(own.tol_abs),
         };
-        (evidence, Some(known))
+        Some((evidence, known, d))
     }
 
     /// `count + 1` points, one per sampling period, of the trajectory from `(t0, y0)`.

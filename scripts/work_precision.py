@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Work-precision diagram of the wheel-rail impact map: the error of the impact-section
 point (t, x1', x2, x2') after 20 forcing periods, against a DOP853 reference at rtol 1e-13,
-versus wall time, for every wheelrail method and for two peers, at rtol 1e-6 ... 1e-12
+versus CPU time (one thread; on a shared machine wall time also counts the waits for a
+core), for every wheelrail method and for two peers, at rtol 1e-6 ... 1e-12
 (atol = rtol * 1e-3):
   - numba-jitted DP5 and DOP853 with exact event location (scripts/numba_peers.py);
   - scipy's solve_ivp (RK45, DOP853), restarted at every switch of the contact with a
@@ -10,7 +11,7 @@ The problem is the `paper` preset at omega = 1.15, one-sided contact, started at
 near its stable 1/1 orbit (phase 1.588, state (0.55, 1.19, 0.127, 0.0036)).
 
 Writes crates/wheelrail-bench/figures/work_precision.{png,csv} and prints the table.
-Usage: python3 scripts/work_precision.py [--min-time 0.3] [--skip-scipy]
+Usage: python3 scripts/work_precision.py [--min-time 0.3] [--skip-scipy] [--replot]
 Needs numpy, scipy, numba and matplotlib (pip install numpy scipy numba matplotlib) and
 `cargo build --release -p wheelrail-bench --bin workprecision`.
 """
@@ -37,14 +38,15 @@ RTOLS = [10.0 ** -e for e in range(6, 13)]
 
 
 def best_time(fn, min_time):
-    """Seconds per call: best of 3 batches, each at least min_time / 3."""
+    """CPU seconds per call (this thread's CPU time, which leaves out the time spent waiting
+    for a core on a shared machine): best of 3 batches, each at least min_time / 3."""
     reps, best = 1, math.inf
     for _ in range(3):
         while True:
-            start = time.perf_counter()
+            start = time.thread_time()
             for _ in range(reps):
                 fn()
-            dt = time.perf_counter() - start
+            dt = time.thread_time() - start
             if dt < min_time / 3:
                 reps *= 2
                 continue
@@ -94,7 +96,7 @@ def scipy_runs():
     rows = []
     for name, method in [("rk45", "RK45"), ("dop853", "DOP853")]:
         for rtol in RTOLS:
-            start = time.perf_counter()
+            start = time.thread_time()
             t, y = t0, START.copy()
             mode = 1 if y[0] > b or (y[0] == b and y[1] > 0) else 0
             attempts = 0
@@ -113,7 +115,7 @@ def scipy_runs():
                 if mode == 0 and t > t_sec:
                     point = [t, y[1], y[2], y[3]]
                 mode = 1 - mode
-            secs = time.perf_counter() - start
+            secs = time.thread_time() - start
             rows.append({"impl": "scipy", "method": name, "rtol": rtol, "seconds": secs,
                          "attempts": attempts, "point": point})
             print(f"  scipy {name} rtol {rtol:.0e}: {secs:.2f} s", file=sys.stderr)
@@ -125,7 +127,16 @@ def main():
     ap.add_argument("--min-time", type=float, default=0.3)
     ap.add_argument("--skip-scipy", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "crates", "wheelrail-bench", "figures"))
+    ap.add_argument("--replot", action="store_true",
+                    help="only redraw the figure from the CSV in --out")
     a = ap.parse_args()
+    if a.replot:
+        with open(os.path.join(a.out, "work_precision.csv")) as fh:
+            rows = [{"impl": r["impl"], "method": r["method"], "rtol": float(r["rtol"]),
+                     "us_per_period": float(r["us_per_period"]), "error": float(r["error"])}
+                    for r in csv.DictReader(fh)]
+        plot(rows, a.out)
+        return
     binary = os.path.join(ROOT, "target", "release", "workprecision")
     if not os.path.exists(binary):
         sys.exit("run `cargo build --release -p wheelrail-bench --bin workprecision` first")
@@ -177,7 +188,7 @@ def plot(rows, outdir):
         ("numba", "dp5"): ("C0", "o", "--"), ("numba", "dop853"): ("C3", "D", "--"),
         ("scipy", "rk45"): ("C0", "o", ":"), ("scipy", "dop853"): ("C3", "D", ":"),
     }
-    fig, ax = plt.subplots(figsize=(7.0, 5.0), dpi=150)
+    fig, ax = plt.subplots(figsize=(7.0, 5.4), dpi=150)
     for key, (color, marker, ls) in style.items():
         rr = sorted((r for r in rows if (r["impl"], r["method"]) == key), key=lambda r: r["rtol"])
         if not rr:
@@ -185,17 +196,19 @@ def plot(rows, outdir):
         ax.loglog([r["us_per_period"] for r in rr], [max(r["error"], 1e-16) for r in rr],
                   color=color, marker=marker, ls=ls, ms=5, label=f"{key[0]} {key[1]}",
                   mfc="none" if key[0] != "wheelrail" else color)
-    ax.set_xlabel("wall time per forcing period (µs)")
+    ax.set_xlabel("CPU time per forcing period (µs, one thread)")
     ax.set_ylabel("error of the impact point after 20 periods")
     ax.set_title("Wheel-rail impact map, paper preset, ω = 1.15\n"
-                 "rtol 1e-6 … 1e-12 (atol = rtol·1e-3); one core")
+                 "rtol 1e-6 … 1e-12 (atol = rtol·1e-3); one thread")
     from matplotlib.ticker import NullFormatter
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.grid(True, which="major", alpha=0.4)
-    ax.legend(fontsize=8, ncol=2, loc="upper right")
+    # Below the axes: inside, it would hide the scipy curves at the top right.
+    ax.legend(fontsize=8, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.12),
+              frameon=False)
     fig.tight_layout()
     tmp = os.path.join(outdir, "work_precision.tmp.png")
-    fig.savefig(tmp)
+    fig.savefig(tmp, bbox_inches="tight")
     os.replace(tmp, os.path.join(outdir, "work_precision.png"))
 
 

@@ -6,9 +6,25 @@
 //! - `cargo run --release -p wheelrail-bench --bin hotloop -- METHOD PERIODS`: a fixed run
 //!   for `valgrind --tool=callgrind` (instruction counts are repeatable on a shared machine);
 //! - `cargo run --release -p wheelrail-bench --bin workprecision`: the Rust curves of the
-//!   work-precision diagram (see `scripts/work_precision.py`).
+//!   work-precision diagram (see `scripts/work_precision.py`);
+//! - `cargo run --release -p wheelrail-bench --bin tangent`: the tangent dynamics (one
+//!   period of the monodromy matrix) against the state alone.
 
 use wheelrail::integrate::Stats;
+
+/// CPU time of the calling thread in seconds (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`).
+/// On a machine shared with other jobs it leaves out the time the thread waited for a
+/// core, which wall time counts; the benchmarks time with it and say so.
+pub fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
 use wheelrail::{
     ContactLaw, Method, Solver, SolverOptions, Tolerances, WheelRail, WheelRailParams,
 };

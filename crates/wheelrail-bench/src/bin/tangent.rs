@@ -8,15 +8,14 @@
 //! - `map`: `stability::stroboscopic_map` over one period (state + 4×4 fundamental matrix);
 //! - `map-param`: the same with the sensitivity column for ω (`∂P/∂ω`).
 //!
-//! `cargo run --release -p wheelrail-bench --bin tangent` prints the best time per period
-//! of each (best of 7 batches, the three interleaved within each batch), the ratios and the
-//! steps, for the stability options (DOP853, rtol 1e-11) and the run default (DOP853,
+//! `cargo run --release -p wheelrail-bench --bin tangent` prints the best CPU time per
+//! period of each (thread CPU time, best of 7 batches, the three interleaved within each
+//! batch), the ratios and the steps, for the stability options (DOP853, rtol 1e-11) and the run default (DOP853,
 //! rtol 1e-9). `tangent KIND CALLS [stability|default]` runs one kind CALLS times with
 //! those options for `valgrind --tool=callgrind` (instruction counts are repeatable on a
 //! shared machine; subtract a run with CALLS = 0 for the set-up).
 
 use std::hint::black_box;
-use std::time::Instant;
 use wheelrail::run::RunSpec;
 use wheelrail::stability::{
     MapOptions, NewtonOptions, orbit_from_run, stability_map_options, stroboscopic_map,
@@ -114,19 +113,20 @@ fn main() {
         let mut steps = [0u64; 3];
         for _ in 0..7 {
             for (i, kind) in Kind::ALL.into_iter().enumerate() {
-                let start = Instant::now();
+                let start = wheelrail_bench::thread_cpu_seconds();
                 let mut n = 0;
                 for _ in 0..calls {
                     n += one_period(&sys, black_box(x), kind, &opts);
                 }
-                best[i] = best[i].min(start.elapsed().as_secs_f64() / calls as f64);
+                let cpu = wheelrail_bench::thread_cpu_seconds() - start;
+                best[i] = best[i].min(cpu / calls as f64);
                 steps[i] = n / calls as u64;
             }
         }
         println!("{label}:");
         for (i, kind) in Kind::ALL.into_iter().enumerate() {
             println!(
-                "  {:>9}: {:7.2} µs per period, {:4} accepted steps, {:.2}× the state",
+                "  {:>9}: {:7.2} µs CPU per period, {:4} accepted steps, {:.2}× the state",
                 kind.name(),
                 best[i] * 1e6,
                 steps[i],

@@ -7,11 +7,11 @@
 //! Tolerances: rtol, atol = rtol · 1e-3.
 //!
 //! Usage: `workprecision [--periods 20] [--min-time 0.3]`; prints one JSON object per line:
-//! method, rtol, seconds per run (best of 3 batches), steps, f-evals and the point. With
+//! method, rtol, CPU seconds per run (thread CPU time, best of 3 batches), steps, f-evals
+//! and the point. With
 //! `--tableaux` it prints the DP5 and DOP853 tableaux instead (for the numba peers, so that
 //! both sides use the same coefficients).
 
-use std::time::Instant;
 use wheelrail::integrate::tableau::{DOP853, DOP853_E3, DOP853_E5, DP5, DP5_ERROR};
 use wheelrail::integrate::{ActionKind, Crossing, Flow, Observer};
 use wheelrail::model::ContactMode;
@@ -111,11 +111,11 @@ fn main() {
             let mut best = f64::INFINITY;
             for _ in 0..3 {
                 loop {
-                    let start = Instant::now();
+                    let start = wheelrail_bench::thread_cpu_seconds();
                     for _ in 0..reps {
                         std::hint::black_box(run(&sys, method, rtol, atol, periods));
                     }
-                    let dt = start.elapsed().as_secs_f64();
+                    let dt = wheelrail_bench::thread_cpu_seconds() - start;
                     if dt < min_time / 3.0 {
                         reps *= 2;
                         continue;

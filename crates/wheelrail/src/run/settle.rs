@@ -1,34 +1,7 @@
 //! Early exit from the transient on settled motion: the rule, the evidence it judges, and
 //! the driver that applies it to an integration (re-exported by [`crate::run`]).
 //!
-//! **The rule.** A transient of at most P forcing periods ends at period k (k at least the
-//! minimum transient) when all of these hold:
-//! 1. the last `window + 1` stroboscopic points repeat with some period n, by the test of
-//!    [`detect_period`] at the periodicity tolerance ([`SettleWatch`]);
-//! 2. Newton's method for the stroboscopic map, with the run's own integrator, converges
-//!    from the newest point to a periodic orbit ([`find_orbit`]): on Pᵐ(x) = x for the first
-//!    proper divisor m of n that gives a stable orbit within the window's spread of that
-//!    point (three undamped iterations each), else on Pⁿ(x) = x;
-//! 3. that orbit's own period, read by the same periodicity test from its stroboscopic
-//!    points, is n. An approach to an orbit of period m whose multipliers turn by nearly a
-//!    rational angle repeats over a window with a multiple n of m long before it repeats
-//!    with m (a 1/1 orbit with a complex pair near e^(±2πi/5), or a real multiplier near
-//!    −1, looks 5/5 or 2/2 over the window); the full transient would have ended closer to
-//!    the orbit, on m;
-//! 4. the orbit is stable: its largest Floquet multiplier has modulus below 1, so the motion
-//!    stays near it.
-//!
-//! [`settle_verdict`] judges 2–4 from the [`OrbitEvidence`]. When the rule holds, the
-//! transient ends at the first period k′ ≥ k with k′ ≡ P (mod n), so that the recorded window
-//! starts at the same point of the orbit as after the full transient (a continuation then
-//! starts its next point from the same place). The labels then agree with the full
-//! transient's: the recorded window lies closer to the orbit than the window that passed,
-//! so it repeats with n; no shorter period can appear later, since n is the orbit's own; and
-//! the motion does not leave a stable orbit. Otherwise the watch goes on. An orbit once
-//! refined is remembered while the motion stays within twice its distance at the
-//! refinement (no new Newton iteration, so an approach that waits for the window to show m
-//! costs one refinement), and refinements are at least `window` periods apart, which bounds
-//! their cost on motions that never settle.
+//! The rule is stated once, on [`SettleOptions`].
 
 use crate::analysis::{MotionLabel, PeriodicityOptions, detect_period};
 use crate::error::{IntegrationError, ParamError};
@@ -39,12 +12,40 @@ use crate::tangent::TangentDim;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
-/// Early exit from the transient once the motion has settled (for sweeps and maps), by the
-/// rule of the [module documentation](self): the stroboscopic points repeat over `window`
-/// periods after at least `min_transient`, and the periodic orbit they point to is stable
-/// and has that period itself. A motion that never passes (quasi-periodic, chaotic,
-/// periodic with a period above `window` / 2, or still closing in) runs the full transient.
-/// The recorded window then follows as usual; only where it starts moves.
+/// Early exit from the transient once the motion has settled (for sweeps and maps). A
+/// motion that never passes the rule below (quasi-periodic, chaotic, periodic with a period
+/// above `window` / 2, or still closing in) runs the full transient. The recorded window then
+/// follows as usual; only where it starts moves.
+///
+/// **The rule.** A transient of at most P forcing periods ends at period k (k at least the
+/// minimum transient) when all of these hold:
+/// 1. the last `window + 1` stroboscopic points repeat with some period n, by the test of
+///    [`detect_period`] at the periodicity tolerance ([`SettleWatch`]);
+/// 2. Newton's method for the stroboscopic map, with the run's own integrator, converges
+///    from the newest point to a periodic orbit ([`find_orbit`]): on Pᵐ(x) = x for the first
+///    proper divisor m of n that gives a stable orbit within the window's spread of that
+///    point (three undamped iterations each), else on Pⁿ(x) = x. A divisor trial can only
+///    make the rule wait longer, never end it on a wrong period: ending needs step 3;
+/// 3. that orbit's own period, read by the same periodicity test from its stroboscopic
+///    points, is n. An approach to an orbit of period m whose multipliers turn by nearly a
+///    rational angle repeats over a window with a multiple n of m long before it repeats
+///    with m (a 1/1 orbit with a complex pair near e^(±2πi/5), or a real multiplier near
+///    −1, looks 5/5 or 2/2 over the window); the full transient would have ended closer to
+///    the orbit, on m;
+/// 4. the orbit is stable: its largest Floquet multiplier has modulus below 1, so the motion
+///    stays near it.
+///
+/// [`settle_verdict`] judges 2–4 from the [`OrbitEvidence`]. When the rule holds, the
+/// transient ends at the first period k′ ≥ k with k′ ≡ P (mod n), so that the recorded window
+/// starts at the same point of the orbit as after the full transient (a continuation then
+/// starts its next point from the same place). The labels then agree with the full
+/// transient's: the recorded window lies closer to the orbit than the window that passed,
+/// so it repeats with n; no shorter period can appear later, since n is the orbit's own; and
+/// the motion does not leave a stable orbit. Otherwise the watch goes on. An orbit once
+/// refined is remembered while the motion stays within twice its distance at the
+/// refinement (no new Newton iteration, so an approach that waits for the window to show m
+/// costs one refinement), and refinements are at least `window` periods apart, which bounds
+/// their cost on motions that never settle.
 ///
 /// ```
 /// use wheelrail::run::{RunSpec, SettleOptions, simulate};
@@ -127,7 +128,7 @@ pub enum SettleVerdict {
 }
 
 /// The settling rule's verdict on a window that repeats with period `window_period`, from
-/// what refining it found (steps 2–4 of the [module documentation](self)).
+/// what refining it found (steps 2–4 of the rule of [`SettleOptions`]).
 ///
 /// ```
 /// use wheelrail::run::{OrbitEvidence, SettleVerdict, settle_verdict};
@@ -550,6 +551,20 @@ where
 ///
 /// Generic over the system, so that any command that runs a transient before sampling (a
 /// sweep point, a map) uses the same rule.
+///
+/// ```
+/// use wheelrail::analysis::PeriodicityOptions;
+/// use wheelrail::reference::Duffing;
+/// use wheelrail::run::{SettleOptions, run_transient};
+/// use wheelrail::{Solver, SolverOptions};
+/// // A damped linear oscillator: every motion decays onto its 1/1 response.
+/// let sys = Duffing { delta: 0.5, alpha: 1.0, beta: 0.0, gamma: 1.0, omega: 1.3 };
+/// let period = std::f64::consts::TAU / sys.omega;
+/// let mut solver = Solver::new(&sys, 0.0, [2.0, 0.0], SolverOptions::default()).unwrap();
+/// let settle = SettleOptions { min_transient: 5, window: 8 };
+/// let used = run_transient(&mut solver, period, 500, Some(settle), PeriodicityOptions::default()).unwrap();
+/// assert!((5..60).contains(&used));
+/// ```
 pub fn run_transient<S, const N: usize, const M: usize>(
     solver: &mut Solver<'_, S, N>,
     period: f64,

@@ -52,16 +52,17 @@ def test_user_system_releases_the_gil_between_callbacks():
 
 
 def test_continuation_releases_the_gil():
-    # A branch and two two-parameter curves: about 1 s of shooting and continuation.
-    n, elapsed = progress_during(lambda: wr.continuation(
+    # A branch and two two-parameter curves, three times: about 0.6 s of shooting and
+    # continuation.
+    n, elapsed = progress_during(lambda: [wr.continuation(
         wr.Model(), "omega", 1.15, 1.08, second="zeta", second_range=(0.013, 0.02),
-        transient=300, record=20, method="dp5"))
+        transient=300, record=20, method="dp5") for _ in range(3)])
     assert elapsed > 0.3
     assert n >= 0.05 * elapsed / 0.001, (n, elapsed)
 
 
 def test_lyapunov_spectrum_releases_the_gil():
     n, elapsed = progress_during(lambda: wr.lyapunov_spectrum(
-        wr.Model(omega=1.105), transient=2000, record=10, periods=2000))
+        wr.Model(omega=1.105), transient=2000, record=10, periods=6000))
     assert elapsed > 0.3
     assert n >= 0.05 * elapsed / 0.001, (n, elapsed)

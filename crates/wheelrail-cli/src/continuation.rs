@@ -65,6 +65,18 @@ pub struct ContinueArgs {
     /// The other end; curves start toward it.
     #[arg(long = "second-to", allow_hyphen_values = true)]
     pub second_to: Option<f64>,
+    /// Draw the branches (branch.png and .svg): stable parts solid, unstable dashed, the
+    /// located bifurcations marked (LP fold, BP branch point, PD, NS, G grazing).
+    #[arg(long)]
+    pub plot: bool,
+    /// State coordinate on the plot's ordinate, at the orbit's impacts (the impact section
+    /// of `sweep`): v1 (the default), x1, x2 or v2.
+    #[arg(long, default_value = "v1")]
+    pub ordinate: String,
+    /// A `sweep` output folder over the same parameter, whose sweep.csv is drawn under the
+    /// branches (needs --plot; the sweep's default impact section).
+    #[arg(long, value_name = "SWEEP_DIR")]
+    pub overlay: Option<PathBuf>,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/continue")]
     pub out: PathBuf,
@@ -246,6 +258,15 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         (Some(name), Some(a), Some(b)) => Some((Param::parse(name)?, a, b)),
         _ => bail!("--second needs --second-from and --second-to, and they need --second"),
     };
+    if args.overlay.is_some() && !args.plot {
+        bail!("--overlay draws under the branch plot: it needs --plot");
+    }
+    let ordinate = plot_ordinate(&args.ordinate)?;
+    let overlay = args
+        .overlay
+        .as_deref()
+        .map(|dir| overlay_points(dir, param, &args.ordinate))
+        .transpose()?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
@@ -333,6 +354,16 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
             "elapsed_s": elapsed,
         }),
     )?;
+    if args.plot {
+        let w = plot_branch_diagram(
+            &args.out.join("branch"),
+            &branches,
+            name,
+            (&args.ordinate, ordinate),
+            overlay,
+        )?;
+        println!("  plot: {}", w.png.display());
+    }
     let p = &resolved.spec.params;
     println!(
         "wheelrail continue: {name} from {} to {}, preset {}, ω = {}, ζ = {}, μk22 = {}, contact {}",
@@ -392,4 +423,70 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         }
     );
     Ok(())
+}
+
+/// The state index (0..4) of a plot ordinate.
+fn plot_ordinate(name: &str) -> Result<usize> {
+    match name {
+        "x1" => Ok(0),
+        "v1" => Ok(1),
+        "x2" => Ok(2),
+        "v2" => Ok(3),
+        other => bail!("invalid --ordinate `{other}`: must be a state coordinate x1, v1, x2 or v2"),
+    }
+}
+
+/// The (parameter, ordinate) points of a sweep folder's sweep.csv, checked to sweep `param`.
+fn overlay_points(dir: &Path, param: Param, ordinate: &str) -> Result<(Vec<f64>, Vec<f64>)> {
+    let path = dir.join("sweep.csv");
+    let table = crate::plot::Table::read(&path)
+        .with_context(|| format!("--overlay `{}` is not a sweep output folder", dir.display()))?;
+    table.column(param.name()).with_context(|| {
+        format!(
+            "--overlay: `{}` is not a sweep over {} (its first column names the swept parameter)",
+            path.display(),
+            param.name()
+        )
+    })?;
+    crate::plot::finite_pairs(&table, param.name(), ordinate)
+}
+
+/// Draws the branches over the optional sweep points.
+fn plot_branch_diagram(
+    stem: &Path,
+    branches: &[(String, &Branch<4>)],
+    param: &str,
+    ordinate: (&str, usize),
+    overlay: Option<(Vec<f64>, Vec<f64>)>,
+) -> Result<wheelrail_plot::Written> {
+    let lines: Vec<wheelrail_plot::Branch> = branches
+        .iter()
+        .flat_map(|(name, b)| {
+            let q = b
+                .points
+                .first()
+                .map_or(String::new(), |p| format!("{}/{}", p.impacts, b.periods));
+            crate::figures::plot_branches(b, true, ordinate.1, &format!("{name} ({q})"))
+        })
+        .collect();
+    let series: Vec<wheelrail_plot::Series> = overlay
+        .map(|(x, y)| vec![wheelrail_plot::Series::new("sweep", x, y)])
+        .unwrap_or_default();
+    let axes = wheelrail_plot::Axes::new(
+        format!(
+            "Continuation: {} at impact over {}",
+            crate::figures::symbol(ordinate.0),
+            crate::figures::symbol(param)
+        ),
+        crate::figures::symbol(param),
+        crate::figures::symbol(ordinate.0),
+    );
+    wheelrail_plot::bifurcation_with_branches(
+        stem,
+        &series,
+        &lines,
+        &axes,
+        wheelrail_plot::FigureSize::new(1000, 750),
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))
 }

@@ -166,7 +166,19 @@ pub fn up_down_bifurcation(
     let range = |v: &[f64], w: &[f64]| {
         wheelrail_plot::data_range(v.iter().chain(w).copied()).unwrap_or((0.0, 1.0))
     };
-    let (xr, yr) = (range(&ox, &dx), range(&oy, &dy));
+    // The branches count for the ranges too, so that no unstable part leaves the axes.
+    let (bx, by): (Vec<f64>, Vec<f64>) = d
+        .branches
+        .iter()
+        .flat_map(|b| {
+            b.points
+                .iter()
+                .map(|p| (p.0, p.1))
+                .chain(b.marks.iter().map(|m| (m.0, m.1)))
+        })
+        .unzip();
+    let all = |a: &[f64], b: &[f64]| [a, b].concat();
+    let (xr, yr) = (range(&all(&ox, &bx), &dx), range(&all(&oy, &by), &dy));
     let up = [Series::new("", ox, oy)];
     let down = [Series::new("", dx, dy)];
     let axes = |letter: &str, words: &str| {
@@ -488,6 +500,113 @@ pub fn zoom_window(section: &[[f64; 6]], px: usize, py: usize) -> Option<wheelra
         (x0 - pad_x, x1 + pad_x),
         (y0 - pad_y, y1 + pad_y),
     ))
+}
+
+/// The short mark of a located bifurcation on a diagram: LP (fold), BP (branch point),
+/// PD (period doubling), NS (Neimark-Sacker), G (grazing).
+pub fn bifurcation_mark(kind: &wheelrail::stability::BifurcationKind) -> &'static str {
+    use wheelrail::stability::BifurcationKind as K;
+    match kind {
+        K::Fold => "LP",
+        K::BranchPoint => "BP",
+        K::PeriodDoubling => "PD",
+        K::NeimarkSacker { .. } => "NS",
+        K::Grazing { .. } => "G",
+    }
+}
+
+/// A continued branch as lines over a bifurcation diagram of state coordinate
+/// `state_index` (0..4: x1, x1′, x2, x2′). On the impact section (`impact_section`, the
+/// sweeps' default) each impact of the orbit gives a line, from the impact states in time
+/// order, split where the number of impacts changes; on the stroboscopic section the line
+/// is the orbit's point at the section phase. Stable parts are drawn solid, unstable dashed
+/// (by [`wheelrail_plot::bifurcation_with_branches`]), and each located bifurcation is
+/// marked where the branch passes it (linearly interpolated between its two branch points).
+pub fn plot_branches(
+    branch: &wheelrail::stability::Branch<4>,
+    impact_section: bool,
+    state_index: usize,
+    label: &str,
+) -> Vec<Branch> {
+    let pts = &branch.points;
+    let coords = |i: usize| -> Vec<f64> {
+        if impact_section {
+            pts[i]
+                .impact_states
+                .iter()
+                .filter_map(|s| s.get(state_index).copied())
+                .collect()
+        } else {
+            vec![pts[i].state[state_index]]
+        }
+    };
+    let mut lines: Vec<Branch> = Vec::new();
+    let mut i = 0;
+    while i < pts.len() {
+        let width = coords(i).len();
+        let mut j = i;
+        while j + 1 < pts.len() && coords(j + 1).len() == width {
+            j += 1;
+        }
+        for k in 0..width {
+            lines.push(Branch {
+                label: if lines.is_empty() {
+                    label.to_string()
+                } else {
+                    String::new()
+                },
+                points: (i..=j)
+                    .map(|m| (pts[m].param, coords(m)[k], pts[m].stable()))
+                    .collect(),
+                marks: Vec::new(),
+            });
+        }
+        i = j + 1;
+    }
+    let mut marks = Vec::new();
+    for b in &branch.bifurcations {
+        let (a, c) = b.between;
+        if a >= pts.len() || c >= pts.len() {
+            continue;
+        }
+        let (ya, yc) = (coords(a), coords(c));
+        let span = pts[c].param - pts[a].param;
+        let w = if span != 0.0 && ya.len() == yc.len() {
+            ((b.param - pts[a].param) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        for (k, y) in ya.iter().enumerate() {
+            let y = if ya.len() == yc.len() {
+                y + w * (yc[k] - y)
+            } else {
+                *y
+            };
+            // A period-n branch can pass the same orbit twice (its n section points are n
+            // copies of one orbit, joined where it was born): mark a point once.
+            let mark = bifurcation_mark(&b.kind);
+            let seen = marks.iter().any(|(x0, y0, m): &(f64, f64, String)| {
+                // Within a drawn pixel: the two passes interpolate between different
+                // branch points.
+                m == mark
+                    && (x0 - b.param).abs() <= 1e-6 * b.param.abs().max(1.0)
+                    && (y0 - y).abs() <= 1e-4 * (1.0 + y.abs())
+            });
+            if !seen {
+                marks.push((b.param, y, mark.to_string()));
+            }
+        }
+    }
+    match lines.first_mut() {
+        Some(first) => first.marks = marks,
+        None if !marks.is_empty() => lines.push(Branch {
+            label: label.to_string(),
+            points: Vec::new(),
+            marks,
+        }),
+        None => {}
+    }
+    lines
 }
 
 #[cfg(test)]

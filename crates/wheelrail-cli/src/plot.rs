@@ -138,7 +138,7 @@ impl Table {
 /// The (x, y) pairs of two columns where both are finite. Rows with NaN or ±∞ cannot be
 /// drawn: they are left out with a warning that counts them (and an error when no row is
 /// left).
-fn finite_pairs(table: &Table, xname: &str, yname: &str) -> Result<(Vec<f64>, Vec<f64>)> {
+pub fn finite_pairs(table: &Table, xname: &str, yname: &str) -> Result<(Vec<f64>, Vec<f64>)> {
     let xs = table.column(xname)?;
     let ys = table.column(yname)?;
     let mut bad_lines = Vec::new();

@@ -5,8 +5,8 @@
 
 use crate::config::{ModelArgs, RunArgs, resolve};
 use crate::figures::{
-    CaseData, Column, Style, UpDownDiagram, case_panel, column_of_three, up_down_bifurcation,
-    write_hysteresis, zoom_window,
+    CaseData, Column, Style, UpDownDiagram, case_panel, column_of_three, plot_branches,
+    up_down_bifurcation, write_hysteresis, zoom_window,
 };
 use crate::output::{prepare_dir, write_csv, write_json};
 use crate::simulate::{SECTION_HEADER, TIMESERIES_HEADER, timeseries_rows, write_spectrum_csv};
@@ -102,7 +102,19 @@ fn sweep_dir(out: &Path, name: &str) -> (PathBuf, &'static str) {
     (out.join(fig).join(label), label)
 }
 
-/// The section-row index of a sweep's ordinate: ẋ1 for ω sweeps (Fig 9), x2 for μk22.
+/// The figure number ("09", "20", "23") of the bifurcation diagram a claim of section
+/// 5.1, 5.2 or 5.3 is read from.
+fn claim_figure(id: &str) -> Option<&'static str> {
+    match id.get(..3) {
+        Some("5.1") => Some("09"),
+        Some("5.2") => Some("20"),
+        Some("5.3") => Some("23"),
+        _ => None,
+    }
+}
+
+/// The ordinate of a sweep's diagram: ẋ1 for ω sweeps (Fig 9), x2 for μk22; its name and
+/// its index in a section row (t, phase, x1, v1, x2, v2).
 fn ordinate_of(param: Param) -> (&'static str, usize) {
     if param == Param::Omega {
         ("v1", 3)
@@ -352,6 +364,26 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
             &down.points,
         )?;
         let param = up.spec.param;
+        // The orbits continued for this figure's bifurcation claims, over both panels.
+        let section = fig.trim_start_matches("fig");
+        let impact_section = up.spec.base.section == wheelrail::section::SectionSpec::Impact;
+        let branches: Vec<wheelrail_plot::Branch> = outcome
+            .branches
+            .iter()
+            .filter(|(id, _)| claim_figure(id) == Some(section))
+            .flat_map(|(_, b)| {
+                let q = b
+                    .points
+                    .first()
+                    .map_or(String::new(), |p| format!("{}/{}", p.impacts, b.periods));
+                plot_branches(
+                    b,
+                    impact_section,
+                    ordinate_of(param).1 - 2,
+                    &format!("{q} orbit by continuation"),
+                )
+            })
+            .collect();
         let w = up_down_bifurcation(
             &out.join(stem),
             &UpDownDiagram {
@@ -360,8 +392,7 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
                 param: param.name(),
                 ordinate: ordinate_of(param),
                 secondary: (param == Param::Omega).then_some(("v (km/h)", kmh_per_omega)),
-                // Continuation branches join here once the stability results are wired in.
-                branches: &[],
+                branches: &branches,
                 title: &title,
             },
             style,

@@ -354,3 +354,54 @@ fn sweep_writes_the_class_and_the_stability_columns() {
         assert_eq!(class, expected, "{line}");
     }
 }
+
+/// `continue --plot --overlay` draws the branch over a sweep of the same parameter; a
+/// missing --plot, a sweep of another parameter and a non-state ordinate are refused.
+#[test]
+fn continue_plots_the_branch_over_a_sweep() {
+    let sweep = temp_dir("overlay-sweep");
+    let out = temp_dir("overlay-continue");
+    let s = sweep.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    let run = ["--method", "dp5", "--transient", "300", "--record", "20"];
+    let mut args = vec![
+        "sweep", "--param", "omega", "--from", "1.15", "--to", "1.12", "--points", "4", "--follow",
+        "down", "--out", s,
+    ];
+    args.extend(run);
+    ok(&args);
+    let base = [
+        "continue", "--param", "omega", "--from", "1.15", "--to", "1.12", "--out", o,
+    ];
+    fn with<'a>(base: &[&'a str], run: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+        [base, run, extra].concat()
+    }
+    let stdout = ok(&with(&base, &run, &["--plot", "--overlay", s]));
+    assert!(stdout.contains("branch.png"), "{stdout}");
+    for f in ["branch.png", "branch.svg"] {
+        let len = std::fs::metadata(out.join(f)).unwrap().len();
+        assert!(len > 2_000, "{f}: {len} bytes");
+    }
+    // The SVG holds the Neimark-Sacker mark at ω = 1.1223 and the sweep's legend entry.
+    let svg = std::fs::read_to_string(out.join("branch.svg")).unwrap();
+    assert!(
+        svg.contains("\nNS\n") && svg.contains("\nsweep\n"),
+        "no NS mark or legend"
+    );
+
+    let e = fails(&with(&base, &run, &["--overlay", s]));
+    assert!(e.contains("needs --plot"), "{e}");
+    let e = fails(&with(&base, &run, &["--plot", "--ordinate", "phase"]));
+    assert!(
+        e.contains("`phase`") && e.contains("x1, v1, x2 or v2"),
+        "{e}"
+    );
+    let other = temp_dir("overlay-other");
+    std::fs::write(other.join("sweep.csv"), "mu_k22,t,phase,x1,v1,x2,v2\n").unwrap();
+    let e = fails(&with(
+        &base,
+        &run,
+        &["--plot", "--overlay", other.to_str().unwrap()],
+    ));
+    assert!(e.contains("not a sweep over omega"), "{e}");
+}

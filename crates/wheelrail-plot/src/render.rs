@@ -623,15 +623,57 @@ fn draw_branches<DB: DrawingBackend>(
                 });
         }
         let r = (2.5 * k).round() as i32;
-        let style = TextStyle::from(font(pt::TICK * k)).pos(Pos::new(HPos::Left, VPos::Bottom));
-        chart.draw_series(b.marks.iter().map(|(p, label)| {
-            EmptyElement::at(*p)
+        // Each label goes above right of its mark unless that box meets a label already
+        // placed; then the first free of below right, above left, below left (two marks a
+        // few pixels apart, such as two Neimark-Sacker points, keep both labels legible).
+        let (char_w, text_h) = ((0.62 * pt::TICK * k) as i32, (pt::TICK * k) as i32);
+        let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+        let mut labelled = Vec::with_capacity(b.marks.len());
+        for (p, label) in &b.marks {
+            let (px, py) = chart.backend_coord(p);
+            let w = char_w * label.chars().count() as i32;
+            let options = [
+                (
+                    r + 2,
+                    -r,
+                    HPos::Left,
+                    VPos::Bottom,
+                    (px + r + 2, py - r - text_h),
+                ),
+                (r + 2, r, HPos::Left, VPos::Top, (px + r + 2, py + r)),
+                (
+                    -r - 2,
+                    -r,
+                    HPos::Right,
+                    VPos::Bottom,
+                    (px - r - 2 - w, py - r - text_h),
+                ),
+                (-r - 2, r, HPos::Right, VPos::Top, (px - r - 2 - w, py + r)),
+            ];
+            let free = |(x0, y0): (i32, i32)| {
+                placed.iter().all(|&(a0, b0, a1, b1)| {
+                    x0 + w <= a0 || a1 <= x0 || y0 + text_h <= b0 || b1 <= y0
+                })
+            };
+            let choice = options.iter().find(|o| free(o.4)).unwrap_or(&options[0]);
+            let (x0, y0) = choice.4;
+            placed.push((x0, y0, x0 + w, y0 + text_h));
+            labelled.push((
+                *p,
+                label.clone(),
+                (choice.0, choice.1),
+                Pos::new(choice.2, choice.3),
+            ));
+        }
+        chart.draw_series(labelled.into_iter().map(|(p, label, offset, pos)| {
+            let style = TextStyle::from(font(pt::TICK * k)).pos(pos);
+            EmptyElement::at(p)
                 + Polygon::new(vec![(0, -r), (r, 0), (0, r), (-r, 0)], WHITE.filled())
                 + PathElement::new(
                     vec![(0, -r), (r, 0), (0, r), (-r, 0), (0, -r)],
                     BRANCH_COLOR.stroke_width(width),
                 )
-                + Text::new(label.clone(), (r + 2, -r), style.clone())
+                + Text::new(label, offset, style)
         }))?;
     }
     Ok(())

@@ -188,6 +188,11 @@ pub struct Evidence {
     pub sweep: Option<SweepEvidence>,
     /// Located bifurcation points; preferred to the sweep when present.
     pub continuation: Option<ContinuationEvidence>,
+    /// Why a bifurcation claim that continuation could locate has no continuation evidence
+    /// (the shooting or the continuation failed, or the sweep never shows the orbit to start
+    /// from); the judge then reads the sweep, and the report says why.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuation_missing: Option<String>,
 }
 
 /// A band of a sweep: a maximal run of consecutive points with the same q (or all

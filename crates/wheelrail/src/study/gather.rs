@@ -9,7 +9,9 @@
 //! 4. The probes (the middle point of each aperiodic band of the sweeps the claims are read
 //!    from, with λ1), the figure cases (each started from the nearest successful point of
 //!    its sweep, λ1 where aperiodic), and the coexistence runs at ω = 1.15.
-//! 5. Each claim's evidence, and its judgement.
+//! 5. The continuation of the orbit each torus or period-doubling claim starts from
+//!    ([`crate::study::locate`]).
+//! 6. Each claim's evidence, and its judgement.
 
 use crate::analysis::MotionLabel;
 use crate::analysis::lyapunov::LyapunovOptions;
@@ -23,14 +25,19 @@ use crate::run::{
     simulate_with_trajectory,
 };
 use crate::section::SectionPoint;
+use crate::stability::Branch;
 use crate::study::claims::{Claim, ClaimKind, ClaimedState, Direction, PaperSection, paper_claims};
 use crate::study::evidence::{
-    CaseEvidence, CaseMeasure, Evidence, PointSummary, ProbeEvidence, StartSource, SweepEvidence,
-    SweepPointEvidence, probe_point,
+    CaseEvidence, CaseMeasure, ContinuationEvidence, Evidence, PointSummary, ProbeEvidence,
+    StartSource, SweepEvidence, SweepPointEvidence, probe_point,
 };
 use crate::study::judge::{Judgement, Rules, Verdict, judge};
+use crate::study::locate::{ContinuationGap, locate_bifurcations};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+
+/// What locating a claim's bifurcations by continuation gave.
+type LocateResult = Result<(ContinuationEvidence, Branch<4>), ContinuationGap>;
 
 /// The model the study runs: the parameter set (the `paper` preset with any overrides),
 /// the contact law and the integration.
@@ -387,6 +394,8 @@ pub struct StudyOutcome {
     pub sweeps: Vec<SweepRun>,
     /// The successful case runs.
     pub cases: Vec<CaseRun>,
+    /// The branches continued for the bifurcation claims, by claim id (for figures).
+    pub branches: Vec<(String, Branch<4>)>,
 }
 
 impl StudyOutcome {
@@ -1179,7 +1188,27 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     })
     .collect::<Vec<_>>();
 
-    // 5. Evidence and judgement of every claim.
+    // 5. Continuation of the orbit each bifurcation claim starts from.
+    let run_of = |c: &Claim| match (c.section, c.direction) {
+        (PaperSection::S51, Direction::Decreasing) => &fig9.down,
+        (PaperSection::S51, Direction::Increasing) => &fig9.up,
+        (PaperSection::S52, Direction::Increasing) => &fig20.up,
+        (PaperSection::S52, Direction::Decreasing) => &fig20.down,
+        (PaperSection::S53, Direction::Increasing) => &fig23.up,
+        (PaperSection::S53, Direction::Decreasing) => &fig23.down,
+    };
+    let located: Vec<Option<LocateResult>> = claims
+        .par_iter()
+        .map(|c| match locate_bifurcations(c, run_of(c)) {
+            Err(ContinuationGap::NotLocatable) => None,
+            r => {
+                hooks.progress(1);
+                Some(r)
+            }
+        })
+        .collect();
+
+    // 6. Evidence and judgement of every claim.
     let case_evidence = |name: &str| {
         results
             .iter()
@@ -1190,7 +1219,8 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     };
     let judged = claims
         .iter()
-        .map(|c| {
+        .zip(&located)
+        .map(|(c, located)| {
             let (sweep, scan_rows) = match (c.section, c.direction) {
                 (PaperSection::S51, Direction::Decreasing) => (&fig9_down, None),
                 (PaperSection::S51, Direction::Increasing) => (&fig9_up, None),
@@ -1203,10 +1233,16 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 ClaimKind::State { .. } => case_evidence(&case_name(c)),
                 _ => None,
             };
+            let (continuation, continuation_missing) = match located {
+                None => (None, None),
+                Some(Ok((ev, _))) => (Some(ev.clone()), None),
+                Some(Err(gap)) => (None, Some(gap.to_string())),
+            };
             let evidence = Evidence {
                 case,
                 sweep: Some(sweep.clone()),
-                continuation: None,
+                continuation,
+                continuation_missing,
             };
             let judgement = judge(c, &evidence, &o.rules);
             let used: Vec<ChosenParameter> = chosen
@@ -1271,8 +1307,17 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
         cases,
         coexistence,
     };
+    let branches = claims
+        .iter()
+        .zip(located)
+        .filter_map(|(c, l)| match l {
+            Some(Ok((_, branch))) => Some((c.id.clone(), branch)),
+            _ => None,
+        })
+        .collect();
     Ok(StudyOutcome {
         report,
+        branches,
         sweeps: vec![
             fig9.up, fig9.down, fig20.up, fig20.down, fig23.up, fig23.down,
         ],
@@ -1315,7 +1360,8 @@ pub fn planned_runs(s: &StudySettings) -> u64 {
         + OMEGA_FIGURES.len()
         + 6
         + 4
-        + 10;
+        + 10
+        + 4; // the continuations of the bifurcation claims
     n as u64
 }
 

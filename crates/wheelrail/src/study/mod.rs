@@ -15,6 +15,7 @@ pub mod claims;
 pub mod evidence;
 pub mod gather;
 pub mod judge;
+pub mod locate;
 pub mod render;
 
 pub use claims::{

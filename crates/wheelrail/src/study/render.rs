@@ -278,13 +278,30 @@ fn verdict_text(v: &Verdict, param: Param) -> String {
 /// The note of a row: the mechanism found, the chosen parameters and the other readings.
 fn note(c: &JudgedClaim) -> String {
     let mut parts: Vec<String> = Vec::new();
-    if let Finding::Transition { sweep: Some(t), .. } = &c.judgement.finding {
-        parts.push(format!(
-            "mechanism found: {} at {} = {}",
-            mechanism_text(&t.mechanism),
-            symbol(c.claim.param),
-            num(t.at)
-        ));
+    if let Finding::Transition { sweep, located, .. } = &c.judgement.finding {
+        if let Some(l) = located {
+            parts.push(format!(
+                "mechanism found by continuation: a {} of the {} orbit at {} = {}",
+                l.kind.name(),
+                l.orbit
+                    .map_or("continued".into(), |(p, n)| format!("{p}/{n}")),
+                symbol(c.claim.param),
+                num(l.value)
+            ));
+        }
+        if let Some(t) = sweep {
+            parts.push(format!(
+                "mechanism found{}: {} at {} = {}",
+                if located.is_some() {
+                    " in the sweep"
+                } else {
+                    ""
+                },
+                mechanism_text(&t.mechanism),
+                symbol(c.claim.param),
+                num(t.at)
+            ));
+        }
     }
     if let ClaimKind::Window {
         state: ClaimedState::Periodic { n, .. },
@@ -504,10 +521,14 @@ fn method_lines(r: &StudyReport, out: &mut String) {
     }
     line(
         out,
-        "- **Continuation**: this run has no continuation evidence, so every bifurcation row is \
-         read from its sweep by the rules above; where continuation evidence is present (located \
-         points with their Floquet multipliers), it decides a torus, period-doubling or fold row \
-         and the sweep's reading is printed beside it.",
+        "- **Continuation**: for a torus or period-doubling row the orbit of the state before \
+         (its q = p/n) is found by shooting from the point of the row's sweep with that q nearest \
+         the paper's location, and continued over the sweep's range in both directions, stable \
+         and unstable parts alike (pseudo-arclength, DOP853 at rtol 1e-11). The located point of \
+         the claimed kind on that orbit nearest the paper's location decides, within the \
+         location uncertainty or by the shift bound; its Floquet multipliers are printed, and \
+         the sweep's reading beside it. Where continuation fails or finds no start, the row says \
+         why and is read from its sweep by the rules above.",
     );
     let mut chosen: Vec<String> = r
         .chosen
@@ -585,12 +606,48 @@ fn claims_table(r: &StudyReport, out: &mut String) {
                 c.claim.id,
                 c.claim.figure,
                 c.claim.statement,
-                finding_text(&c.judgement.finding, c.evidence.sweep.as_ref()),
+                finding_with_gap(c),
                 verdict_text(&c.judgement.verdict, c.claim.param),
                 note(c)
             ),
         );
     }
+}
+
+/// The finding, with why continuation gave no evidence where it was tried.
+fn finding_with_gap(c: &JudgedClaim) -> String {
+    let mut s = finding_text(&c.judgement.finding, c.evidence.sweep.as_ref());
+    if let (
+        Finding::Transition {
+            kind,
+            located: None,
+            ..
+        },
+        Some(cont),
+    ) = (&c.judgement.finding, &c.evidence.continuation)
+    {
+        let found: Vec<String> = cont
+            .located
+            .iter()
+            .map(|l| format!("{} at {}", l.kind.name(), num(l.value)))
+            .collect();
+        let _ = write!(
+            s,
+            "; continuation of the orbit over [{}, {}] locates no {}{}",
+            num(cont.from),
+            num(cont.to),
+            kind.name(),
+            if found.is_empty() {
+                String::new()
+            } else {
+                format!(" (it locates: {})", found.join(", "))
+            }
+        );
+    }
+    if let Some(why) = &c.evidence.continuation_missing {
+        let _ = write!(s, "; no continuation evidence ({why})");
+    }
+    s
 }
 
 fn point_q(p: &SweepPointEvidence) -> String {

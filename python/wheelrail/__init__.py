@@ -84,10 +84,15 @@ from ._analysis import (
     lyapunov_spectrum,
     zero_one_test,
 )
+from ._study import VERDICTS, ClaimVerdict, Study, reproduce
 from . import plot
 
 __all__ = [
     "__version__",
+    "VERDICTS",
+    "ClaimVerdict",
+    "Study",
+    "reproduce",
     "IntegrationFailed",
     "PARAMETERS",
     "Model",

@@ -46,6 +46,15 @@ def sweep_raw(
     threads: Optional[int],
     ordinate: int,
 ) -> Dict[str, Any]: ...
+def reproduce_raw(
+    params: Dict[str, float],
+    contact: str,
+    method: str,
+    rtol: float,
+    atol: float,
+    quick: bool,
+    threads: Optional[int],
+) -> Tuple[str, str, float, int]: ...
 def reference_impact_oscillator(
     c: float,
     k: float,

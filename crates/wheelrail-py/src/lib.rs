@@ -9,6 +9,7 @@ mod convert;
 mod model;
 mod run;
 mod stability;
+mod study;
 mod sweep;
 mod user;
 
@@ -36,6 +37,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::method_names, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(study::reproduce_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
     m.add_class::<user::NativeSystem>()?;
     m.add("MAX_DIM", user::MAX_DIM)?;

@@ -52,15 +52,6 @@ pub fn sweep_raw<'py>(
     let blocks = usize::try_from(blocks).map_err(|_| {
         PyValueError::new_err(format!("invalid value {blocks} for `blocks`: must be >= 1"))
     })?;
-    let threads = match threads {
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        Some(n) if n >= 1 => n as usize,
-        Some(n) => {
-            return Err(PyValueError::new_err(format!(
-                "invalid value {n} for `threads`: must be >= 1"
-            )));
-        }
-    };
     if ordinate > 5 {
         return Err(PyValueError::new_err(format!(
             "invalid ordinate column {ordinate}: must be in 0..=5"
@@ -81,35 +72,62 @@ pub fn sweep_raw<'py>(
         analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start {threads} threads: {e}")))?;
+    let (pool, threads) = worker_pool(threads)?;
     let started = Instant::now();
-    let results = run_interruptible(py, &spec, &pool)?;
+    let results = run_sweep_interruptible(py, &spec, &pool)?;
     let elapsed = started.elapsed().as_secs_f64();
     results_dict(py, &spec, &results, ordinate, threads, elapsed)
 }
 
-/// Runs the sweep on `pool` from a helper thread while this thread waits with the GIL
-/// released, waking every [`SIGNAL_POLL`] to let Python handle signals. On Ctrl-C (or any
-/// signal handler that raises) the sweep is told to start no new point; the points
-/// already running finish, and the exception is raised.
-fn run_interruptible(
+/// A pool of `threads` worker threads (all cores when `None`), and its size.
+pub fn worker_pool(threads: Option<i64>) -> PyResult<(rayon::ThreadPool, usize)> {
+    let threads = match threads {
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        Some(n) if n >= 1 => n as usize,
+        Some(n) => {
+            return Err(PyValueError::new_err(format!(
+                "invalid value {n} for `threads`: must be >= 1"
+            )));
+        }
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start {threads} threads: {e}")))?;
+    Ok((pool, threads))
+}
+
+/// Runs the sweep on `pool` through [`run_interruptible`]: on Ctrl-C no new point starts.
+fn run_sweep_interruptible(
     py: Python<'_>,
     spec: &SweepSpec,
     pool: &rayon::ThreadPool,
 ) -> PyResult<Vec<PointResult>> {
     let stop = AtomicBool::new(false);
+    let r = run_interruptible(py, &stop, || {
+        pool.install(|| run_sweep_cancellable(spec, &[], &|_| {}, &|| stop.load(Ordering::Relaxed)))
+    })?;
+    r.map_err(|Cancelled { finished, points }| {
+        PyKeyboardInterrupt::new_err(format!(
+            "sweep interrupted after {finished} of {points} points"
+        ))
+    })
+}
+
+/// Runs `job` on a helper thread while this thread waits with the GIL released, waking
+/// every [`SIGNAL_POLL`] to let Python handle signals. On Ctrl-C (or any signal handler
+/// that raises) `stop` is set, so that a job that watches it starts no new work; the work
+/// already running finishes, and the signal's exception is raised. A panic in the job
+/// becomes a `RuntimeError`.
+pub fn run_interruptible<R: Send>(
+    py: Python<'_>,
+    stop: &AtomicBool,
+    job: impl FnOnce() -> R + Send,
+) -> PyResult<R> {
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel();
-        let stop = &stop;
         scope.spawn(move || {
-            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                pool.install(|| {
-                    run_sweep_cancellable(spec, &[], &|_| {}, &|| stop.load(Ordering::Relaxed))
-                })
-            }));
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
             // The receiver lives until this thread is joined at the end of the scope.
             let _ = tx.send(r);
         });
@@ -122,22 +140,17 @@ fn run_interruptible(
             });
             rx = back;
             match received {
-                Ok(Ok(Ok(results))) => return Ok(results),
-                Ok(Ok(Err(Cancelled { finished, points }))) => {
-                    return Err(PyKeyboardInterrupt::new_err(format!(
-                        "sweep interrupted after {finished} of {points} points"
-                    )));
-                }
+                Ok(Ok(result)) => return Ok(result),
                 Ok(Err(payload)) => return Err(panic_error(payload)),
                 Err(mpsc::RecvTimeoutError::Disconnected) => {
                     return Err(PyRuntimeError::new_err(
-                        "internal error in wheelrail: the sweep thread ended without a result",
+                        "internal error in wheelrail: the worker thread ended without a result",
                     ));
                 }
                 Err(mpsc::RecvTimeoutError::Timeout) => {
                     if let Err(e) = py.check_signals() {
                         stop.store(true, Ordering::Relaxed);
-                        // Wait for the running points to finish, then raise the signal's
+                        // Wait for the running work to finish, then raise the signal's
                         // exception (KeyboardInterrupt for Ctrl-C).
                         let _ = py.detach(move || rx.recv().is_ok());
                         return Err(e);

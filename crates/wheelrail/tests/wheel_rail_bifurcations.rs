@@ -1,8 +1,9 @@
 //! The bifurcations of the paper preset found by continuation alone, each confirmed by a
 //! brute-force sweep (a continuation sweep with follow, blocks = 1) across it:
 //! - the 1/1 orbit loses stability as ω decreases by a Neimark-Sacker bifurcation;
-//! - at ζ = 0.013 and ω = 1.09 (the ω `reproduce` chooses for §5.2) the 1/1 orbit period-
-//!   doubles as μk22 increases;
+//! - at ζ = 0.013 and ω = 1.09 (within the range 1.085–1.095 that `reproduce`'s §5.2 scan
+//!   chooses from: 1.095 in the full study, 1.085 with --quick) the 1/1 orbit period-doubles
+//!   as μk22 increases;
 //! - the 2/2 orbit that coexists with the 1/1 at ω = 1.15 is joined to the 1/1 branch by a
 //!   period doubling above 1.15.
 

@@ -1,11 +1,15 @@
-//! Analyses of trajectories: periodicity q = p/n, spectra, sweeps.
+//! Analyses of trajectories: periodicity q = p/n, spectra, sweeps, two-parameter maps,
+//! basins of attraction, and the sharding of their work.
 
+pub mod basins;
 pub mod classify;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
+pub mod map2d;
 pub mod periodicity;
 pub mod run_summary;
 pub mod settling;
+pub mod shard;
 pub mod spectrum;
 pub mod sweep;
 pub mod zero_one;

@@ -15,6 +15,7 @@
 //! computation depends only on its specification and its start state.
 
 use crate::analysis::Periodicity;
+use crate::analysis::shard::Shard;
 use crate::error::{ParamError, check_finite};
 use crate::integrate::Stats;
 use crate::model::Param;
@@ -137,18 +138,7 @@ impl SweepSpec {
     /// assert!((v[1] - 1.14).abs() < 1e-15);
     /// ```
     pub fn values(&self) -> Vec<f64> {
-        let n = self.points;
-        (0..n)
-            .map(|i| {
-                if i + 1 == n && n > 1 {
-                    self.to
-                } else if n == 1 {
-                    self.from
-                } else {
-                    self.from + (self.to - self.from) * i as f64 / (n - 1) as f64
-                }
-            })
-            .collect()
+        crate::analysis::map2d::evenly_spaced(self.from, self.to, self.points)
     }
 
     /// Checks the range, the count, the blocks and every value against the parameter's rule.
@@ -318,7 +308,40 @@ pub fn run_sweep_cancellable(
     on_point: &(dyn Fn(&PointResult) + Sync),
     cancel: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<PointResult>, Cancelled> {
-    let blocks = spec.blocks();
+    run_sweep_shard(spec, Shard::WHOLE, done, on_point, cancel)
+}
+
+/// [`run_sweep_cancellable`] for one [`Shard`] of the sweep: it runs only the blocks of
+/// [`SweepSpec::blocks`] that the shard owns (block k belongs to shard `k mod n`; for
+/// independent runs a block is one point), and returns their points in index order. The
+/// points of all shards together are those of the whole sweep, bit for bit.
+///
+/// ```
+/// use wheelrail::analysis::shard::Shard;
+/// use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep, run_sweep_shard};
+/// use wheelrail::{Param, run::RunSpec};
+/// let base = RunSpec { transient_periods: 5, record_periods: 2, ..RunSpec::default() };
+/// let s = SweepSpec { base, param: Param::Omega, from: 1.1, to: 1.15, points: 5,
+///                     mode: SweepMode::Independent, blocks: 1 };
+/// let odd = run_sweep_shard(&s, Shard { index: 1, count: 2 }, &[], &|_| {}, &|| false).unwrap();
+/// assert_eq!(odd.iter().map(|p| p.index).collect::<Vec<_>>(), vec![1, 3]);
+/// assert_eq!(odd[1], run_sweep(&s, &[], &|_| {})[3]);
+/// ```
+pub fn run_sweep_shard(
+    spec: &SweepSpec,
+    shard: Shard,
+    done: &[Option<PointResult>],
+    on_point: &(dyn Fn(&PointResult) + Sync),
+    cancel: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<PointResult>, Cancelled> {
+    let blocks: Vec<std::ops::Range<usize>> = spec
+        .blocks()
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| shard.owns(*k))
+        .map(|(_, r)| r)
+        .collect();
+    let wanted: usize = blocks.iter().map(|r| r.len()).sum();
     let per_block: Vec<Vec<PointResult>> = blocks
         .into_par_iter()
         .map(|range| {
@@ -345,10 +368,10 @@ pub fn run_sweep_cancellable(
         })
         .collect();
     let finished: usize = per_block.iter().map(Vec::len).sum();
-    if finished < spec.points {
+    if finished < wanted {
         return Err(Cancelled {
             finished,
-            points: spec.points,
+            points: wanted,
         });
     }
     Ok(per_block.into_iter().flatten().collect())

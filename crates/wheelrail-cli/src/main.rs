@@ -1,9 +1,13 @@
 //! `wheelrail`: the command-line front end of the wheel-rail vibro-impact toolkit.
 
+mod basins;
 mod config;
 mod continuation;
 mod figures;
 mod irregularity;
+mod journal;
+mod map;
+mod merge;
 mod orbit;
 mod output;
 mod params;
@@ -11,6 +15,7 @@ mod plot;
 mod report;
 mod reproduce;
 mod rerun;
+mod shard;
 mod simulate;
 mod sweep;
 
@@ -48,6 +53,14 @@ enum Command {
     Continue(Box<continuation::ContinueArgs>),
     /// Regenerate the paper's section 5 (Figs 9–25) and REPORT.md, claim by claim.
     Reproduce(Box<reproduce::ReproduceArgs>),
+    /// Map the motion over two parameters (q = p/n, quasi-periodic, chaotic), in parallel,
+    /// resumable and shardable, with a categorical heat map.
+    Map(Box<map::MapArgs>),
+    /// Basins of attraction on a grid of initial states, with the attractors identified
+    /// from the runs and refined by shooting.
+    Basins(Box<basins::BasinsArgs>),
+    /// Assemble the shards of a sweep, map or basins run (`--shard I/N`) into its outputs.
+    Merge(merge::MergeArgs),
 }
 
 /// Whether an option's values are numbers (its parser yields a number type).
@@ -102,6 +115,9 @@ fn dispatch(cli: &Cli) -> anyhow::Result<()> {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Orbit(a) => orbit::run(a),
         Command::Continue(a) => continuation::run(a),
+        Command::Map(a) => map::run(a),
+        Command::Basins(a) => basins::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }
 

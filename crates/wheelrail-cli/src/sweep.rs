@@ -6,17 +6,18 @@
 //! specification, and computes only the missing points.
 
 use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::journal::Journal;
 use crate::output::{prepare_dir, warn, write_atomic, write_json, write_row};
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::analysis::MotionLabel;
 use wheelrail::analysis::settling::{NEAR_MISS_FACTOR, SettlingEvidence};
-use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, run_sweep};
+use wheelrail::analysis::shard::Shard;
+use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, run_sweep_shard};
 use wheelrail::error::format_number as num;
 
 /// Options of `wheelrail sweep`.
@@ -57,6 +58,10 @@ pub struct SweepArgs {
     /// Reuse the finished points journalled in DIR/points and compute only the others.
     #[arg(long)]
     pub resume: bool,
+    /// Run only shard I of N (0 <= I < N; blocks k with k mod N = I), journalled in
+    /// DIR/shard-I-of-N; `wheelrail merge DIR` then writes the sweep's files.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     /// Also draw the bifurcation diagram (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
@@ -148,74 +153,41 @@ fn journal_dir(dir: &Path) -> PathBuf {
     dir.join("points")
 }
 
-fn point_path(dir: &Path, index: usize) -> PathBuf {
-    journal_dir(dir).join(format!("{index:06}.json"))
+/// Checks that a journalled point is point `i` of `values`.
+fn check_point(values: &[f64], i: usize, r: &PointResult) -> Result<()> {
+    if r.index != i {
+        bail!("it holds point {} instead of {i}", r.index);
+    }
+    if r.value.to_bits() != values[i].to_bits() {
+        bail!(
+            "it holds the value {} for point {i}, but the sweep has {} there",
+            r.value,
+            values[i]
+        );
+    }
+    Ok(())
 }
 
-/// Reads the journal of `dir` (when resuming) and checks it matches `spec`.
-fn read_journal(
-    dir: &Path,
-    spec: &SweepSpec,
-    spec_json: &serde_json::Value,
-    resume: bool,
-) -> Result<Vec<Option<PointResult>>> {
-    let jdir = journal_dir(dir);
-    let spec_file = jdir.join("spec.json");
-    let values = spec.values();
-    let n = values.len();
-    if !resume {
-        if jdir.exists() {
-            std::fs::remove_dir_all(&jdir)
-                .with_context(|| format!("cannot clear the old journal `{}`", jdir.display()))?;
-        }
-        return Ok(vec![None; n]);
-    }
-    if !spec_file.exists() {
-        bail!(
-            "--resume: no journal in `{}` (nothing to resume; run without --resume)",
-            jdir.display()
-        );
-    }
-    let old: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(&spec_file)
-            .with_context(|| format!("cannot read `{}`", spec_file.display()))?,
+/// The `spec.json` of a plan's journal.
+pub fn journal_spec(plan: &Plan) -> serde_json::Value {
+    json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "spec": plan.spec,
+        "points": plan.spec.points,
+    })
+}
+
+/// Reads the finished points journalled in `dir` by a sweep of `plan`'s specification
+/// (for `wheelrail merge`).
+pub fn read_points(dir: &Path, plan: &Plan) -> Result<Vec<Option<PointResult>>> {
+    let values = plan.spec.values();
+    crate::journal::read(
+        &journal_dir(dir),
+        &journal_spec(plan),
+        values.len(),
+        "sweep",
+        &|i, r| check_point(&values, i, r),
     )
-    .with_context(|| format!("`{}` is not valid JSON", spec_file.display()))?;
-    if &old != spec_json {
-        bail!(
-            "--resume: the journal in `{}` was made with a different sweep specification; \
-             rerun without --resume or choose another --out",
-            jdir.display()
-        );
-    }
-    let mut done = vec![None; n];
-    for (i, slot) in done.iter_mut().enumerate() {
-        let p = point_path(dir, i);
-        if p.exists() {
-            let text = std::fs::read_to_string(&p)
-                .with_context(|| format!("cannot read `{}`", p.display()))?;
-            let r: PointResult = serde_json::from_str(&text)
-                .with_context(|| format!("journal file `{}` is damaged", p.display()))?;
-            if r.index != i {
-                bail!(
-                    "journal file `{}` holds point {} instead of {i}",
-                    p.display(),
-                    r.index
-                );
-            }
-            if r.value.to_bits() != values[i].to_bits() {
-                bail!(
-                    "journal file `{}` holds the value {} for point {i}, but the sweep has {} \
-                     there",
-                    p.display(),
-                    r.value,
-                    values[i]
-                );
-            }
-            *slot = Some(r);
-        }
-    }
-    Ok(done)
 }
 
 /// Runs one planned direction: journal, compute, assemble. Returns the points.
@@ -236,17 +208,29 @@ pub fn run_plan_counted(
     ordinate: usize,
     progress: &ProgressBar,
 ) -> Result<(Vec<PointResult>, usize)> {
+    let (results, reused) = compute_plan(plan, Shard::WHOLE, resume, progress)?;
+    write_results(&plan.dir, &results, ordinate)?;
+    Ok((results, reused))
+}
+
+/// Computes the points of `plan` that `shard` owns, journalled in `plan.dir` (reusing the
+/// journal when resuming, and saying so on stderr); returns them with the count reused.
+pub fn compute_plan(
+    plan: &Plan,
+    shard: Shard,
+    resume: bool,
+    progress: &ProgressBar,
+) -> Result<(Vec<PointResult>, usize)> {
     prepare_dir(&plan.dir)?;
-    let spec_json = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "spec": plan.spec,
-        "points": plan.spec.points,
-    });
-    let done = read_journal(&plan.dir, &plan.spec, &spec_json, resume)?;
-    let jdir = journal_dir(&plan.dir);
-    std::fs::create_dir_all(&jdir)
-        .with_context(|| format!("cannot create the journal folder `{}`", jdir.display()))?;
-    write_json(&jdir.join("spec.json"), &spec_json)?;
+    let values = plan.spec.values();
+    let (journal, done) = Journal::open(
+        &journal_dir(&plan.dir),
+        &journal_spec(plan),
+        values.len(),
+        resume,
+        "sweep",
+        &|i, r: &PointResult| check_point(&values, i, r),
+    )?;
     let reused = done.iter().filter(|d| d.is_some()).count();
     if resume {
         progress.suspend(|| {
@@ -259,24 +243,13 @@ pub fn run_plan_counted(
         });
     }
     progress.inc(reused as u64);
-    let write_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let on_point = |r: &PointResult| {
-        let path = point_path(&plan.dir, r.index);
-        let res = write_atomic(&path, |w| {
-            serde_json::to_writer(&mut *w, r)?;
-            Ok(())
-        });
-        if let Err(e) = res {
-            let mut slot = write_error.lock().unwrap_or_else(|p| p.into_inner());
-            slot.get_or_insert(e);
-        }
+        journal.record(r.index, r);
         progress.inc(1);
     };
-    let results = run_sweep(&plan.spec, &done, &on_point);
-    if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e.context("cannot journal a finished point"));
-    }
-    write_results(&plan.dir, &results, ordinate)?;
+    let results = run_sweep_shard(&plan.spec, shard, &done, &on_point, &|| false)
+        .expect("a sweep that is never cancelled finishes");
+    journal.finish()?;
     Ok((results, reused))
 }
 
@@ -446,6 +419,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         threads,
         args.out.display()
     );
+    if let Some(text) = &args.shard {
+        return crate::shard::run_sweep_shard(args, &plans, text, &pool, &progress);
+    }
     let started = Instant::now();
     let mut all = Vec::new();
     for plan in &plans {
@@ -455,9 +431,22 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
+    write_outputs(args, &resolved, &all, threads, elapsed)
+}
+
+/// Writes what follows the computation of a sweep (run.json, hysteresis.csv, the figures)
+/// and prints the summary; `wheelrail merge` calls it for the assembled shards.
+pub fn write_outputs(
+    args: &SweepArgs,
+    resolved: &crate::config::Resolved,
+    all: &[(&Plan, Vec<PointResult>, usize)],
+    threads: usize,
+    elapsed: f64,
+) -> Result<()> {
+    let ordinate = ordinate_index(&args.ordinate)?;
     // Every file first, then the summary, so that a closed pipe cannot cut the work short.
     let mut figures = Vec::new();
-    for (plan, results, reused) in &all {
+    for (plan, results, reused) in all {
         let c = counts(results);
         let evidence = settling(results);
         let record = json!({
@@ -505,7 +494,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             )?);
         }
     }
-    for (plan, results, _) in &all {
+    for (plan, results, _) in all {
         let c = counts(results);
         println!(
             "{} sweep ({}): {} periodic, {} aperiodic, {} failed; wrote {}/{{sweep.csv, summary.csv, run.json}}",

@@ -13,6 +13,7 @@
 //! | [`time_history`] | lines (t, x) |
 //! | [`spectrum`] | one line (frequency, amplitude) with labelled peaks |
 //! | [`panel`] | several of the above in one figure (e.g. the paper's Figs 10–19) |
+//! | [`heatmap::heat_map`] | a categorical heat map (period maps, basins) with a legend and overlays |
 //!
 //! # Output
 //!
@@ -80,6 +81,7 @@
 
 use std::path::{Path, PathBuf};
 
+pub mod heatmap;
 mod prepare;
 mod render;
 

@@ -45,6 +45,15 @@ impl Layout {
     }
 }
 
+/// Registers the embedded font with plotters (once per process).
+pub(crate) fn register_font() {
+    // register_font only fails on unparsable font data; the embedded font is
+    // fixed, and a failure would surface as a drawing error anyway.
+    FONT_ONCE.call_once(|| {
+        let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES);
+    });
+}
+
 /// Draws `layout` to `<stem>.png` and `<stem>.svg` via temporary files.
 pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Written, PlotError> {
     if stem.file_name().is_none() {
@@ -60,11 +69,7 @@ pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Wr
             height: size.height,
         });
     }
-    // register_font only fails on unparsable font data; the embedded font is
-    // fixed, and a failure would surface as a drawing error anyway.
-    FONT_ONCE.call_once(|| {
-        let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES);
-    });
+    register_font();
 
     // Unique per process and call, so concurrent writers never share a temporary file.
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
@@ -95,7 +100,7 @@ pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Wr
 }
 
 /// `stem` with `suffix` appended to its file name (not replacing an extension).
-fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
+pub(crate) fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
     let mut s = OsString::from(stem.as_os_str());
     s.push(suffix);
     PathBuf::from(s)
@@ -146,13 +151,13 @@ fn render_svg(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), Plot
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn font(size: f64) -> FontDesc<'static> {
+pub(crate) fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::Name(FONT_FAMILY), size, FontStyle::Normal)
 }
 
 /// Text and line scale of an area: 1 at 1000 × 750 pixels, growing like the
 /// square root of the size so small panels keep readable text.
-fn scale_of(w: u32, h: u32) -> f64 {
+pub(crate) fn scale_of(w: u32, h: u32) -> f64 {
     (f64::from(w) / 1000.0)
         .min(f64::from(h) / 750.0)
         .sqrt()

@@ -852,3 +852,57 @@ impl BasinResult {
         Ok(())
     }
 }
+
+/// The deterministic content of a basin grid's attractors.json, the same from every front
+/// end; the front end adds an `execution` object (threads, time, shards, reused chunks).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BasinRecord<'a> {
+    /// `wheelrail`.
+    pub tool: &'static str,
+    /// The library's version.
+    pub version: &'static str,
+    /// `basins`.
+    pub command: &'static str,
+    /// The preset the parameters started from, when known.
+    pub preset: Option<&'a str>,
+    /// The specification.
+    pub basins: &'a BasinSpec,
+    /// Grid points.
+    pub points: usize,
+    /// The attractors with their basin fractions (and refined orbits).
+    pub attractors: &'a [Attractor],
+    /// Share of the grid not settled.
+    pub not_settled_fraction: f64,
+    /// Share of the grid unclassified.
+    pub unclassified_fraction: f64,
+    /// Share of the grid whose integration failed.
+    pub failed_fraction: f64,
+    /// The matching rule, stated.
+    pub rule: &'static str,
+    /// The files of the output folder.
+    pub files: &'static [&'static str],
+}
+
+/// The rule of attractor matching, as attractors.json states it.
+pub const MATCHING_RULE: &str = "periodic runs reach the same attractor when they have the same p and n and their cycles of n stroboscopic points agree, up to a rotation, within tol times max(1, largest |coordinate|) in the max norm; quasi-periodic and chaotic runs when they have the same class and the boxes of their recorded stroboscopic points overlap (widened by the same margin); not-settled, unclassified and failed runs reach none; attractors are numbered in grid order";
+
+impl BasinResult {
+    /// The record of attractors.json (see [`BasinRecord`]).
+    pub fn record<'a>(&'a self, spec: &'a BasinSpec, preset: Option<&'a str>) -> BasinRecord<'a> {
+        let total = self.points.len().max(1) as f64;
+        BasinRecord {
+            tool: "wheelrail",
+            version: env!("CARGO_PKG_VERSION"),
+            command: "basins",
+            preset,
+            basins: spec,
+            points: self.points.len(),
+            attractors: &self.basins.attractors,
+            not_settled_fraction: self.basins.not_settled as f64 / total,
+            unclassified_fraction: self.basins.unclassified as f64 / total,
+            failed_fraction: self.basins.failed as f64 / total,
+            rule: MATCHING_RULE,
+            files: &["basins.csv", "attractors.json", "chunks/"],
+        }
+    }
+}

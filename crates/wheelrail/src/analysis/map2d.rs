@@ -713,3 +713,39 @@ impl MapResult {
         Ok(())
     }
 }
+
+/// The deterministic part of a map's run.json, the same from every front end (the CLI,
+/// `wheelrail merge`, the Python package); the front end adds an `execution` object with
+/// what depends on how the map was run (threads, time, shards, reused chunks).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapRecord<'a> {
+    /// `wheelrail`.
+    pub tool: &'static str,
+    /// The library's version.
+    pub version: &'static str,
+    /// `map`.
+    pub command: &'static str,
+    /// The preset the parameters started from, when known.
+    pub preset: Option<&'a str>,
+    /// The specification.
+    pub map: &'a MapSpec,
+    /// The summary.
+    pub summary: MapSummary,
+    /// The files of the output folder.
+    pub files: &'static [&'static str],
+}
+
+impl MapResult {
+    /// The record of run.json (see [`MapRecord`]).
+    pub fn record<'a>(&self, spec: &'a MapSpec, preset: Option<&'a str>) -> MapRecord<'a> {
+        MapRecord {
+            tool: "wheelrail",
+            version: env!("CARGO_PKG_VERSION"),
+            command: "map",
+            preset,
+            map: spec,
+            summary: self.summary(spec),
+            files: &["map.csv", "run.json", "chunks/"],
+        }
+    }
+}

@@ -10,6 +10,8 @@ output) behind a numpy interface:
 - :func:`sweep`: bifurcation sweeps, independent or continuation (a :class:`Sweep`);
 - :class:`System`: your own piecewise-smooth system (an impact oscillator, say) integrated
   by the same engine, from Python callables or compiled C functions (numba ``cfunc``);
+- :mod:`wheelrail.distributed`: sweeps, two-parameter maps and basins of attraction on a
+  Dask cluster, bit for bit the single-process results;
 - :mod:`wheelrail.plot`: the five diagrams (bifurcation, Poincaré, phase plane, time
   history, spectrum) with matplotlib.
 
@@ -47,7 +49,7 @@ from ._simulate import (
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
 from ._system import RHS_SIGNATURE, SURFACE_SIGNATURE, Plane, System, Trajectory
-from . import plot
+from . import distributed, plot
 
 __all__ = [
     "__version__",
@@ -80,4 +82,5 @@ __all__ = [
     "System",
     "Trajectory",
     "plot",
+    "distributed",
 ]

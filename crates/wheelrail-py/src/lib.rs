@@ -5,6 +5,7 @@
 //! plotting, pandas) is the pure-Python layer in `python/wheelrail`.
 
 mod convert;
+mod distributed;
 mod model;
 mod run;
 mod sweep;
@@ -34,7 +35,23 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
+    distributed_functions(m)?;
     m.add_class::<user::NativeSystem>()?;
     m.add("MAX_DIM", user::MAX_DIM)?;
+    Ok(())
+}
+
+/// The units of `wheelrail.distributed` (see `distributed.rs`).
+fn distributed_functions(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(distributed::sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::sweep_unit, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::sweep_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::journal_spec, m)?)?;
     Ok(())
 }

@@ -144,7 +144,8 @@ fn run_interruptible(
     })
 }
 
-fn results_dict<'py>(
+/// The dictionary of a finished sweep direction (also for `wheelrail.distributed`).
+pub(crate) fn results_dict<'py>(
     py: Python<'py>,
     spec: &SweepSpec,
     results: &[PointResult],

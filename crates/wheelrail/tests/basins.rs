@@ -189,3 +189,44 @@ fn forced_double_well_basins_converge_and_respect_the_symmetry() {
     // Both wells hold a sizeable basin: the grid sees two attractors, not one and noise.
     assert!((0.3..0.7).contains(&fine), "{fine}");
 }
+
+/// A periodic run whose test reported 4/4 but whose points repeat every 2 periods (an
+/// impact on the edge of a counting window) is the 2/2 attractor, not a new one.
+#[test]
+fn a_multiple_of_the_period_is_the_same_attractor() {
+    use wheelrail::analysis::{MotionClass, detect_period};
+    let (a, b) = (vec![-0.65, 0.50], vec![-0.649, 0.465]);
+    let run = |p: usize, n: usize, cycle: Vec<Vec<f64>>| {
+        let strobe: Vec<[f64; 2]> = (0..8)
+            .map(|k| {
+                if k % 2 == 0 {
+                    [-0.65, 0.5]
+                } else {
+                    [-0.649, 0.465]
+                }
+            })
+            .collect();
+        let per = detect_period(&strobe, 0.0, 1.0, &[], PeriodicityOptions::default());
+        Ok(BasinRun {
+            periodicity: per,
+            class: MotionClass::Periodic { p, n },
+            lyapunov: None,
+            lyapunov_error: None,
+            cycle,
+            bounds: None,
+            transient_used: 10,
+            accepted_steps: 1,
+        })
+    };
+    let runs = vec![
+        run(2, 2, vec![a.clone(), b.clone()]),
+        run(4, 4, vec![b.clone(), a.clone(), b.clone(), a.clone()]),
+        run(1, 1, vec![vec![-0.657, 0.480]]),
+    ];
+    let starts = vec![vec![0.0, 0.0]; 3];
+    let basins = identify(&runs, &starts, &MatchOptions::default());
+    assert_eq!(basins.attractors.len(), 2, "{:?}", basins.attractors);
+    assert_eq!(basins.labels[1], BasinLabel::Attractor { id: 1 });
+    assert_eq!(basins.attractors[0].kind.name(), "2/2");
+    assert_eq!(basins.attractors[0].basin_points, 2);
+}

@@ -9,10 +9,14 @@
 //! recurring section cells it settles in:
 //!
 //! 1. A **periodic** run (q = p/n) ends on a cycle of n stroboscopic points (the last n of
-//!    its record). It reaches a known attractor when that attractor has the same p and n
-//!    and, for some rotation of the cycle, every point lies within `tol` times the
-//!    attractor's scale (∞-norm, scale = max(1, largest |coordinate|)) of the attractor's
-//!    point. Otherwise it founds a new attractor, of which it is the representative.
+//!    its record). The cycle is first reduced to its smallest period: the least divisor d
+//!    of n (with p·d/n whole) for which the points repeat after d periods to the run's own
+//!    periodicity tolerance, giving q = (p·d/n)/d (the periodicity test can reject d when
+//!    an impact falls on the edge of its counting window, and report a multiple). The run
+//!    reaches a known attractor when that attractor has the same reduced p and n and, for
+//!    some rotation of the cycle, every point lies within `tol` times the attractor's
+//!    scale (∞-norm, scale = max(1, largest |coordinate|)) of the attractor's point.
+//!    Otherwise it founds a new attractor, of which it is the representative.
 //! 2. A **quasi-periodic** or **chaotic** run is summarised by the box of its recorded
 //!    stroboscopic points; it reaches a known attractor of the same class whose box
 //!    overlaps its own (widened by `tol` times the scale in every coordinate), else it
@@ -351,7 +355,8 @@ pub struct Attractor {
     pub representative: usize,
     /// The representative's initial state.
     pub start: Vec<f64>,
-    /// The cycle of a periodic attractor as its representative reached it (n points).
+    /// The cycle of a periodic attractor as its representative reached it (n points of the
+    /// reduced period).
     pub cycle: Vec<Vec<f64>>,
     /// The box of an aperiodic attractor's representative.
     pub bounds: Option<(Vec<f64>, Vec<f64>)>,
@@ -427,6 +432,23 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         )
 }
 
+/// The kind and cycle of a periodic run reduced to the cycle's smallest period (rule 1 of
+/// the module docs); other kinds unchanged.
+fn reduced(kind: AttractorKind, run: &BasinRun) -> (AttractorKind, Vec<Vec<f64>>) {
+    let AttractorKind::Periodic { p, n } = kind else {
+        return (kind, run.cycle.clone());
+    };
+    let tol = run.periodicity.tol_abs;
+    let cycle = &run.cycle;
+    for d in (1..n).filter(|d| n % d == 0 && (p * d) % n == 0) {
+        if cycle.len() == n && (0..n).all(|k| distance(&cycle[k], &cycle[(k + d) % n]) <= tol) {
+            let kind = AttractorKind::Periodic { p: p * d / n, n: d };
+            return (kind, cycle[n - d..].to_vec());
+        }
+    }
+    (kind, cycle.clone())
+}
+
 /// Whether `cycle` is `reference` up to a rotation, within `tol` relative.
 fn cycles_match(cycle: &[Vec<f64>], reference: &[Vec<f64>], tol: f64) -> bool {
     let n = reference.len();
@@ -486,11 +508,12 @@ pub fn identify(
                     BasinLabel::Unclassified
                 }
                 Some(kind) => {
+                    let (kind, cycle) = reduced(kind, r);
                     let known = attractors.iter_mut().find(|a| {
                         a.kind == kind
                             && match (&a.bounds, &r.bounds) {
                                 (Some(ab), Some(rb)) => boxes_overlap(ab, rb, opts.tol),
-                                (None, None) => cycles_match(&r.cycle, &a.cycle, opts.tol),
+                                (None, None) => cycles_match(&cycle, &a.cycle, opts.tol),
                                 _ => false,
                             }
                     });
@@ -506,7 +529,7 @@ pub fn identify(
                                 kind,
                                 representative: index,
                                 start: starts.get(index).cloned().unwrap_or_default(),
-                                cycle: r.cycle.clone(),
+                                cycle,
                                 bounds: r.bounds.clone(),
                                 basin_points: 1,
                                 fraction: 0.0,
@@ -884,7 +907,7 @@ pub struct BasinRecord<'a> {
 }
 
 /// The rule of attractor matching, as attractors.json states it.
-pub const MATCHING_RULE: &str = "periodic runs reach the same attractor when they have the same p and n and their cycles of n stroboscopic points agree, up to a rotation, within tol times max(1, largest |coordinate|) in the max norm; quasi-periodic and chaotic runs when they have the same class and the boxes of their recorded stroboscopic points overlap (widened by the same margin); not-settled, unclassified and failed runs reach none; attractors are numbered in grid order";
+pub const MATCHING_RULE: &str = "each periodic run's cycle is reduced to its smallest period (to the run's periodicity tolerance); periodic runs reach the same attractor when they have the same reduced p and n and their cycles of n stroboscopic points agree, up to a rotation, within tol times max(1, largest |coordinate|) in the max norm; quasi-periodic and chaotic runs when they have the same class and the boxes of their recorded stroboscopic points overlap (widened by the same margin); not-settled, unclassified and failed runs reach none; attractors are numbered in grid order";
 
 impl BasinResult {
     /// The record of attractors.json (see [`BasinRecord`]).

@@ -280,9 +280,9 @@ pub fn run_sweep(
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("sweep cancelled after {finished} of {points} points")]
 pub struct Cancelled {
-    /// Points finished (computed or reused) when the sweep stopped.
+    /// Points (or units) finished, computed or reused, when the run stopped.
     pub finished: usize,
-    /// Points of the sweep.
+    /// Points (or units) the run was asked for.
     pub points: usize,
 }
 

@@ -406,7 +406,15 @@ pub fn read_curves(path: &Path, x: Param, y: Param) -> Result<Vec<Overlay>> {
     Ok(overlays.into_iter().map(|(_, o)| o).collect())
 }
 
-/// Draws the categorical heat map of `result` at `stem` (.png and .svg).
+/// Periodic classes drawn in colours of their own; the others share one.
+pub const DISTINCT_PERIODIC: usize = 10;
+
+/// Colour of the periodic classes beyond the [`DISTINCT_PERIODIC`] largest (dark teal).
+pub const OTHER_PERIODIC_COLOR: (u8, u8, u8) = (0, 95, 95);
+
+/// Draws the categorical heat map of `result` at `stem` (.png and .svg). The
+/// [`DISTINCT_PERIODIC`] periodic classes with the most points get colours of their own
+/// (in legend order, by n then p); any others are drawn together as "other periodic".
 pub fn plot(
     stem: &Path,
     spec: &MapSpec,
@@ -414,26 +422,67 @@ pub fn plot(
     curves: Option<&Path>,
 ) -> Result<wheelrail_plot::Written> {
     let labels = result.labels();
-    let mut periodic = 0;
-    let categories: Vec<Category> = labels
+    let count = |l: &MapLabel| {
+        result
+            .points
+            .iter()
+            .filter(|p| point_label(&p.outcome) == *l)
+            .count()
+    };
+    let mut periodic: Vec<(usize, MapLabel)> = labels
         .iter()
-        .map(|l| {
-            let color = label_color(l, periodic);
-            if matches!(l, MapLabel::Motion(MotionClass::Periodic { .. })) {
-                periodic += 1;
-            }
-            Category {
-                label: l.name(),
-                color,
-            }
-        })
+        .filter(|l| matches!(l, MapLabel::Motion(MotionClass::Periodic { .. })))
+        .map(|l| (count(l), *l))
         .collect();
+    // Most points first; ties in legend order (the sort is stable).
+    periodic.sort_by(|a, b| b.0.cmp(&a.0));
+    let distinct: Vec<MapLabel> = periodic
+        .iter()
+        .take(DISTINCT_PERIODIC)
+        .map(|(_, l)| *l)
+        .collect();
+    let others: Vec<String> = periodic
+        .iter()
+        .skip(DISTINCT_PERIODIC)
+        .map(|(_, l)| l.name())
+        .collect();
+    // Categories in legend order (the distinct periodic classes, "other periodic", the
+    // aperiodic classes), and each label's category.
+    let mut categories: Vec<Category> = Vec::new();
+    let mut index_of: Vec<(MapLabel, usize)> = Vec::new();
+    let is_periodic = |l: &MapLabel| matches!(l, MapLabel::Motion(MotionClass::Periodic { .. }));
+    for (rank, l) in labels.iter().filter(|l| distinct.contains(l)).enumerate() {
+        index_of.push((*l, categories.len()));
+        categories.push(Category {
+            label: l.name(),
+            color: label_color(l, rank),
+        });
+    }
+    if !others.is_empty() {
+        for l in labels
+            .iter()
+            .filter(|l| is_periodic(l) && !distinct.contains(l))
+        {
+            index_of.push((*l, categories.len()));
+        }
+        categories.push(Category {
+            label: format!("other periodic ({} q)", others.len()),
+            color: OTHER_PERIODIC_COLOR,
+        });
+    }
+    for l in labels.iter().filter(|l| !is_periodic(l)) {
+        index_of.push((*l, categories.len()));
+        categories.push(Category {
+            label: l.name(),
+            color: label_color(l, 0),
+        });
+    }
     let cells = result
         .points
         .iter()
         .map(|p| {
             let l = point_label(&p.outcome);
-            labels.iter().position(|k| *k == l)
+            index_of.iter().find(|(k, _)| *k == l).map(|(_, i)| *i)
         })
         .collect();
     let map = HeatMap {

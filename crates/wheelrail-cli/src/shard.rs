@@ -57,15 +57,16 @@ pub fn folder(out: &Path, shard: Shard) -> PathBuf {
     ))
 }
 
-/// The current command's options after the subcommand, without `--shard` (and its
-/// value) and `--resume`.
+/// The current command's options after the subcommand, without those that do not change
+/// the result: `--shard` and `--threads` (with their values) and `--resume`. Shards may
+/// then run on nodes of different sizes.
 pub fn replay_args() -> Vec<String> {
     let mut out = Vec::new();
     let mut args = std::env::args().skip(2);
     while let Some(a) = args.next() {
-        if a == "--shard" {
+        if a == "--shard" || a == "--threads" {
             args.next();
-        } else if a.starts_with("--shard=") || a == "--resume" {
+        } else if a.starts_with("--shard=") || a.starts_with("--threads=") || a == "--resume" {
             continue;
         } else {
             out.push(a);

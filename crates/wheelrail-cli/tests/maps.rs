@@ -247,3 +247,45 @@ fn bad_shards_and_merges_are_refused_by_name() {
         "{err}"
     );
 }
+
+/// `--plot` draws the heat map, and `--curves` overlays a curves.csv of `continue
+/// --second` in either column order; a curves file in other parameters is refused by name.
+#[test]
+fn the_heat_map_takes_bifurcation_curves() {
+    let d = scratch("plot");
+    std::fs::write(
+        d.join("curves.csv"),
+        "curve,type,mu_k22,omega,x1,v1,x2,v2,impacts,argument\n\
+         1,period-doubling,950,1.13,0,0,0,0,1,\n1,period-doubling,1000,1.14,0,0,0,0,1,\n\
+         2,neimark-sacker,920,1.135,0,0,0,0,1,0.5\n2,neimark-sacker,1050,1.145,0,0,0,0,1,0.5\n",
+    )
+    .unwrap();
+    let out = ok(
+        &d,
+        &[
+            &MAP[..],
+            &["--plot", "--curves", "curves.csv", "--out", "p"],
+        ]
+        .concat(),
+    );
+    assert!(out.contains("map.png"), "{out}");
+    for f in ["p/map.png", "p/map.svg"] {
+        assert!(std::fs::metadata(d.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    let svg = std::fs::read_to_string(d.join("p/map.svg")).unwrap();
+    assert!(svg.contains("period-doubling") && svg.contains("neimark-sacker"));
+    std::fs::write(
+        d.join("other.csv"),
+        "curve,type,zeta,omega\n1,fold,0.01,1.1\n",
+    )
+    .unwrap();
+    let out = wheelrail(
+        &d,
+        &[&MAP[..], &["--plot", "--curves", "other.csv", "--out", "q"]].concat(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("(zeta, omega)"),
+        "{err}"
+    );
+}

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The figures of docs/gallery.md: the (ω, μk22) period maps of the paper preset at
+# ζ = 0.013 and 0.023, and the basins of the coexisting 1/1 and 2/2 motions at ω = 1.15.
+# Usage: scripts/gallery.sh; outputs in out/gallery (GALLERY_OUT), the PNGs copied to
+# docs/gallery. The grids are those of the committed figures (200², 150², 120²); on 2 shared
+# cores the three runs took about 20, 12 and 6 minutes (BENCHMARKS.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${GALLERY_OUT:-out/gallery}
+W=target/release/wheelrail
+cargo build --release -q -p wheelrail-cli
+mkdir -p "$OUT" docs/gallery
+map() { # zeta name points
+  "$W" map --x "omega:1.08:1.15:$3" --y "mu_k22:100:1400:$3" --set "zeta=$1" --lyapunov \
+    --plot --out "$OUT/$2"
+  cp "$OUT/$2/map.png" "docs/gallery/$2.png"
+}
+map 0.013 map_zeta0013 200
+map 0.023 map_zeta0023 150
+# Basins at ω = 1.15 over the wheelset's (x1, x1') with the bogie at rest, at phase τ.
+"$W" basins --x x1:-1:1:120 --y v1:-1.5:1.5:120 --set omega=1.15 --plot \
+  --out "$OUT/basins_w115"
+cp "$OUT/basins_w115/basins.png" docs/gallery/basins_w115.png

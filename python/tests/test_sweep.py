@@ -17,7 +17,8 @@ RUN_ARGS = ["--transient", "60", "--record", "8"]
 
 def check_against_cli(s, folder):
     header, arr = read_csv(folder / "sweep.csv")
-    assert header == wr.POINT_COLUMNS == s.points.columns
+    # The CLI names the first column after the parameter; Python calls it `value` always.
+    assert header == (s.param,) + wr.POINT_COLUMNS[1:] and s.points.columns == wr.POINT_COLUMNS
     assert np.array_equal(arr, s.points.array)
     rows = read_text_csv(folder / "summary.csv")
     assert len(rows) == len(s)
@@ -25,8 +26,8 @@ def check_against_cli(s, folder):
     for i, row in enumerate(rows):
         got = s.summary.array[i]
         for col in ("value", "impacts_per_period", "p", "n", "mismatch", "ordinate_min",
-                    "ordinate_max"):
-            want = num(row[col])
+                    "ordinate_max", "transient_used"):
+            want = num(row[s.param if col == "value" else col])
             have = got[wr.SUMMARY_COLUMNS.index(col)]
             assert (np.isnan(want) and np.isnan(have)) or want == have, (i, col)
         assert row["label"] == s.label[i]
@@ -54,8 +55,21 @@ def test_continuation_both_ways_equals_the_cli(cli, tmp_path):
     assert both.up.values.tolist() == [900.0, 925.0, 950.0, 975.0, 1000.0]
     assert both.down.values.tolist() == [1000.0, 975.0, 950.0, 925.0, 900.0]
     rows = read_text_csv(tmp_path / "hysteresis.csv")
-    assert [(float(r["value"]), r["q_up"], r["q_down"], r["differ"] == "1") for r in rows] == \
+    assert [(float(r["mu_k22"]), r["q_up"], r["q_down"], r["differ"] == "1") for r in rows] == \
         both.hysteresis()
+
+
+def test_settled_continuation_equals_the_cli(cli, tmp_path):
+    s = wr.sweep("omega", 1.14, 1.12, 3, follow="down", blocks=1, settle=True, settle_min=40,
+                 settle_window=16, method="vern6", transient=300, record=8)
+    subprocess.run([str(cli), "sweep", "--param", "omega", "--from", "1.14", "--to", "1.12",
+                    "--points", "3", "--follow", "down", "--blocks", "1", "--settle",
+                    "--settle-min", "40", "--settle-window", "16", "--method", "vern6",
+                    "--transient", "300", "--record", "8", "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    check_against_cli(s, tmp_path)
+    used = s.summary["transient_used"]
+    assert ((40 <= used) & (used <= 300)).all() and (used < 300).any(), used
 
 
 def test_results_do_not_depend_on_the_thread_count():

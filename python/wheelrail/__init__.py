@@ -12,17 +12,28 @@ output) behind a numpy interface:
   by the same engine, from Python callables or compiled C functions (numba ``cfunc``);
 - :mod:`wheelrail.distributed`: sweeps, two-parameter maps and basins of attraction on a
   Dask cluster, bit for bit the single-process results;
+- :func:`orbit`: a periodic orbit by shooting, with its monodromy matrix and Floquet
+  multipliers (an :class:`Orbit`); :func:`stroboscopic_map` and :func:`impact_map`: the
+  map primitives (x′, DP, ∂P/∂p) for Newton's method and continuation in Python;
+- :func:`continuation`: pseudo-arclength continuation of an orbit with its located
+  bifurcations, branch switching at period doublings and two-parameter curves
+  (:func:`continue_bifurcation`);
+- :func:`lyapunov_spectrum` (with the Liouville check) and :func:`zero_one_test`;
 - :mod:`wheelrail.plot`: the five diagrams (bifurcation, Poincaré, phase plane, time
-  history, spectrum) with matplotlib.
+  history, spectrum), the branch diagram and the multipliers, with matplotlib.
 
 Every computation releases the GIL; sweeps run on the engine's own threads and stop
 cleanly on Ctrl-C. Bad input raises ``ValueError`` naming the value and its rule; a failed
 integration raises :class:`IntegrationFailed`.
 
 >>> import wheelrail as wr
->>> sim = wr.simulate(wr.Model(omega=1.15), transient=300, record=20)
+>>> sim = wr.simulate(wr.Model(omega=1.15), transient=300, record=20, method="dp5")
 >>> sim.q
 '1/1'
+
+At ω = 1.15 a stable 2/2 orbit coexists with the paper's 1/1 (see the README); which one
+a run from rest reaches depends on the method and tolerance: DP5 reaches the 1/1, the
+default DOP853 the 2/2.
 """
 
 from ._wheelrail import IntegrationFailed, __version__
@@ -40,7 +51,10 @@ from ._model import (
 )
 from ._table import Table
 from ._simulate import (
+    METHODS,
+    RUN_DEFAULTS,
     SECTION_COLUMNS,
+    TIMESERIES_COLUMNS,
     SPECTRUM_COLUMNS,
     LyapunovEstimate,
     Motion,
@@ -49,6 +63,29 @@ from ._simulate import (
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
 from ._system import RHS_SIGNATURE, SURFACE_SIGNATURE, Plane, System, Trajectory
+from ._stability import (
+    STABILITY_DEFAULTS,
+    Bifurcation,
+    Branch,
+    Continuation,
+    Curve,
+    Floquet,
+    MapImage,
+    Orbit,
+    StabilityFailed,
+    continuation,
+    continue_bifurcation,
+    impact_map,
+    orbit,
+    stroboscopic_map,
+)
+from ._analysis import (
+    ANALYSIS_DEFAULTS,
+    LyapunovSpectrum,
+    ZeroOne,
+    lyapunov_spectrum,
+    zero_one_test,
+)
 from . import distributed, plot
 
 __all__ = [
@@ -65,7 +102,10 @@ __all__ = [
     "speed_from_omega",
     "speed_mappings",
     "Table",
+    "METHODS",
+    "RUN_DEFAULTS",
     "SECTION_COLUMNS",
+    "TIMESERIES_COLUMNS",
     "SPECTRUM_COLUMNS",
     "LyapunovEstimate",
     "Motion",
@@ -82,5 +122,25 @@ __all__ = [
     "System",
     "Trajectory",
     "plot",
+    # Stability and analyses (phase 2).
+    "STABILITY_DEFAULTS",
+    "StabilityFailed",
+    "Floquet",
+    "Orbit",
+    "MapImage",
+    "Bifurcation",
+    "Branch",
+    "Curve",
+    "Continuation",
+    "orbit",
+    "stroboscopic_map",
+    "impact_map",
+    "continuation",
+    "continue_bifurcation",
+    "ANALYSIS_DEFAULTS",
+    "LyapunovSpectrum",
+    "ZeroOne",
+    "lyapunov_spectrum",
+    "zero_one_test",
     "distributed",
 ]

@@ -232,7 +232,7 @@ fn merge_sweep(
         }
         let results = assemble(plan.spec.points, parts)?;
         crate::output::prepare_dir(&plan.dir)?;
-        crate::sweep::write_results(&plan.dir, &results, ordinate)?;
+        crate::sweep::write_results(&plan.dir, plan.spec.param, &results, ordinate)?;
         all.push((plan, results, 0));
     }
     crate::sweep::write_outputs(args, &resolved, &all, threads, elapsed)

@@ -20,7 +20,8 @@ pub struct PlotArgs {
     /// Input CSV (sweep.csv, section.csv, impacts.csv, timeseries.csv or spectrum.csv).
     #[arg(long, value_name = "FILE")]
     pub input: PathBuf,
-    /// Column on the abscissa [default: value, phase, x1, t, omega by kind].
+    /// Column on the abscissa [default: the swept parameter (first column), phase, x1, t,
+    /// omega by kind].
     #[arg(long)]
     pub x: Option<String>,
     /// Column on the ordinate [default: v1, v1, v1, x1, x1 by kind].
@@ -188,8 +189,10 @@ fn parse_zoom(text: &str) -> Result<Zoom> {
 
 /// Runs the command.
 pub fn run(args: &PlotArgs) -> Result<()> {
+    let main = Table::read(&args.input)?;
     let (dx, dy) = match args.kind.as_str() {
-        "bifurcation" => ("value", "v1"),
+        // sweep.csv names its first column after the swept parameter.
+        "bifurcation" => (main.header.first().map_or("", String::as_str), "v1"),
         "poincare" => ("phase", "v1"),
         "phase" => ("x1", "v1"),
         "time" => ("t", "x1"),
@@ -215,7 +218,6 @@ pub fn run(args: &PlotArgs) -> Result<()> {
         warn("`--labels` applies only with `--overlay`; it is ignored");
     }
     let mut series = Vec::new();
-    let main = Table::read(&args.input)?;
     let (xs, ys) = finite_pairs(&main, xname, yname)?;
     let overlay = args.overlay.is_some();
     series.push(Series::new(

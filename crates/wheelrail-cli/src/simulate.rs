@@ -6,22 +6,17 @@ use anyhow::{Context, Result, bail};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
-use wheelrail::analysis::spectrum::{FrequencyBasis, Peak, Spectrum};
+use wheelrail::analysis::classify::{MotionClass, classify};
+use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
+use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
+use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
 use wheelrail::run::MAX_SAMPLES;
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
 
-/// Spectra of the four coordinates of the time samples, with the peaks and base
-/// frequencies of x1.
-pub struct Spectra {
-    /// One spectrum per coordinate x1, v1, x2, v2.
-    pub coords: Vec<Spectrum>,
-    /// Peaks of the x1 spectrum.
-    pub peaks: Vec<Peak>,
-    /// Base frequencies of the x1 spectrum.
-    pub basis: FrequencyBasis,
-}
+/// The spectra of a run's state coordinates (the library's bundle).
+pub use wheelrail::analysis::state_spectra::StateSpectra as Spectra;
 
 /// Writes `omega,x1,v1,x2,v2`: the amplitude spectra of the four coordinates.
 pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
@@ -41,31 +36,11 @@ pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
     )
 }
 
-impl Spectra {
-    /// The x1 spectrum as (ω, amplitude) and its `peaks` strongest peaks, for plotting.
-    pub fn x1_plot_data(&self, peaks: usize) -> (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) {
-        (
-            self.coords[0].omega.clone(),
-            self.coords[0].amplitude.clone(),
-            self.peaks
-                .iter()
-                .take(peaks)
-                .map(|k| (k.omega, k.amplitude))
-                .collect(),
-        )
-    }
-}
-
-/// Spectra of the samples; `None` with fewer than 8 samples (the library's
-/// [`wheelrail::analysis::run_summary::state_spectra`]).
+/// Spectra of the samples; `None` with fewer than 8 samples.
 pub fn spectra(samples: &[(f64, [f64; 4])], dt: f64) -> Result<Option<Spectra>> {
-    Ok(
-        wheelrail::analysis::run_summary::state_spectra(samples, dt)?.map(|s| Spectra {
-            coords: s.coords,
-            peaks: s.peaks,
-            basis: s.basis,
-        }),
-    )
+    Ok(wheelrail::analysis::state_spectra::state_spectra(
+        samples, dt,
+    )?)
 }
 
 /// Options of `wheelrail simulate`.
@@ -98,6 +73,15 @@ pub struct SimulateArgs {
     /// Separation d0 of the two orbits of the Lyapunov estimate [default: 1e-6].
     #[arg(long = "lyapunov-d0")]
     pub lyapunov_d0: Option<f64>,
+    /// Also compute the whole Lyapunov spectrum from the tangent dynamics (saltation at
+    /// every contact switch, QR every forcing period) over --record periods, starting from
+    /// the final state, with its Liouville check.
+    #[arg(long = "lyapunov-spectrum")]
+    pub lyapunov_spectrum: bool,
+    /// Also run the 0-1 test for chaos on the stroboscopic x1 of the recorded window (needs
+    /// --record >= 100).
+    #[arg(long = "zero-one")]
+    pub zero_one: bool,
 }
 
 /// The default separation of the two orbits of the Lyapunov estimate.
@@ -111,21 +95,50 @@ impl SimulateArgs {
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out`, averaged over
-/// `periods` forcing periods (after 20 settling periods), renormalised every period (the
-/// library's [`wheelrail::analysis::run_summary::lyapunov_after_run`]).
+/// `periods` forcing periods (after the default settling periods), renormalised every
+/// period.
 pub fn lyapunov(
     spec: &wheelrail::run::RunSpec,
     out: &RunOutput,
     periods: u64,
     d0: f64,
 ) -> Result<wheelrail::analysis::lyapunov::LyapunovEstimate> {
-    Ok(wheelrail::analysis::run_summary::lyapunov_after_run(
-        spec, out, periods, d0,
-    )?)
+    let opts = wheelrail::analysis::lyapunov::LyapunovOptions {
+        d0,
+        ..wheelrail::analysis::lyapunov::LyapunovOptions::every_period(out.period, periods)
+    };
+    Ok(wheelrail::run::largest_exponent_with(spec, out, opts)?)
+}
+
+/// Forcing periods at the end of the record drawn in the phase planes of `--plot`.
+pub const PLOTTED_PERIODS: u64 = 30;
+
+/// The stability analyses `simulate` may attach, and the class they lead to.
+struct Stability {
+    lyapunov: Option<wheelrail::analysis::lyapunov::LyapunovEstimate>,
+    spectrum: Option<LyapunovSpectrum>,
+    zero_one: Option<ZeroOne>,
+    class: MotionClass,
 }
 
 /// Column header of section-point files.
 pub const SECTION_HEADER: &str = "t,phase,x1,v1,x2,v2";
+
+/// Column header of time-series files: the section columns and the contact state (1 in
+/// contact with the rail, 0 free).
+pub const TIMESERIES_HEADER: &str = "t,phase,x1,v1,x2,v2,contact";
+
+/// Rows [t, phase, x1, v1, x2, v2, contact] of the time samples.
+pub fn timeseries_rows(out: &RunOutput, omega: f64, tau: f64) -> Vec<[f64; 7]> {
+    sample_rows(out, omega, tau)
+        .iter()
+        .zip(&out.sample_modes)
+        .map(|(r, m)| {
+            let contact = f64::from(u8::from(*m == wheelrail::ContactMode::Contact));
+            [r[0], r[1], r[2], r[3], r[4], r[5], contact]
+        })
+        .collect()
+}
 
 fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + '_ {
     points.iter().map(SectionPoint::row)
@@ -134,9 +147,8 @@ fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let mut resolved = resolve(&args.model, &args.run)?;
-    let period = resolved.spec.params.forcing_period();
     let given_dt = args.dt.or(resolved.file.dt());
-    let dt = given_dt.unwrap_or(period / 64.0);
+    let dt = given_dt.unwrap_or(resolved.spec.default_sample_dt());
     let samples = resolved.spec.sample_count(dt);
     if given_dt.is_none() && samples > MAX_SAMPLES {
         // The default step was not the user's choice: the record length was.
@@ -156,7 +168,19 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
-    let out = simulate(&resolved.spec).context("integration failed")?;
+    // Figures draw the phase planes from the resolved trajectory of the last periods.
+    let out = if args.plot {
+        wheelrail::run::simulate_with_trajectory(
+            &resolved.spec,
+            wheelrail::run::TrajectoryRequest {
+                last_periods: PLOTTED_PERIODS,
+                dt: dt / 4.0,
+            },
+        )
+    } else {
+        simulate(&resolved.spec)
+    }
+    .context("integration failed")?;
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
     let lyap = if args.lyapunov {
@@ -169,6 +193,31 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         None
     };
+    let mut stability = Stability {
+        lyapunov: lyap,
+        class: MotionClass::Unclassified,
+        spectrum: if args.lyapunov_spectrum {
+            Some(
+                lyapunov_spectrum_after_run(&resolved.spec, &out, resolved.spec.record_periods)
+                    .context("the Lyapunov spectrum failed")?,
+            )
+        } else {
+            None
+        },
+        zero_one: if args.zero_one {
+            Some(zero_one_of_run(&out)?)
+        } else {
+            None
+        },
+    };
+    // The one labelling rule, with the exponent of the spectrum when there is one.
+    let evidence = stability
+        .spectrum
+        .as_ref()
+        .map(|s| s.evidence[0])
+        .or(stability.lyapunov.as_ref().map(|l| l.evidence));
+    stability.class = classify(&out.periodicity, evidence.as_ref());
+    let class = stability.class;
     write_outputs(
         args,
         &resolved,
@@ -176,7 +225,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         dt,
         elapsed,
         spectra.as_ref(),
-        lyap.as_ref(),
+        &stability,
     )?;
     // Every file is written before the first line is printed, so that a closed pipe
     // (`simulate | head -1`) cannot cut the work short.
@@ -195,6 +244,39 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             args.d0()
         );
     }
+    if let Some(s) = &stability.spectrum {
+        let list: Vec<String> = s
+            .exponents
+            .iter()
+            .zip(&s.evidence)
+            .map(|(l, e)| format!("{l:.5} ± {:.1e}", e.bound()))
+            .collect();
+        println!(
+            "  Lyapunov spectrum (tangent dynamics, QR every period, over {} periods): {}; sum {:.8} vs Liouville {:.8} (mean tr J {:.8} + mean ln|det S| {:.2e}); Kaplan-Yorke dimension {:.3}",
+            resolved.spec.record_periods,
+            list.join(", "),
+            s.sum(),
+            s.liouville_sum(),
+            s.trace_average,
+            s.saltation_rate,
+            s.kaplan_yorke_dimension()
+        );
+    }
+    if let Some(z) = &stability.zero_one {
+        println!(
+            "  0-1 test on the stroboscopic x1 ({} samples): K = {:.3} (range over frequencies {:.3} … {:.3}; K ≈ 0 regular, K ≈ 1 chaotic)",
+            z.samples, z.k, z.k_range.0, z.k_range.1
+        );
+    }
+    println!(
+        "  motion: {}{}",
+        class.name(),
+        match (class, evidence) {
+            (MotionClass::Periodic { .. }, _) => " (the stroboscopic points repeat)".to_string(),
+            (_, Some(e)) => format!(" (λ1 = {:.5}, bound ε = max(3σ, drift) = {:.2e})", e.exponent, e.bound()),
+            (_, None) => " (aperiodic; add --lyapunov or --lyapunov-spectrum to tell quasi-periodic from chaotic)".to_string(),
+        }
+    );
     if let Some(written) = figures {
         println!(
             "  drew {} figures (PNG and SVG) in {}",
@@ -257,14 +339,20 @@ fn draw(
         .map_err(map_err)?;
         count += 1;
     }
-    for (name, (a, b)) in [("phase_x1", (2, 3)), ("phase_x2", (4, 5))] {
+    for (name, (a, b)) in [("phase_x1", (0, 1)), ("phase_x2", (2, 3))] {
+        let (free, contact) = crate::figures::phase_series(&out.trajectory, a, b);
+        let series = if contact.x.is_empty() {
+            vec![free]
+        } else {
+            vec![free, contact]
+        };
         wheelrail_plot::phase_plane(
             &dir.join(name),
-            &[Series::new("", col(&samples, a), col(&samples, b))],
+            &series,
             &Axes::new(
                 format!("Phase plane, {title}"),
-                label(names[a]),
-                label(names[b]),
+                label(names[a + 2]),
+                label(names[b + 2]),
             ),
             size,
         )
@@ -279,7 +367,7 @@ fn draw(
     )
     .map_err(map_err)?;
     count += 1;
-    let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.x1_plot_data(6));
+    let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.first_plot_data(6));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
     if !omega.is_empty() {
         wheelrail_plot::spectrum(
@@ -291,7 +379,8 @@ fn draw(
                 "angular frequency (rad per unit t)",
                 "amplitude",
             )
-            .with_x_range(0.0, omega_max),
+            .with_x_range(-0.02 * omega_max, omega_max)
+            .with_y_log(),
             size,
         )
         .map_err(map_err)?;
@@ -302,12 +391,15 @@ fn draw(
             &CaseData {
                 section: &section,
                 samples: &samples,
+                trajectory: &out.trajectory,
                 spectrum: (&omega, &amp),
                 peaks: &peaks,
                 omega_max,
+                log_spectrum: true,
             },
             px,
             py,
+            crate::figures::Style::default(),
         )?;
         count += 1;
     }
@@ -321,8 +413,10 @@ fn write_outputs(
     dt: f64,
     elapsed: f64,
     spectra: Option<&Spectra>,
-    lyap: Option<&wheelrail::analysis::lyapunov::LyapunovEstimate>,
+    stability: &Stability,
 ) -> Result<()> {
+    let lyap = stability.lyapunov.as_ref();
+    let class = stability.class;
     let dir = &args.out;
     write_csv(
         &dir.join("impacts.csv"),
@@ -335,13 +429,10 @@ fn write_outputs(
         section_rows(&out.section),
     )?;
     let p = &resolved.spec.params;
-    let phase = |t: f64| (p.omega * t + p.tau).rem_euclid(std::f64::consts::TAU);
     write_csv(
         &dir.join("timeseries.csv"),
-        SECTION_HEADER,
-        out.samples
-            .iter()
-            .map(|(t, y)| [*t, phase(*t), y[0], y[1], y[2], y[3]]),
+        TIMESERIES_HEADER,
+        timeseries_rows(out, p.omega, p.tau),
     )?;
     let mut files = vec!["impacts.csv", "section.csv", "timeseries.csv", "run.json"];
     let mut record = run_record(resolved, out, elapsed);
@@ -363,6 +454,19 @@ fn write_outputs(
     if let Some(l) = lyap {
         record["lyapunov"] = json!({"estimate": l, "d0": args.d0(), "method": "two-orbit, renormalised every forcing period"});
     }
+    if let Some(s) = &stability.spectrum {
+        record["lyapunov_spectrum"] = json!({
+            "spectrum": s,
+            "sum": s.sum(),
+            "liouville_sum": s.liouville_sum(),
+            "kaplan_yorke_dimension": s.kaplan_yorke_dimension(),
+            "method": "tangent dynamics with saltation matrices, Gram-Schmidt QR every forcing period",
+        });
+    }
+    if let Some(z) = &stability.zero_one {
+        record["zero_one"] = json!({"result": z, "observable": "stroboscopic x1"});
+    }
+    record["motion_class"] = json!(class);
     // The command's own options, so that `rerun` repeats the same outputs.
     record["options"] = json!({
         "plot": args.plot,
@@ -370,6 +474,8 @@ fn write_outputs(
         "poincare_y": args.poincare_y,
         "lyapunov": args.lyapunov,
         "lyapunov_d0": args.lyapunov_d0,
+        "lyapunov_spectrum": args.lyapunov_spectrum,
+        "zero_one": args.zero_one,
     });
     record["files"] = json!(files);
     write_json(&dir.join("run.json"), &record)

@@ -65,15 +65,27 @@ pub struct SweepArgs {
     /// Also draw the bifurcation diagram (PNG and SVG).
     #[arg(long)]
     pub plot: bool,
+    /// Also compute each point's Lyapunov spectrum (tangent dynamics) over the recorded
+    /// periods: columns lambda1..lambda4 and lambda1_bound of summary.csv, and the class.
+    #[arg(long = "lyapunov-spectrum")]
+    pub lyapunov_spectrum: bool,
+    /// Also run the 0-1 test on each point's stroboscopic x1 (needs --record >= 100):
+    /// column zero_one_k of summary.csv.
+    #[arg(long = "zero-one")]
+    pub zero_one: bool,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/sweep")]
     pub out: PathBuf,
 }
 
-/// Columns of sweep.csv.
-pub const SWEEP_HEADER: &str = "value,t,phase,x1,v1,x2,v2";
-/// Columns of summary.csv.
-pub const SUMMARY_HEADER: &str = "value,impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used";
+/// Columns of sweep.csv after the first, which is named after the swept parameter.
+pub const SWEEP_COLUMNS: &str = "t,phase,x1,v1,x2,v2";
+/// Columns of summary.csv after the first, which is named after the swept parameter.
+pub const SUMMARY_COLUMNS: &str = "impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used,class,lambda1,lambda2,lambda3,lambda4,lambda1_bound,zero_one_k";
+
+/// Version of the point journal's format: 2 since a failed point keeps its typed error.
+/// A journal of another version is refused by `--resume` as a different specification.
+pub const JOURNAL_FORMAT: u32 = 2;
 
 /// Names of the columns of a section row, in order.
 pub const COLUMNS: [&str; 6] = ["t", "phase", "x1", "v1", "x2", "v2"];
@@ -111,6 +123,10 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
         points,
         mode,
         blocks: args.blocks,
+        analyses: wheelrail::analysis::sweep::PointAnalyses {
+            lyapunov_spectrum: args.lyapunov_spectrum,
+            zero_one: args.zero_one,
+        },
     };
     let out = &args.out;
     let plans = match args.follow.as_deref() {
@@ -172,6 +188,7 @@ fn check_point(values: &[f64], i: usize, r: &PointResult) -> Result<()> {
 pub fn journal_spec(plan: &Plan) -> serde_json::Value {
     json!({
         "version": env!("CARGO_PKG_VERSION"),
+        "journal_format": JOURNAL_FORMAT,
         "spec": plan.spec,
         "points": plan.spec.points,
     })
@@ -209,7 +226,7 @@ pub fn run_plan_counted(
     progress: &ProgressBar,
 ) -> Result<(Vec<PointResult>, usize)> {
     let (results, reused) = compute_plan(plan, Shard::WHOLE, resume, progress)?;
-    write_results(&plan.dir, &results, ordinate)?;
+    write_results(&plan.dir, plan.spec.param, &results, ordinate)?;
     Ok((results, reused))
 }
 
@@ -254,9 +271,36 @@ pub fn compute_plan(
 }
 
 /// Writes sweep.csv and summary.csv for `results`.
-pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Result<()> {
+/// The class and optional stability columns of a summary row: class, lambda1..lambda4,
+/// lambda1_bound, zero_one_k (empty where not computed).
+fn stability_columns(d: &wheelrail::analysis::sweep::PointData) -> String {
+    let class = d.class.map_or(String::new(), |c| c.name());
+    let mut cells = vec![class];
+    let st = d.stability.as_ref();
+    let exps = st.and_then(|s| s.exponents.clone()).unwrap_or_default();
+    for i in 0..4 {
+        cells.push(exps.get(i).map_or(String::new(), |v| v.to_string()));
+    }
+    cells.push(
+        st.and_then(|s| s.lambda1)
+            .map_or(String::new(), |e| e.bound().to_string()),
+    );
+    cells.push(
+        st.and_then(|s| s.zero_one)
+            .map_or(String::new(), |k| k.to_string()),
+    );
+    cells.join(",")
+}
+
+/// Writes sweep.csv and summary.csv for `results`, their first column named after `param`.
+pub fn write_results(
+    dir: &Path,
+    param: Param,
+    results: &[PointResult],
+    ordinate: usize,
+) -> Result<()> {
     write_atomic(&dir.join("sweep.csv"), |w| {
-        writeln!(w, "{SWEEP_HEADER}")?;
+        writeln!(w, "{param},{SWEEP_COLUMNS}")?;
         for r in results {
             if let Ok(d) = &r.outcome {
                 for p in &d.section {
@@ -272,7 +316,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
         Ok(())
     })?;
     write_atomic(&dir.join("summary.csv"), |w| {
-        writeln!(w, "{SUMMARY_HEADER}")?;
+        writeln!(w, "{param},{SUMMARY_COLUMNS}")?;
         for r in results {
             let s = r.start;
             match &r.outcome {
@@ -282,7 +326,7 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                     let (lo, hi) = ord
                         .iter()
                         .fold((f64::NAN, f64::NAN), |(a, b), &v| (a.min(v), b.max(v)));
-                    writeln!(
+                    write!(
                         w,
                         "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         r.value,
@@ -307,10 +351,11 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
                         s[3],
                         d.transient_used
                     )?;
+                    writeln!(w, ",{}", stability_columns(d))?;
                 }
                 Err(_) => writeln!(
                     w,
-                    "{},,0,0,failed,,,,{},{},{},{},",
+                    "{},,0,0,failed,,,,{},{},{},{},,failed,,,,,,",
                     r.value, s[0], s[1], s[2], s[3]
                 )?,
             }
@@ -321,18 +366,48 @@ pub fn write_results(dir: &Path, results: &[PointResult], ordinate: usize) -> Re
 
 /// Ranges of consecutive values with the same q, for the printed summary.
 pub fn regimes(results: &[PointResult]) -> Vec<(f64, f64, String)> {
-    let mut out: Vec<(f64, f64, String)> = Vec::new();
-    for r in results {
-        let q = match &r.outcome {
-            Ok(d) => d.periodicity.q(),
-            Err(_) => "failed".to_string(),
-        };
-        match out.last_mut() {
-            Some(last) if last.2 == q => last.1 = r.value,
-            _ => out.push((r.value, r.value, q)),
-        }
-    }
-    out
+    wheelrail::analysis::sweep::regimes(results)
+        .iter()
+        .map(|r| (r.from, r.to, r.label.name()))
+        .collect()
+}
+
+/// The run.json of one direction of a sweep: the specification, the timings, the counts,
+/// the points reused from the journal, the settling evidence, the failures with their
+/// errors and the regimes.
+#[allow(clippy::too_many_arguments)]
+pub fn run_record(
+    plan: &Plan,
+    results: &[PointResult],
+    reused: usize,
+    preset: &str,
+    ordinate: &str,
+    threads: usize,
+    elapsed: f64,
+) -> serde_json::Value {
+    let c = counts(results);
+    let evidence = settling(results);
+    json!({
+        "tool": "wheelrail",
+        "version": env!("CARGO_PKG_VERSION"),
+        "command": "sweep",
+        "direction": plan.label,
+        "preset": preset,
+        "sweep": plan.spec,
+        "ordinate": ordinate,
+        "threads": threads,
+        "elapsed_s": elapsed,
+        "points_periodic": c.periodic,
+        "points_aperiodic": c.aperiodic,
+        "points_failed": c.failed,
+        "points_reused": reused,
+        "settling": evidence,
+        "looks_unsettled": evidence.looks_unsettled(),
+        "transient_periods_used": results.iter().filter_map(|r| r.outcome.as_ref().ok().map(|d| d.transient_used)).sum::<u64>(),
+        "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
+        "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
+        "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
+    })
 }
 
 /// The most worker threads (each has its own stack).
@@ -447,29 +522,15 @@ pub fn write_outputs(
     // Every file first, then the summary, so that a closed pipe cannot cut the work short.
     let mut figures = Vec::new();
     for (plan, results, reused) in all {
-        let c = counts(results);
-        let evidence = settling(results);
-        let record = json!({
-            "tool": "wheelrail",
-            "version": env!("CARGO_PKG_VERSION"),
-            "command": "sweep",
-            "direction": plan.label,
-            "preset": resolved.preset,
-            "sweep": plan.spec,
-            "ordinate": args.ordinate,
-            "threads": threads,
-            "elapsed_s": elapsed,
-            "points_periodic": c.periodic,
-            "points_aperiodic": c.aperiodic,
-            "points_failed": c.failed,
-            "points_reused": reused,
-            "settling": evidence,
-            "looks_unsettled": evidence.looks_unsettled(),
-            "transient_periods_used": results.iter().filter_map(|r| r.outcome.as_ref().ok().map(|d| d.transient_used)).sum::<u64>(),
-            "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
-            "regimes": regimes(results).iter().map(|(a, b, q)| json!({"from": a, "to": b, "q": q})).collect::<Vec<_>>(),
-            "files": ["sweep.csv", "summary.csv", "run.json", "points/"],
-        });
+        let record = run_record(
+            plan,
+            results,
+            *reused,
+            &resolved.preset,
+            &args.ordinate,
+            threads,
+            elapsed,
+        );
         write_json(&plan.dir.join("run.json"), &record)?;
         if args.plot {
             figures.push(crate::figures::bifurcation_from_results(
@@ -483,15 +544,30 @@ pub fn write_outputs(
     }
     if all.len() == 2 {
         let (up, down) = (&all[0].1, &all[1].1);
-        crate::figures::write_hysteresis(&args.out.join("hysteresis.csv"), up, down)?;
+        crate::figures::write_hysteresis(
+            &args.out.join("hysteresis.csv"),
+            all[0].0.spec.param,
+            up,
+            down,
+        )?;
         if args.plot {
-            figures.push(crate::figures::bifurcation_from_results(
+            let w = crate::figures::up_down_bifurcation(
                 &args.out.join("bifurcation"),
-                &[("sweep up", up.as_slice()), ("sweep down", down.as_slice())],
-                &args.param,
-                &args.ordinate,
-                ordinate,
-            )?);
+                &crate::figures::UpDownDiagram {
+                    up,
+                    down,
+                    param: &args.param,
+                    ordinate: (&args.ordinate, ordinate),
+                    secondary: None,
+                    branches: &[],
+                    title: "Bifurcation diagram",
+                },
+                crate::figures::Style::default(),
+            )?;
+            match w {
+                Some(w) => figures.push(w),
+                None => warn("no up/down diagram: every point failed"),
+            }
         }
     }
     for (plan, results, _) in all {

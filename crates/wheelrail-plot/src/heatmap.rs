@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::{font, register_font, scale_of, with_suffix};
+use crate::render::{font, register_font, with_suffix};
 use crate::{Axes, FigureSize, PlotError, Written};
 
 /// Category colours for periodic classes and attractors, in order: distinct at print
@@ -241,6 +241,15 @@ pub fn heat_map(
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Text and line scale of an area: 1 at 1000 × 750 pixels, growing like the square root of
+/// the size so that small figures keep readable text.
+fn scale_of(w: u32, h: u32) -> f64 {
+    (f64::from(w) / 1000.0)
+        .min(f64::from(h) / 750.0)
+        .sqrt()
+        .clamp(0.6, 3.0)
+}
 
 fn rgb(c: (u8, u8, u8)) -> RGBColor {
     RGBColor(c.0, c.1, c.2)

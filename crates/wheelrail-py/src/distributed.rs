@@ -123,6 +123,7 @@ pub fn sweep_plan(
             SweepMode::Independent
         },
         blocks,
+        analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
     Ok((to_json(&spec)?, spec.blocks().len()))

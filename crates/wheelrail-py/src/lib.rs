@@ -4,10 +4,12 @@
 //! dictionaries out. The Pythonic API (the `Model`, result objects with named columns,
 //! plotting, pandas) is the pure-Python layer in `python/wheelrail`.
 
+mod analysis;
 mod convert;
 mod distributed;
 mod model;
 mod run;
+mod stability;
 mod sweep;
 mod user;
 
@@ -32,12 +34,28 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::omega_from_speed, m)?)?;
     m.add_function(wrap_pyfunction!(model::speed_from_omega, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(run::method_names, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
     distributed_functions(m)?;
     m.add_class::<user::NativeSystem>()?;
     m.add("MAX_DIM", user::MAX_DIM)?;
+    // Stability (issue 9, phase 2).
+    m.add(
+        "StabilityFailed",
+        m.py().get_type::<stability::StabilityFailed>(),
+    )?;
+    m.add_function(wrap_pyfunction!(stability::stability_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::orbit_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::stroboscopic_map_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::impact_map_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::continuation_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::continue_bifurcation_raw, m)?)?;
+    m.add_class::<stability::BifurcationHandle>()?;
+    m.add_function(wrap_pyfunction!(analysis::analysis_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::lyapunov_spectrum_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::zero_one_raw, m)?)?;
     Ok(())
 }
 

@@ -15,6 +15,9 @@ use wheelrail::analysis::sweep::{
     Cancelled, PointResult, SweepMode, SweepSpec, run_sweep_cancellable,
 };
 
+/// Columns of the per-point summary (`SUMMARY_COLUMNS` of the Python layer).
+const SUMMARY_WIDTH: usize = 9;
+
 /// How often the waiting thread looks for a signal (Ctrl-C) while a sweep runs.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
@@ -75,6 +78,7 @@ pub fn sweep_raw<'py>(
             SweepMode::Independent
         },
         blocks,
+        analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -157,7 +161,7 @@ pub(crate) fn results_dict<'py>(
         let n = results.len();
         let mut rows = Vec::new();
         let mut point_index = Vec::new();
-        let mut summary = Vec::with_capacity(n * 12);
+        let mut summary = Vec::with_capacity(n * SUMMARY_WIDTH);
         let (mut starts, mut finals) = (Vec::with_capacity(4 * n), Vec::with_capacity(4 * n));
         let labels = PyList::empty(py);
         let qs = PyList::empty(py);
@@ -187,6 +191,7 @@ pub(crate) fn results_dict<'py>(
                         lo,
                         hi,
                         d.contact_fraction,
+                        d.transient_used as f64,
                     ]);
                     finals.extend_from_slice(&d.final_state);
                     labels.append(per.label.name())?;
@@ -205,11 +210,12 @@ pub(crate) fn results_dict<'py>(
                         f64::NAN,
                         f64::NAN,
                         f64::NAN,
+                        f64::NAN,
                     ]);
                     finals.extend_from_slice(&[f64::NAN; 4]);
                     labels.append("failed")?;
                     qs.append("failed")?;
-                    errors.append(e.as_str())?;
+                    errors.append(e.to_string())?;
                     motions.append(py.None())?;
                     steps.push(f64::NAN);
                 }
@@ -223,7 +229,7 @@ pub(crate) fn results_dict<'py>(
         )?;
         d.set_item("points", rows_array(py, rows))?;
         d.set_item("point_index", vec_array(py, point_index))?;
-        d.set_item("summary", flat_array(py, summary, 8))?;
+        d.set_item("summary", flat_array(py, summary, SUMMARY_WIDTH))?;
         d.set_item("start", flat_array(py, starts, 4))?;
         d.set_item("final_state", flat_array(py, finals, 4))?;
         d.set_item("accepted_steps", vec_array(py, steps))?;

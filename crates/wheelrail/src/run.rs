@@ -1,215 +1,19 @@
 //! One trajectory of the wheel-rail model, from a run specification to its section points,
 //! samples, counters and periodicity: what `wheelrail simulate` does.
 
+use crate::analysis::lyapunov::{LyapunovEstimate, LyapunovOptions, largest_exponent};
 use crate::analysis::{Periodicity, PeriodicityOptions, detect_period};
 use crate::error::{IntegrationError, ParamError};
 use crate::integrate::{Solver, SolverOptions, Stats};
 use crate::model::{CONTACT_SURFACE, ContactLaw, ContactMode, WheelRail, WheelRailParams};
-use crate::section::{Recorder, SectionPoint, SectionSpec, plane_of};
-use crate::system::PiecewiseSmooth;
+use crate::section::{Recorder, SectionPoint, SectionSpec, TrajectorySample, plane_of};
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
 
-/// Early exit from the transient once the motion has settled (for sweeps and maps).
-///
-/// After at least `min_transient` forcing periods, the transient ends at the first whole
-/// period at which the last `window` + 1 stroboscopic points (one per period, at the
-/// forcing phase the run started with) repeat with some period n ≤ `window` / 2 (and ≤ the
-/// periodicity test's `n_max`), to the periodicity tolerance: the same test, the same
-/// tolerance and the same scale as [`crate::analysis::detect_period`], which the window is
-/// handed to. A motion that never passes (quasi-periodic, chaotic, or periodic with a
-/// longer period) runs the full transient. The recorded window then follows as usual, so
-/// its classification is unchanged in kind; only where it starts moves.
-///
-/// ```
-/// use wheelrail::run::{RunSpec, SettleOptions, simulate};
-/// let spec = RunSpec { settle: Some(SettleOptions::default()), ..RunSpec::default() };
-/// let out = simulate(&spec).unwrap();
-/// // The paper preset at ω = 1.15 settles on a periodic orbit well before 500 periods.
-/// assert!((100..500).contains(&out.transient_used));
-/// assert_eq!(out.periodicity.label, wheelrail::analysis::MotionLabel::Periodic);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SettleOptions {
-    /// Forcing periods always integrated before the test starts.
-    pub min_transient: u64,
-    /// Forcing periods over which the stroboscopic points must repeat.
-    pub window: u64,
-}
+mod settle;
 
-impl Default for SettleOptions {
-    fn default() -> Self {
-        SettleOptions {
-            min_transient: 100,
-            window: 32,
-        }
-    }
-}
-
-impl SettleOptions {
-    /// Checks the options: a window of at least 2 periods.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        if self.window < 2 {
-            return Err(ParamError::new(
-                "settle window",
-                self.window as f64,
-                "must be >= 2 forcing periods",
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// The observer of [`SettleOptions`]: it samples the stroboscopic points `t0 + k T` on the
-/// dense output and asks the solver to stop after the step in which the rule first holds.
-/// It never cuts a step, so the trajectory up to the stop is bit for bit the one of an
-/// uninterrupted integration. Combine it with other observers to decide, for example, where
-/// a recording starts.
-#[derive(Debug, Clone)]
-pub struct SettleWatch<const N: usize> {
-    t0: f64,
-    period: f64,
-    max_periods: u64,
-    settle: SettleOptions,
-    opts: PeriodicityOptions,
-    next: u64,
-    recent: VecDeque<[f64; N]>,
-    settled_at: Option<u64>,
-}
-
-impl<const N: usize> SettleWatch<N> {
-    /// Watches periods `1..=max_periods` after `t0`, whose point at `t0` is `y0`.
-    pub fn new(
-        t0: f64,
-        y0: [f64; N],
-        period: f64,
-        max_periods: u64,
-        settle: SettleOptions,
-        periodicity: PeriodicityOptions,
-    ) -> Self {
-        let window = settle.window as usize;
-        let mut recent = VecDeque::with_capacity(window + 2);
-        recent.push_back(y0);
-        SettleWatch {
-            t0,
-            period,
-            max_periods,
-            settle,
-            opts: PeriodicityOptions {
-                tol: periodicity.tol,
-                n_max: periodicity.n_max.min(window / 2).max(1),
-            },
-            next: 1,
-            recent,
-            settled_at: None,
-        }
-    }
-
-    /// The period k at which the points were found to repeat, if they were.
-    pub fn settled_at(&self) -> Option<u64> {
-        self.settled_at
-    }
-
-    /// The whole number of periods from `t0` to the first period boundary at or after `t`
-    /// (where a recording that follows the stop can start).
-    pub fn periods_to(&self, t: f64) -> u64 {
-        let k = ((t - self.t0) / self.period).ceil().max(0.0) as u64;
-        // Guard the rounding of the division: the boundary must not lie before t.
-        if self.t0 + (k as f64) * self.period < t {
-            k + 1
-        } else {
-            k
-        }
-    }
-}
-
-impl<const N: usize, M> crate::integrate::Observer<N, M> for SettleWatch<N> {
-    fn on_segment(&mut self, seg: &crate::integrate::Segment<'_, N, M>) {
-        let window = self.settle.window as usize;
-        while self.settled_at.is_none() && self.next <= self.max_periods {
-            let tk = self.t0 + self.next as f64 * self.period;
-            if tk > seg.t_end {
-                break;
-            }
-            if tk >= seg.t_start {
-                self.recent.push_back(seg.dense.state(tk));
-                if self.recent.len() > window + 1 {
-                    self.recent.pop_front();
-                }
-                if self.next >= self.settle.min_transient && self.recent.len() == window + 1 {
-                    let points: Vec<[f64; N]> = self.recent.iter().copied().collect();
-                    let test = detect_period(&points, 0.0, self.period, &[], self.opts);
-                    if test.label == crate::analysis::MotionLabel::Periodic {
-                        self.settled_at = Some(self.next);
-                    }
-                }
-            }
-            self.next += 1;
-        }
-    }
-
-    fn stop_requested(&self) -> bool {
-        self.settled_at.is_some()
-    }
-}
-
-/// Integrates the transient of a periodically forced system: up to `max_periods` forcing
-/// periods of length `period` from the solver's current time `t0`, ending early once the
-/// motion has settled by the rule of [`SettleOptions`] (never when `settle` is `None`:
-/// then it is one plain call of [`Solver::integrate_to`]). Returns the number P of periods
-/// used. When the transient ended early, the solver stands at the end of the step in which
-/// the rule held, at or before `t0 + P·period`; a recording that starts at `t0 + P·period`
-/// sees none of the transient.
-///
-/// Generic over the system, so that any command that runs a transient before sampling (a
-/// sweep point, a map) uses the same rule.
-pub fn run_transient<S: PiecewiseSmooth<N>, const N: usize>(
-    solver: &mut Solver<'_, S, N>,
-    period: f64,
-    max_periods: u64,
-    settle: Option<SettleOptions>,
-    periodicity: PeriodicityOptions,
-) -> Result<u64, IntegrationError> {
-    let t0 = solver.time();
-    let t_full = t0 + max_periods as f64 * period;
-    let Some(settle) = settle else {
-        solver.integrate_to(t_full, &mut ())?;
-        return Ok(max_periods);
-    };
-    settle.validate()?;
-    let mut watch = SettleWatch::new(t0, solver.state(), period, max_periods, settle, periodicity);
-    solver.integrate_to(t_full, &mut watch)?;
-    Ok(match watch.settled_at() {
-        Some(_) => watch.periods_to(solver.time()).min(max_periods),
-        None => max_periods,
-    })
-}
-
-/// Two observers fed the same trajectory; the second one's stop request is ignored.
-struct Both<'a, A, B>(&'a mut A, &'a mut B);
-
-impl<const N: usize, M, A, B> crate::integrate::Observer<N, M> for Both<'_, A, B>
-where
-    A: crate::integrate::Observer<N, M>,
-    B: crate::integrate::Observer<N, M>,
-{
-    fn on_segment(&mut self, seg: &crate::integrate::Segment<'_, N, M>) {
-        self.0.on_segment(seg);
-        self.1.on_segment(seg);
-    }
-    fn on_crossing(&mut self, c: &crate::integrate::Crossing<N, M>) -> crate::integrate::Flow {
-        let a = self.0.on_crossing(c);
-        let b = self.1.on_crossing(c);
-        if a == crate::integrate::Flow::Stop || b == crate::integrate::Flow::Stop {
-            crate::integrate::Flow::Stop
-        } else {
-            crate::integrate::Flow::Continue
-        }
-    }
-    fn stop_requested(&self) -> bool {
-        self.0.stop_requested()
-    }
-}
+pub use settle::{
+    OrbitEvidence, SettleOptions, SettleVerdict, SettleWatch, run_transient, settle_verdict,
+};
 
 /// Everything that defines one run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -264,6 +68,11 @@ pub struct RunOutput {
     pub strobe: Vec<SectionPoint<4>>,
     /// Uniform samples (t, state).
     pub samples: Vec<(f64, [f64; 4])>,
+    /// The contact mode at each uniform sample, aligned with `samples`.
+    pub sample_modes: Vec<ContactMode>,
+    /// The resolved trajectory of the last periods, when asked for (see
+    /// [`simulate_with_trajectory`]); empty otherwise.
+    pub trajectory: Vec<TrajectorySample<4, ContactMode>>,
     /// Work counters.
     pub stats: Stats,
     /// Final time.
@@ -285,7 +94,21 @@ pub struct RunOutput {
     pub transient_used: u64,
 }
 
+/// Uniform time samples per forcing period when none is asked for: the default step of
+/// `wheelrail simulate`'s time series and of the runs of the paper study.
+pub const SAMPLES_PER_PERIOD: u32 = 64;
+
 impl RunSpec {
+    /// The default sample step: the forcing period over [`SAMPLES_PER_PERIOD`].
+    ///
+    /// ```
+    /// let spec = wheelrail::run::RunSpec::default();
+    /// assert_eq!(spec.default_sample_dt(), spec.params.forcing_period() / 64.0);
+    /// ```
+    pub fn default_sample_dt(&self) -> f64 {
+        self.params.forcing_period() / f64::from(SAMPLES_PER_PERIOD)
+    }
+
     /// Checks the whole specification.
     pub fn validate(&self) -> Result<WheelRail, ParamError> {
         let sys = WheelRail::new(self.params, self.contact)?;
@@ -497,6 +320,44 @@ impl RunSpec {
 /// assert_eq!(out.strobe.len(), 3);
 /// ```
 pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
+    simulate_with(spec, None)
+}
+
+/// A resolved trajectory over the last `last_periods` forcing periods of a run, with grid
+/// points every `dt` inside long segments (see [`TrajectorySample`]): the data of a phase
+/// plane with its contact phases drawn from the dense output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrajectoryRequest {
+    /// Forcing periods at the end of the run (at most the recorded ones).
+    pub last_periods: u64,
+    /// Largest spacing of the samples inside a segment.
+    pub dt: f64,
+}
+
+/// [`simulate`], also recording the resolved trajectory of the last periods.
+///
+/// ```
+/// use wheelrail::run::{RunSpec, TrajectoryRequest, simulate_with_trajectory};
+/// use wheelrail::ContactMode;
+/// let spec = RunSpec { transient_periods: 50, record_periods: 3, ..RunSpec::default() };
+/// let dt = spec.default_sample_dt();
+/// let out = simulate_with_trajectory(&spec, TrajectoryRequest { last_periods: 2, dt }).unwrap();
+/// // Every contact phase is sampled, entry and exit points included.
+/// let contact = out.trajectory.iter().filter(|s| s.mode == ContactMode::Contact).count();
+/// assert!(contact >= 2 * 2);
+/// ```
+pub fn simulate_with_trajectory(
+    spec: &RunSpec,
+    request: TrajectoryRequest,
+) -> Result<RunOutput, IntegrationError> {
+    crate::error::check_positive("trajectory dt", request.dt)?;
+    simulate_with(spec, Some(request))
+}
+
+fn simulate_with(
+    spec: &RunSpec,
+    trajectory: Option<TrajectoryRequest>,
+) -> Result<RunOutput, IntegrationError> {
     let sys = spec.validate()?;
     let period = spec.params.forcing_period();
     let mut solver = Solver::new(&sys, 0.0, spec.initial, spec.solver)?;
@@ -518,6 +379,11 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
         }
         if let Some(dt) = spec.sample_dt {
             rec = rec.with_samples(dt);
+        }
+        if let Some(r) = trajectory {
+            let end = record_start + spec.record_periods as f64 * period;
+            let from = end - r.last_periods.min(spec.record_periods) as f64 * period;
+            rec = rec.with_trajectory(from, r.dt);
         }
         rec
     };
@@ -542,11 +408,15 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
                 settle,
                 spec.periodicity,
             );
-            solver.integrate_to(full_end, &mut Both(&mut watch, &mut rec))?;
-            match watch.settled_at() {
+            match settle::integrate_settling(
+                &mut solver,
+                full_end,
+                &mut watch,
+                spec.periodicity,
+                &mut rec,
+            )? {
                 None => spec.transient_periods,
-                Some(_) => {
-                    let used = watch.periods_to(solver.time());
+                Some(used) => {
                     rec = recorder(used as f64 * period);
                     let end = (used + spec.record_periods) as f64 * period;
                     solver.integrate_to(end, &mut rec)?;
@@ -581,6 +451,8 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
         section,
         strobe: rec.strobe,
         samples: rec.samples,
+        sample_modes: rec.sample_modes,
+        trajectory: rec.trajectory,
         stats: solver.stats(),
         final_time: solver.time(),
         final_state: solver.state(),
@@ -591,4 +463,39 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
         period,
         transient_used,
     })
+}
+
+/// The largest Lyapunov exponent of the motion from the end of `out` (the run of `spec`),
+/// renormalised every forcing period over `intervals` periods with the default options
+/// ([`LyapunovOptions::every_period`]). The final time of a run is a whole number of
+/// periods, so the estimate restarts at t = 0 with the same forcing phase.
+///
+/// ```
+/// use wheelrail::run::{RunSpec, largest_exponent_after, simulate};
+/// let spec = RunSpec { transient_periods: 100, record_periods: 5, ..RunSpec::default() };
+/// let out = simulate(&spec).unwrap();
+/// // The 1/1 motion at ω = 1.15 is stable: λ1 < 0.
+/// let l = largest_exponent_after(&spec, &out, 40).unwrap();
+/// assert!(l.exponent < 0.0);
+/// ```
+pub fn largest_exponent_after(
+    spec: &RunSpec,
+    out: &RunOutput,
+    intervals: u64,
+) -> Result<LyapunovEstimate, IntegrationError> {
+    largest_exponent_with(
+        spec,
+        out,
+        LyapunovOptions::every_period(out.period, intervals),
+    )
+}
+
+/// [`largest_exponent_after`] with explicit options.
+pub fn largest_exponent_with(
+    spec: &RunSpec,
+    out: &RunOutput,
+    opts: LyapunovOptions,
+) -> Result<LyapunovEstimate, IntegrationError> {
+    let sys = WheelRail::new(spec.params, spec.contact)?;
+    largest_exponent(&sys, 0.0, out.final_state, spec.solver, opts)
 }

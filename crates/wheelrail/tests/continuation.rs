@@ -3,28 +3,16 @@
 //! oscillator's grazing amplitude A_gr(ω) (known-values.md), quadratic convergence of the
 //! shooting method.
 
+mod common;
+use common::map_options;
 use wheelrail::reference::{
     BouncingBall, BouncingBallParam, ImpactOscillator, ImpactOscillatorParam,
 };
 use wheelrail::stability::{
-    BifurcationKind, BranchSpec, ContinuationOptions, CurveKind, CurveSpec, MapOptions,
-    NewtonOptions, continue_bifurcation, continue_orbit, find_orbit, switch_at_period_doubling,
+    BifurcationKind, BranchSpec, ContinuationOptions, CurveKind, CurveSpec, NewtonOptions,
+    continue_bifurcation, continue_orbit, find_orbit, switch_at_period_doubling,
 };
-use wheelrail::{Method, Solver, SolverOptions, Tolerances};
-
-fn map(rtol: f64) -> MapOptions {
-    MapOptions {
-        solver: SolverOptions {
-            method: Method::Dop853,
-            tol: Tolerances {
-                rtol,
-                atol: rtol * 1e-3,
-            },
-            ..SolverOptions::default()
-        },
-        ..MapOptions::default()
-    }
-}
+use wheelrail::{Solver, SolverOptions};
 
 fn ball_start(ball: &BouncingBall) -> ([f64; 2], f64) {
     // On the period-1 orbit, one time unit after take-off at phase φ with velocity π.
@@ -53,7 +41,7 @@ fn bouncing_ball_period_doubling_is_located_to_1e_8() {
             start,
             &spec,
             &ContinuationOptions::default(),
-            &map(1e-12),
+            &map_options(1e-12),
         )
         .unwrap();
         let pd: Vec<_> = branch
@@ -91,7 +79,7 @@ fn bouncing_ball_period_doubling_curve_follows_the_closed_form() {
         phase,
         periods: 1,
     };
-    let (opts, m) = (ContinuationOptions::default(), map(1e-12));
+    let (opts, m) = (ContinuationOptions::default(), map_options(1e-12));
     let branch = continue_orbit(&ball, start, &spec, &opts, &m).unwrap();
     let pd = branch
         .bifurcations
@@ -142,7 +130,7 @@ fn bouncing_ball_doubled_branch_is_a_two_period_orbit() {
         phase,
         periods: 1,
     };
-    let (opts, m) = (ContinuationOptions::default(), map(1e-12));
+    let (opts, m) = (ContinuationOptions::default(), map_options(1e-12));
     let branch = continue_orbit(&ball, start, &spec, &opts, &m).unwrap();
     let pd = branch
         .bifurcations
@@ -202,7 +190,7 @@ fn impact_oscillator_grazing_is_located_at_the_closed_form_amplitude() {
             run.state(),
             &spec,
             &ContinuationOptions::default(),
-            &map(1e-12),
+            &map_options(1e-12),
         )
         .unwrap();
         let graze = branch
@@ -250,7 +238,7 @@ fn shooting_converges_quadratically() {
             tol: 1e-13,
             ..NewtonOptions::default()
         },
-        &map(1e-13),
+        &map_options(1e-13),
     )
     .unwrap();
     let h = &orbit.residual_history;
@@ -261,4 +249,66 @@ fn shooting_converges_quadratically() {
             assert!(w[1] <= 10.0 * w[0] * w[0], "not quadratic: {h:?}");
         }
     }
+}
+
+/// A period-1 orbit found by shooting over two periods reports its minimal period: q = 1/1,
+/// not 2/2.
+#[test]
+fn shooting_reports_the_minimal_period() {
+    let sys = ImpactOscillator {
+        c: 0.1,
+        k: 1.0,
+        amplitude: 0.5,
+        omega: 1.2,
+        stop: 1.0,
+        restitution: 0.8,
+    };
+    let period = std::f64::consts::TAU / sys.omega;
+    let mut run = Solver::new(&sys, 0.0, [0.0, 0.0], SolverOptions::default()).unwrap();
+    run.integrate_to(60.0 * period, &mut ()).unwrap();
+    let opts = NewtonOptions::default();
+    let one = find_orbit(&sys, run.state(), 0.0, 1, &opts, &map_options(1e-12)).unwrap();
+    let two = find_orbit(&sys, run.state(), 0.0, 2, &opts, &map_options(1e-12)).unwrap();
+    assert_eq!((one.q(), one.minimal_periods), ("1/1".to_string(), 1));
+    assert_eq!((two.periods, two.minimal_periods), (2, 1));
+    assert_eq!(
+        two.image.impacts, 2,
+        "two impacts over the two periods solved"
+    );
+    assert_eq!(two.q(), "1/1");
+    // Its multipliers are the squares of the period-1 orbit's.
+    let m1 = one.floquet.leading().modulus;
+    assert!((two.floquet.leading().modulus - m1 * m1).abs() < 1e-8);
+}
+
+/// `Direction::Both` from a start on an end of the range adds nothing beyond that end, and
+/// the start appears once.
+#[test]
+fn both_directions_from_an_end_of_the_range_do_not_repeat_the_start() {
+    let ball = BouncingBall {
+        gamma: 1.2,
+        restitution: 0.5,
+    };
+    let (start, phase) = ball_start(&ball);
+    let spec = BranchSpec {
+        param: BouncingBallParam::Gamma,
+        from: 1.2,
+        to: 1.4,
+        phase,
+        periods: 1,
+    };
+    let opts = ContinuationOptions {
+        direction: wheelrail::stability::Direction::Both,
+        ..ContinuationOptions::default()
+    };
+    let branch = continue_orbit(&ball, start, &spec, &opts, &map_options(1e-12)).unwrap();
+    let starts = branch.points.iter().filter(|p| p.param == 1.2).count();
+    assert_eq!(
+        starts,
+        1,
+        "{:?}",
+        branch.points.iter().map(|p| p.param).collect::<Vec<_>>()
+    );
+    assert!(branch.points.windows(2).all(|w| w[1].param > w[0].param));
+    assert_eq!(branch.points.last().unwrap().param, 1.4);
 }

@@ -62,6 +62,7 @@ fn rows_are_sweeps() {
                 points: m.x.points,
                 mode,
                 blocks: 1,
+                analyses: Default::default(),
             };
             let points = run_sweep(&sweep, &[], &|_| {});
             for (i, p) in points.iter().enumerate() {

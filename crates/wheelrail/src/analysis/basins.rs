@@ -196,7 +196,7 @@ pub struct BasinRun {
 /// assert_eq!(run.periodicity.q(), "0/1");
 /// assert!((run.cycle[0][0] - 1.0).abs() < 1e-6);
 /// ```
-pub fn run_basin_point<S: Forced<N>, const N: usize>(
+pub fn run_basin_point<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
     sys: &S,
     y0: [f64; N],
     phase: f64,

@@ -11,6 +11,7 @@ pub mod run_summary;
 pub mod settling;
 pub mod shard;
 pub mod spectrum;
+pub mod state_spectra;
 pub mod sweep;
 pub mod zero_one;
 

@@ -378,8 +378,8 @@ pub fn plot(
         .map(|c| format!("{} = {}", STATE_NAMES[c], spec.base.initial[c]))
         .collect();
     let title = format!(
-        "Basins of attraction at phase {:.4} ({})",
-        spec.phase,
+        "Basins at phase {} ({})",
+        wheelrail::error::format_number(spec.phase),
         fixed.join(", ")
     );
     let label = |c: usize| ["x₁", "x₁′", "x₂", "x₂′"][c].to_string();
@@ -389,6 +389,6 @@ pub fn plot(
         &map,
         &overlays,
         &axes,
-        FigureSize::new(1100, 800),
+        FigureSize::new(1100, 900),
     )?)
 }

@@ -407,14 +407,15 @@ pub fn read_curves(path: &Path, x: Param, y: Param) -> Result<Vec<Overlay>> {
 }
 
 /// Periodic classes drawn in colours of their own; the others share one.
-pub const DISTINCT_PERIODIC: usize = 10;
+pub const DISTINCT_PERIODIC: usize = 8;
 
 /// Colour of the periodic classes beyond the [`DISTINCT_PERIODIC`] largest (dark teal).
 pub const OTHER_PERIODIC_COLOR: (u8, u8, u8) = (0, 95, 95);
 
 /// Draws the categorical heat map of `result` at `stem` (.png and .svg). The
 /// [`DISTINCT_PERIODIC`] periodic classes with the most points get colours of their own
-/// (in legend order, by n then p); any others are drawn together as "other periodic".
+/// (in legend order, by n then p); any others are drawn together as "other q" (with
+/// their number), so that the legend fits the figure at print size.
 pub fn plot(
     stem: &Path,
     spec: &MapSpec,
@@ -446,7 +447,7 @@ pub fn plot(
         .skip(DISTINCT_PERIODIC)
         .map(|(_, l)| l.name())
         .collect();
-    // Categories in legend order (the distinct periodic classes, "other periodic", the
+    // Categories in legend order (the distinct periodic classes, "other q", the
     // aperiodic classes), and each label's category.
     let mut categories: Vec<Category> = Vec::new();
     let mut index_of: Vec<(MapLabel, usize)> = Vec::new();
@@ -466,7 +467,7 @@ pub fn plot(
             index_of.push((*l, categories.len()));
         }
         categories.push(Category {
-            label: format!("other periodic ({} q)", others.len()),
+            label: format!("other q ({})", others.len()),
             color: OTHER_PERIODIC_COLOR,
         });
     }
@@ -509,6 +510,6 @@ pub fn plot(
         &map,
         &overlays,
         &axes,
-        FigureSize::new(1100, 800),
+        FigureSize::new(1100, 1000),
     )?)
 }

@@ -7,9 +7,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::render::{font, register_font, with_suffix};
-use crate::{Axes, FigureSize, PlotError, Written};
+use crate::render::{font, marker_radius_pt, pt, register_font, with_suffix};
+use crate::{Axes, FigureSize, PlotError, Written, pixels_per_point};
 
 /// Category colours for periodic classes and attractors, in order: distinct at print
 /// size and clear of the fixed colours of [`QUASI_PERIODIC_COLOR`] and the others.
@@ -240,16 +241,10 @@ pub fn heat_map(
     })
 }
 
-type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+/// Line width of overlaid curves, in points: twice a data line, to stand out on the cells.
+const CURVE_PT: f64 = 2.0 * pt::LINE;
 
-/// Text and line scale of an area: 1 at 1000 × 750 pixels, growing like the square root of
-/// the size so that small figures keep readable text.
-fn scale_of(w: u32, h: u32) -> f64 {
-    (f64::from(w) / 1000.0)
-        .min(f64::from(h) / 750.0)
-        .sqrt()
-        .clamp(0.6, 3.0)
-}
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 fn rgb(c: (u8, u8, u8)) -> RGBColor {
     RGBColor(c.0, c.1, c.2)
@@ -263,13 +258,26 @@ fn draw<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
-    let s = scale_of(w, h);
-    let px = |v: f64| (v * s).round().max(1.0) as u32;
-    let tick_size = (16.0 * s).max(12.0);
-    let desc_size = (21.0 * s).max(14.0);
-    let legend_size = (17.0 * s).max(12.0);
+    // Sizes in points at the print width, as in every figure of the crate (crate docs).
+    let k = pixels_per_point(w);
+    let px = |points: f64| (points * k).round().max(1.0) as u32;
+    let tick_size = pt::TICK * k;
+    let desc_size = pt::LABEL * k;
+    let legend_size = pt::TICK * k;
+    // The title at its size, or smaller (not below the smallest text) to fit the width.
+    let mut title_size = pt::TITLE * k;
+    if !axes.title.is_empty() {
+        let width = root
+            .estimate_text_size(&axes.title, &font(title_size).into())?
+            .0;
+        let room = f64::from(w) - 6.0 * k;
+        if f64::from(width) > room {
+            title_size = (title_size * room / f64::from(width)).max(pt::TICK * k);
+        }
+    }
 
-    // The legend column: as wide as its longest entry.
+    // The legend below the chart, in as many columns of equal width as fit, so that it
+    // hides no cell and leaves the chart the full width.
     let entries: Vec<&str> = map
         .categories
         .iter()
@@ -285,30 +293,58 @@ fn draw<DB: DrawingBackend>(
     for e in &entries {
         text_width = text_width.max(root.estimate_text_size(e, &font(legend_size).into())?.0);
     }
-    let swatch = px(22.0);
-    let legend_width = (text_width + swatch + px(40.0)).min(w / 2);
-    let (chart_area, legend_area) = root.split_horizontally(w - legend_width);
+    let swatch = px(6.0);
+    let column_width = text_width + swatch + px(2.5) + px(8.0);
+    let columns = ((w - px(6.0)) / column_width).max(1) as usize;
+    let legend_rows = entries.len().div_ceil(columns) as u32;
+    let line_h = (legend_size * 1.4).round() as u32;
+    let legend_height = legend_rows * line_h + px(3.0);
+    let title_height = if axes.title.is_empty() {
+        px(2.0)
+    } else {
+        px(3.0) + title_size.round() as u32 + px(2.0)
+    };
+    let (title_area, rest) = root.split_vertically(title_height);
+    let (chart_area, legend_area) = rest.split_vertically(h - title_height - legend_height);
+    if !axes.title.is_empty() {
+        let style = TextStyle::from(font(title_size))
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        title_area.draw(&Text::new(
+            axes.title.clone(),
+            ((w / 2) as i32, px(3.0) as i32),
+            style,
+        ))?;
+    }
 
     let xe = edges(&map.x);
     let ye = edges(&map.y);
     let x_range = axes.x_range.unwrap_or_else(|| span(&xe));
     let y_range = axes.y_range.unwrap_or_else(|| span(&ye));
-    let xd = decimals((x_range.1 - x_range.0) / 8.0);
+    let tick_font = font(tick_size).into();
     let yd = decimals((y_range.1 - y_range.0) / 8.0);
     let mut y_tick_width = 0;
     for v in [y_range.0, y_range.1] {
         let text = format!("{v:.yd$}");
-        y_tick_width = y_tick_width.max(root.estimate_text_size(&text, &font(tick_size).into())?.0);
+        y_tick_width = y_tick_width.max(root.estimate_text_size(&text, &tick_font)?.0);
     }
+    let y_label_area = y_tick_width + desc_size.round() as u32 + px(7.0);
+    // As many x ticks as fit with a gap of their width between them (at most 8).
+    let plot_width = w.saturating_sub(y_label_area + px(8.0));
+    let mut x_tick_width = 1;
+    for v in [x_range.0, x_range.1] {
+        let text = format!("{v:.*}", decimals((x_range.1 - x_range.0) / 8.0));
+        x_tick_width = x_tick_width.max(root.estimate_text_size(&text, &tick_font)?.0);
+    }
+    let x_ticks = ((f64::from(plot_width) / (1.8 * f64::from(x_tick_width))) as usize).clamp(2, 8);
+    let xd = decimals((x_range.1 - x_range.0) / x_ticks as f64);
     let mut builder = ChartBuilder::on(&chart_area);
     builder
-        .margin(px(12.0))
-        .margin_right(px(20.0))
-        .x_label_area_size((tick_size + desc_size + 26.0 * s).round() as u32)
-        .y_label_area_size(y_tick_width + (desc_size + 28.0 * s).round() as u32);
-    if !axes.title.is_empty() {
-        builder.caption(&axes.title, font((26.0 * s).max(15.0)));
-    }
+        .margin(px(3.0))
+        // Room for half a tick label at the right end of the x axis.
+        .margin_right(px(5.0).max(x_tick_width / 2 + px(1.0)))
+        .x_label_area_size((tick_size + desc_size).round() as u32 + px(6.0))
+        .y_label_area_size(y_label_area);
     let mut chart = builder.build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
     let x_fmt = move |v: &f64| format!("{v:.xd$}");
     let y_fmt = move |v: &f64| format!("{v:.yd$}");
@@ -317,7 +353,7 @@ fn draw<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc(axes.x_label.as_str())
         .y_desc(axes.y_label.as_str())
-        .x_labels(8)
+        .x_labels(x_ticks)
         .y_labels(8)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
@@ -353,16 +389,16 @@ fn draw<DB: DrawingBackend>(
     for o in overlays {
         let color = rgb(o.color);
         if o.markers {
-            let r = px(6.0);
+            let r = px(marker_radius_pt(o.x.len()));
             chart.draw_series(o.x.iter().zip(&o.y).filter(|(x, y)| inside(**x, **y)).map(
                 |(x, y)| {
                     EmptyElement::at((*x, *y))
                         + Circle::new((0, 0), r, color.filled())
-                        + Circle::new((0, 0), r, BLACK.stroke_width(px(2.0)))
+                        + Circle::new((0, 0), r, BLACK.stroke_width(px(0.4)))
                 },
             ))?;
         } else {
-            let style = color.stroke_width(px(2.5));
+            let style = color.stroke_width(px(CURVE_PT));
             let mut run: Vec<(f64, f64)> = Vec::new();
             let points = o.x.iter().zip(&o.y).map(|(x, y)| (*x, *y));
             for (x, y) in points.chain(std::iter::once((f64::NAN, f64::NAN))) {
@@ -380,39 +416,39 @@ fn draw<DB: DrawingBackend>(
         BLACK.stroke_width(1),
     )))?;
 
-    // Legend: swatches, then the labelled overlays.
-    let line_h = (legend_size * 1.6).round() as i32;
-    let top = (px(12.0) + (26.0 * s).max(15.0) as u32 + px(20.0)) as i32;
-    let left = px(8.0) as i32;
+    // Legend: swatches, then the labelled overlays, filled row by row.
     let style = TextStyle::from(font(legend_size)).color(&BLACK);
-    let text_x = left + swatch as i32 + px(10.0) as i32;
-    let mut y = top;
-    for c in &map.categories {
-        legend_area.draw(&Rectangle::new(
-            [(left, y), (left + swatch as i32, y + swatch as i32)],
-            rgb(c.color).filled(),
-        ))?;
-        legend_area.draw(&Rectangle::new(
-            [(left, y), (left + swatch as i32, y + swatch as i32)],
-            BLACK.stroke_width(1),
-        ))?;
+    let swatch = swatch as i32;
+    let place = |entry: usize| {
+        let (row, col) = (entry / columns, entry % columns);
+        let x = px(3.0) as i32 + (col as u32 * column_width) as i32;
+        let y = px(1.0) as i32 + (row as u32 * line_h) as i32;
+        (x, y)
+    };
+    for (entry, c) in map.categories.iter().enumerate() {
+        let (x, y) = place(entry);
+        let cell = [(x, y), (x + swatch, y + swatch)];
+        legend_area.draw(&Rectangle::new(cell, rgb(c.color).filled()))?;
+        legend_area.draw(&Rectangle::new(cell, BLACK.stroke_width(1)))?;
+        let text_x = x + swatch + px(2.5) as i32;
         legend_area.draw(&Text::new(c.label.clone(), (text_x, y), style.clone()))?;
-        y += line_h;
     }
-    for o in overlays.iter().filter(|o| !o.label.is_empty()) {
-        let mid = y + swatch as i32 / 2;
+    let labelled = overlays.iter().filter(|o| !o.label.is_empty());
+    for (entry, o) in (map.categories.len()..).zip(labelled) {
+        let (x, y) = place(entry);
+        let mid = y + swatch / 2;
         if o.markers {
-            let centre = (left + swatch as i32 / 2, mid);
-            legend_area.draw(&Circle::new(centre, px(6.0), rgb(o.color).filled()))?;
-            legend_area.draw(&Circle::new(centre, px(6.0), BLACK.stroke_width(px(2.0))))?;
+            let centre = (x + swatch / 2, mid);
+            legend_area.draw(&Circle::new(centre, px(1.5), rgb(o.color).filled()))?;
+            legend_area.draw(&Circle::new(centre, px(1.5), BLACK.stroke_width(px(0.4))))?;
         } else {
             legend_area.draw(&PathElement::new(
-                vec![(left, mid), (left + swatch as i32, mid)],
-                rgb(o.color).stroke_width(px(2.5)),
+                vec![(x, mid), (x + swatch, mid)],
+                rgb(o.color).stroke_width(px(CURVE_PT)),
             ))?;
         }
+        let text_x = x + swatch + px(2.5) as i32;
         legend_area.draw(&Text::new(o.label.clone(), (text_x, y), style.clone()))?;
-        y += line_h;
     }
     Ok(())
 }
@@ -440,5 +476,79 @@ mod tests {
         };
         let e = heat_map(&stem, &map, &[], &Axes::default(), FigureSize::default());
         assert!(matches!(e, Err(PlotError::EmptyData { .. })));
+    }
+
+    /// At one journal column every text is at least 8 pt (the crate's print rule), also a
+    /// title too long for the width (it shrinks, to 8 pt at least), and the fourteen
+    /// entries of a large period map's legend all fit the figure below the chart.
+    #[test]
+    fn text_is_at_least_8_pt_at_one_column() {
+        let dir = std::env::temp_dir().join(format!("wheelrail-heat-print-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let x: Vec<f64> = (0..30).map(|i| 1.08 + 0.07 * f64::from(i) / 29.0).collect();
+        let y: Vec<f64> = (0..30)
+            .map(|j| 100.0 + 1300.0 * f64::from(j) / 29.0)
+            .collect();
+        let categories: Vec<Category> = (0..12)
+            .map(|c| Category {
+                label: format!("{c}/{c} periodic"),
+                color: CATEGORY_PALETTE[c],
+            })
+            .collect();
+        let cells = (0..900).map(|k| Some(k % 12)).collect();
+        let map = HeatMap {
+            x,
+            y,
+            cells,
+            categories,
+        };
+        let curves: Vec<Overlay> = ["fold", "period doubling"]
+            .iter()
+            .map(|label| Overlay {
+                label: label.to_string(),
+                color: (0, 0, 0),
+                markers: false,
+                x: vec![1.09, 1.14],
+                y: vec![500.0, 900.0],
+            })
+            .collect();
+        let long = "a title much too long to fit one column at ten points, which must shrink";
+        for (size, title) in [
+            (FigureSize::new(600, 500), "map"),
+            (FigureSize::new(1100, 1000), long),
+            (FigureSize::new(2000, 1600), long),
+        ] {
+            let stem = dir.join(format!("h{}", size.width));
+            let axes = Axes::new(title, "ω", "μk22");
+            let w = heat_map(&stem, &map, &curves, &axes, size).unwrap();
+            let svg = std::fs::read_to_string(&w.svg).unwrap();
+            let min_px = crate::MIN_TEXT_PT * pixels_per_point(size.width);
+            let sizes: Vec<f64> = svg
+                .split("font-size=\"")
+                .skip(1)
+                .filter_map(|r| r.split('"').next()?.parse().ok())
+                .collect();
+            assert!(sizes.len() > 14, "{sizes:?}");
+            assert!(
+                sizes.iter().all(|s| *s >= min_px - 1e-9),
+                "{sizes:?} < {min_px}"
+            );
+            // Every legend entry is drawn inside the figure.
+            for label in ["11/11 periodic", "period doubling"] {
+                let at = svg.find(label).unwrap();
+                let tag = &svg[svg[..at].rfind("<text").unwrap()..at];
+                let y: f64 = tag
+                    .split("y=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                assert!(y < f64::from(size.height), "{label} at y = {y}");
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

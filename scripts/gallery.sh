@@ -10,12 +10,16 @@ OUT=${GALLERY_OUT:-out/gallery}
 W=target/release/wheelrail
 cargo build --release -q -p wheelrail-cli
 mkdir -p "$OUT" docs/gallery
-map() { # zeta name points
+# The two-parameter curve (in mu_k22 and omega) of the bifurcation that ends the 1/1 branch
+# at zeta = 0.013, omega = 1.09, overlaid on the first map (seconds).
+"$W" continue --method dp5 --param mu_k22 --from 400 --to 1400 --set zeta=0.013 --set omega=1.09 \
+  --second omega --second-from 1.08 --second-to 1.15 --out "$OUT/continue_zeta0013"
+map() { # zeta name points [options]
   "$W" map --x "omega:1.08:1.15:$3" --y "mu_k22:100:1400:$3" --set "zeta=$1" --lyapunov \
-    --plot --out "$OUT/$2"
+    --plot --out "$OUT/$2" "${@:4}"
   cp "$OUT/$2/map.png" "docs/gallery/$2.png"
 }
-map 0.013 map_zeta0013 200
+map 0.013 map_zeta0013 200 --curves "$OUT/continue_zeta0013/curves.csv"
 map 0.023 map_zeta0023 150
 # Basins at ω = 1.15 over the wheelset's (x1, x1') with the bogie at rest, at phase τ.
 "$W" basins --x x1:-1:1:120 --y v1:-1.5:1.5:120 --set omega=1.15 --plot \

@@ -436,7 +436,7 @@ pub fn plot(
         .map(|l| (count(l), *l))
         .collect();
     // Most points first; ties in legend order (the sort is stable).
-    periodic.sort_by(|a, b| b.0.cmp(&a.0));
+    periodic.sort_by_key(|p| std::cmp::Reverse(p.0));
     let distinct: Vec<MapLabel> = periodic
         .iter()
         .take(DISTINCT_PERIODIC)

@@ -231,10 +231,10 @@ fn sharded_basins_and_sweeps_merge_bit_for_bit() {
 #[test]
 fn bad_shards_and_merges_are_refused_by_name() {
     let d = scratch("bad");
-    let out = wheelrail(&d, &[&MAP[..], &["--shard", "3/3"]].concat());
+    let out = wheelrail(&d, &[MAP, &["--shard", "3/3"]].concat());
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("0..3"));
-    ok(&d, &[&MAP[..], &["--shard", "0/2", "--out", "m"]].concat());
+    ok(&d, &[MAP, &["--shard", "0/2", "--out", "m"]].concat());
     let out = wheelrail(&d, &["merge", "m"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("1/2"), "{err}");
@@ -262,11 +262,7 @@ fn the_heat_map_takes_bifurcation_curves() {
     .unwrap();
     let out = ok(
         &d,
-        &[
-            &MAP[..],
-            &["--plot", "--curves", "curves.csv", "--out", "p"],
-        ]
-        .concat(),
+        &[MAP, &["--plot", "--curves", "curves.csv", "--out", "p"]].concat(),
     );
     assert!(out.contains("map.png"), "{out}");
     for f in ["p/map.png", "p/map.svg"] {
@@ -281,7 +277,7 @@ fn the_heat_map_takes_bifurcation_curves() {
     .unwrap();
     let out = wheelrail(
         &d,
-        &[&MAP[..], &["--plot", "--curves", "other.csv", "--out", "q"]].concat(),
+        &[MAP, &["--plot", "--curves", "other.csv", "--out", "q"]].concat(),
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

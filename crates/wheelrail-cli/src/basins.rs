@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::analysis::basins::{
     AttractorKind, BasinChunk, BasinLabel, BasinResult, BasinSpec, MatchOptions, STATE_NAMES,
-    StateAxis, run_basins,
+    StateAxis, run_basins, write_fractions_csv,
 };
-use wheelrail::analysis::map2d::{LyapunovPlan, LyapunovWhen};
+use wheelrail::analysis::map2d::{Axis, LyapunovPlan, LyapunovWhen};
 use wheelrail::analysis::shard::Shard;
 use wheelrail::stability::stability_map_options;
 use wheelrail_plot::heatmap::{
@@ -70,6 +70,10 @@ pub struct BasinsArgs {
     /// Also draw the basins (basins.png and basins.svg).
     #[arg(long)]
     pub plot: bool,
+    /// Run the grid at each value of a parameter NAME:FROM:TO:N, each into DIR/NAME-KKK,
+    /// and write how the basin fractions change in DIR/fractions.csv.
+    #[arg(long, value_name = "NAME:FROM:TO:N", allow_hyphen_values = true)]
+    pub along: Option<String>,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/basins")]
     pub out: PathBuf,
@@ -145,10 +149,43 @@ pub fn read_chunks(dir: &Path, spec: &BasinSpec) -> Result<Vec<Option<BasinChunk
 /// Runs the command.
 pub fn run(args: &BasinsArgs) -> Result<()> {
     let (spec, preset) = spec_of(args)?;
+    let Some(along) = &args.along else {
+        return run_grid(args, &spec, &preset, &args.out).map(|_| ());
+    };
+    if args.shard.is_some() {
+        bail!("--shard cannot be combined with --along: shard each value's grid on its own");
+    }
+    let axis = Axis::parse(along).context("--along")?;
+    let mut grids = Vec::new();
+    for (k, value) in axis.values().into_iter().enumerate() {
+        let mut at = spec.clone();
+        at.base.params.set(axis.param, value)?;
+        at.validate()?;
+        let out = args.out.join(format!("{}-{k:03}", axis.param.name()));
+        println!("{} = {value}:", axis.param.name());
+        let result = run_grid(args, &at, &preset, &out)?
+            .expect("a grid run without --shard assembles its result");
+        grids.push((value, result));
+    }
+    let path = args.out.join("fractions.csv");
+    let table: Vec<(f64, &BasinResult)> = grids.iter().map(|(v, r)| (*v, r)).collect();
+    write_atomic(&path, |w| Ok(write_fractions_csv(axis.param, &table, w)?))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Runs one basin grid into `out` (or its shard folder); returns the assembled result
+/// unless only a shard ran.
+fn run_grid(
+    args: &BasinsArgs,
+    spec: &BasinSpec,
+    preset: &str,
+    out: &Path,
+) -> Result<Option<BasinResult>> {
     let shard = args.shard.as_deref().map(crate::shard::parse).transpose()?;
     let dir = match shard {
-        Some(s) => crate::shard::folder(&args.out, s),
-        None => args.out.clone(),
+        Some(s) => crate::shard::folder(out, s),
+        None => out.to_path_buf(),
     };
     let shard = shard.unwrap_or(Shard::WHOLE);
     let (pool, threads) = worker_pool(args.threads)?;
@@ -176,7 +213,7 @@ pub fn run(args: &BasinsArgs) -> Result<()> {
     }
     let (journal, done) = Journal::open(
         &dir.join("chunks"),
-        &journal_spec(&spec),
+        &journal_spec(spec),
         ranges.len(),
         args.resume,
         "basins",
@@ -207,7 +244,7 @@ pub fn run(args: &BasinsArgs) -> Result<()> {
         progress.inc(c.points.len() as u64);
     };
     let chunks = pool
-        .install(|| run_basins(&spec, shard, &done, &on_chunk, &|| false))
+        .install(|| run_basins(spec, shard, &done, &on_chunk, &|| false))
         .map_err(|e| anyhow!("{e}"))?;
     journal.finish()?;
     progress.finish_and_clear();
@@ -218,36 +255,36 @@ pub fn run(args: &BasinsArgs) -> Result<()> {
             "{}",
             crate::shard::done_message("basins", &dir, shard, owned_points, "initial states")
         );
-        return Ok(());
+        return Ok(None);
     }
-    let result = BasinResult::assemble(&spec, chunks, &stability_map_options())?;
+    let result = BasinResult::assemble(spec, chunks, &stability_map_options())?;
     let execution = serde_json::json!({
         "threads": threads,
         "elapsed_s": elapsed,
         "chunks_reused": reused,
         "shards": 1,
     });
-    write_outputs(args, &spec, &preset, &result, execution)
+    write_outputs(args, out, spec, preset, &result, execution)?;
+    Ok(Some(result))
 }
 
 /// Writes basins.csv, attractors.json (with `execution`) and the figure, and prints the
 /// attractors with their basin fractions.
 pub fn write_outputs(
     args: &BasinsArgs,
+    out: &Path,
     spec: &BasinSpec,
     preset: &str,
     result: &BasinResult,
     execution: serde_json::Value,
 ) -> Result<()> {
-    prepare_dir(&args.out)?;
-    write_atomic(&args.out.join("basins.csv"), |w| {
-        Ok(result.write_csv(spec, w)?)
-    })?;
+    prepare_dir(out)?;
+    write_atomic(&out.join("basins.csv"), |w| Ok(result.write_csv(spec, w)?))?;
     let mut record = serde_json::to_value(result.record(spec, Some(preset)))?;
     record["execution"] = execution;
-    write_json(&args.out.join("attractors.json"), &record)?;
+    write_json(&out.join("attractors.json"), &record)?;
     let figure = if args.plot {
-        Some(plot(&args.out.join("basins"), spec, result)?)
+        Some(plot(&out.join("basins"), spec, result)?)
     } else {
         None
     };
@@ -258,7 +295,7 @@ pub fn write_outputs(
         STATE_NAMES[spec.y.coord],
         spec.phase,
         b.attractors.len(),
-        args.out.display()
+        out.display()
     );
     for a in &b.attractors {
         let refined = match (&a.orbit, &a.refine_error) {

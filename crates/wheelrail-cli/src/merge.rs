@@ -200,7 +200,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
                 chunks,
                 &wheelrail::stability::stability_map_options(),
             )?;
-            crate::basins::write_outputs(&a, &spec, &preset, &result, execution)
+            crate::basins::write_outputs(&a, &a.out, &spec, &preset, &result, execution)
         }
         _ => bail!("`{}` runs cannot be sharded or merged", m.command),
     }

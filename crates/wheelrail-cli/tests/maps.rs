@@ -285,3 +285,67 @@ fn the_heat_map_takes_bifurcation_curves() {
         "{err}"
     );
 }
+
+/// `basins --along` runs the grid at each value of the parameter, each exactly as a
+/// `basins --set` run at that value, and fractions.csv lists every grid's attractors and
+/// unlabelled runs, whose fractions add up to one per value.
+#[test]
+fn basins_along_a_parameter_give_the_fractions_of_each_grid() {
+    let d = scratch("along");
+    let basins = [
+        "basins",
+        "--x",
+        "x1:-1:1:3",
+        "--y",
+        "v1:-1:1:2",
+        "--transient",
+        "300",
+        "--record",
+        "20",
+    ];
+    ok(
+        &d,
+        &[&basins[..], &["--along", "omega:1.13:1.15:2", "--out", "a"]].concat(),
+    );
+    ok(
+        &d,
+        &[&basins[..], &["--set", "omega=1.13", "--out", "direct"]].concat(),
+    );
+    same_bytes(
+        &d.join("direct/basins.csv"),
+        &d.join("a/omega-000/basins.csv"),
+    );
+    assert_eq!(
+        json_without(&d.join("direct/attractors.json"), &["execution"]),
+        json_without(&d.join("a/omega-000/attractors.json"), &["execution"])
+    );
+    let table = std::fs::read_to_string(d.join("a/fractions.csv")).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(
+        lines.next(),
+        Some("omega,attractor,kind,points,fraction,stable,largest_multiplier")
+    );
+    let mut sums = std::collections::BTreeMap::<String, (f64, usize)>::new();
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 7, "{line}");
+        let e = sums.entry(f[0].to_string()).or_default();
+        e.0 += f[4].parse::<f64>().unwrap();
+        e.1 += f[3].parse::<usize>().unwrap();
+    }
+    assert_eq!(sums.keys().collect::<Vec<_>>(), ["1.13", "1.15"]);
+    for (value, (fraction, points)) in &sums {
+        assert!((fraction - 1.0).abs() < 1e-12, "{value}: {fraction}");
+        assert_eq!(*points, 6, "{value}");
+    }
+    let err = wheelrail(
+        &d,
+        &[
+            &basins[..],
+            &["--along", "omega:1.13:1.15:2", "--shard", "0/2"],
+        ]
+        .concat(),
+    );
+    assert!(!err.status.success());
+    assert!(String::from_utf8_lossy(&err.stderr).contains("--along"));
+}

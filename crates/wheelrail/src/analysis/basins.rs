@@ -906,6 +906,57 @@ pub struct BasinRecord<'a> {
     pub files: &'static [&'static str],
 }
 
+/// Columns of fractions.csv after the varied parameter's column (`wheelrail basins
+/// --along`).
+pub const FRACTION_COLUMNS: &str = "attractor,kind,points,fraction,stable,largest_multiplier";
+
+/// Writes fractions.csv for basin grids run at several values of one parameter `param`
+/// (its name heads the first column), in the order given: for each value one line per
+/// attractor (its number, q or class, basin points and fraction, and, when refined, whether
+/// it is stable and its largest |μ|), then one line each for the not-settled, unclassified
+/// and failed runs where there are any (attractor empty, `kind` naming them). Attractors
+/// are identified per grid: their numbers at two values need not be the same motion.
+pub fn write_fractions_csv(
+    param: crate::model::Param,
+    grids: &[(f64, &BasinResult)],
+    w: &mut dyn Write,
+) -> std::io::Result<()> {
+    writeln!(w, "{},{FRACTION_COLUMNS}", param.name())?;
+    for (value, grid) in grids {
+        let total = grid.points.len().max(1) as f64;
+        for a in &grid.basins.attractors {
+            let (stable, largest) = match &a.orbit {
+                Some(o) => (
+                    o.stable.to_string(),
+                    o.multipliers
+                        .first()
+                        .map_or(String::new(), |m| m.modulus.to_string()),
+                ),
+                None => (String::new(), String::new()),
+            };
+            writeln!(
+                w,
+                "{value},{},{},{},{},{stable},{largest}",
+                a.id,
+                a.kind.name(),
+                a.basin_points,
+                a.fraction
+            )?;
+        }
+        let b = &grid.basins;
+        for (kind, n) in [
+            ("not-settled", b.not_settled),
+            ("unclassified", b.unclassified),
+            ("failed", b.failed),
+        ] {
+            if n > 0 {
+                writeln!(w, "{value},,{kind},{n},{},,", n as f64 / total)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The rule of attractor matching, as attractors.json states it.
 pub const MATCHING_RULE: &str = "each periodic run's cycle is reduced to its smallest period (to the run's periodicity tolerance); periodic runs reach the same attractor when they have the same reduced p and n and their cycles of n stroboscopic points agree, up to a rotation, within tol times max(1, largest |coordinate|) in the max norm; quasi-periodic and chaotic runs when they have the same class and the boxes of their recorded stroboscopic points overlap (widened by the same margin); not-settled, unclassified and failed runs reach none; attractors are numbered in grid order";
 

@@ -158,7 +158,7 @@ pub fn run(args: &BasinsArgs) -> Result<()> {
     let axis = Axis::parse(along).context("--along")?;
     let mut grids = Vec::new();
     for (k, value) in axis.values().into_iter().enumerate() {
-        let mut at = spec.clone();
+        let mut at = spec;
         at.base.params.set(axis.param, value)?;
         at.validate()?;
         let out = args.out.join(format!("{}-{k:03}", axis.param.name()));
@@ -217,7 +217,7 @@ fn run_grid(
         ranges.len(),
         args.resume,
         "basins",
-        &check_chunk(&spec),
+        &check_chunk(spec),
     )?;
     let reused = owned.iter().filter(|k| done[**k].is_some()).count();
     let progress = progress_bar(owned_points, "initial states");

@@ -2,8 +2,9 @@
 # The figures of docs/gallery.md: the (ω, μk22) period maps of the paper preset at
 # ζ = 0.013 and 0.023, and the basins of the coexisting 1/1 and 2/2 motions at ω = 1.15.
 # Usage: scripts/gallery.sh; outputs in out/gallery (GALLERY_OUT), the PNGs copied to
-# docs/gallery. The grids are those of the committed figures (200², 150², 120²); on 2 shared
-# cores the three runs took about 20, 12 and 6 minutes (BENCHMARKS.md).
+# docs/gallery. The grids are those of the committed figures (200², 150², 120²); on the 2
+# busy shared cores the three runs took about 19, 7 and 4 minutes of wall time (13, 6 and
+# 4 CPU minutes per core pair; BENCHMARKS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${GALLERY_OUT:-out/gallery}

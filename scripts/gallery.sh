@@ -4,7 +4,7 @@
 # Usage: scripts/gallery.sh; outputs in out/gallery (GALLERY_OUT), the PNGs copied to
 # docs/gallery. The grids are those of the committed figures (200², 150², 120²); on the 2
 # busy shared cores the three runs took about 19, 7 and 4 minutes of wall time (13, 6 and
-# 4 CPU minutes per core pair; BENCHMARKS.md).
+# 4 minutes of CPU time; BENCHMARKS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${GALLERY_OUT:-out/gallery}

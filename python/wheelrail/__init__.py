@@ -10,6 +10,8 @@ output) behind a numpy interface:
 - :func:`sweep`: bifurcation sweeps, independent or continuation (a :class:`Sweep`);
 - :class:`System`: your own piecewise-smooth system (an impact oscillator, say) integrated
   by the same engine, from Python callables or compiled C functions (numba ``cfunc``);
+- :mod:`wheelrail.distributed`: sweeps, two-parameter maps and basins of attraction on a
+  Dask cluster, bit for bit the single-process results;
 - :func:`orbit`: a periodic orbit by shooting, with its monodromy matrix and Floquet
   multipliers (an :class:`Orbit`); :func:`stroboscopic_map` and :func:`impact_map`: the
   map primitives (x′, DP, ∂P/∂p) for Newton's method and continuation in Python;
@@ -85,7 +87,7 @@ from ._analysis import (
     zero_one_test,
 )
 from ._study import VERDICTS, ClaimVerdict, Study, reproduce
-from . import plot
+from . import distributed, plot
 
 __all__ = [
     "__version__",
@@ -145,4 +147,5 @@ __all__ = [
     "ZeroOne",
     "lyapunov_spectrum",
     "zero_one_test",
+    "distributed",
 ]

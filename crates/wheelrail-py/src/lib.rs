@@ -6,6 +6,7 @@
 
 mod analysis;
 mod convert;
+mod distributed;
 mod model;
 mod run;
 mod stability;
@@ -39,6 +40,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(study::reproduce_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user::reference_impact_oscillator, m)?)?;
+    distributed_functions(m)?;
     m.add_class::<user::NativeSystem>()?;
     m.add("MAX_DIM", user::MAX_DIM)?;
     // Stability (issue 9, phase 2).
@@ -56,5 +58,20 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::analysis_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::lyapunov_spectrum_raw, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::zero_one_raw, m)?)?;
+    Ok(())
+}
+
+/// The units of `wheelrail.distributed` (see `distributed.rs`).
+fn distributed_functions(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(distributed::sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::sweep_unit, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::sweep_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::map_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::basins_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::journal_spec, m)?)?;
     Ok(())
 }

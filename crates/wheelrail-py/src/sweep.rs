@@ -161,7 +161,8 @@ pub fn run_interruptible<R: Send>(
     })
 }
 
-fn results_dict<'py>(
+/// The dictionary of a finished sweep direction (also for `wheelrail.distributed`).
+pub(crate) fn results_dict<'py>(
     py: Python<'py>,
     spec: &SweepSpec,
     results: &[PointResult],

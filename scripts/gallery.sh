@@ -37,3 +37,10 @@ map 0.023 map_zeta0023 150
 "$W" basins --x x1:-1:1:120 --y v1:-1.5:1.5:120 --set omega=1.15 --plot \
   --out "$OUT/basins_w115"
 cp "$OUT/basins_w115/basins.png" docs/gallery/basins_w115.png
+# The 1/1 branch over omega with its two Neimark-Sacker points, over a follow-down sweep
+# (DP5 reaches the 1/1 orbit from rest at omega = 1.15; seconds).
+"$W" sweep --param omega --from 1.15 --to 1.08 --points 71 --follow down --method dp5 \
+  --transient 300 --record 40 --out "$OUT/sweep_omega"
+"$W" continue --param omega --from 1.15 --to 1.08 --method dp5 --plot \
+  --overlay "$OUT/sweep_omega" --out "$OUT/continue_omega"
+cp "$OUT/continue_omega/branch.png" docs/gallery/continue_omega.png

@@ -462,11 +462,8 @@ fn plot_branch_diagram(
     let lines: Vec<wheelrail_plot::Branch> = branches
         .iter()
         .flat_map(|(name, b)| {
-            let q = b
-                .points
-                .first()
-                .map_or(String::new(), |p| format!("{}/{}", p.impacts, b.periods));
-            crate::figures::plot_branches(b, true, ordinate.1, &format!("{name} ({q})"))
+            let label = format!("{name} ({})", crate::figures::branch_q(b));
+            crate::figures::plot_branches(b, true, ordinate.1, &label)
         })
         .collect();
     let series: Vec<wheelrail_plot::Series> = overlay

@@ -515,6 +515,13 @@ pub fn bifurcation_mark(kind: &wheelrail::stability::BifurcationKind) -> &'stati
     }
 }
 
+/// The q = p/n of a continued branch at its first point, e.g. `1/1` (empty for no points).
+pub fn branch_q(branch: &wheelrail::stability::Branch<4>) -> String {
+    branch.points.first().map_or(String::new(), |p| {
+        format!("{}/{}", p.impacts, branch.periods)
+    })
+}
+
 /// A continued branch as lines over a bifurcation diagram of state coordinate
 /// `state_index` (0..4: x1, x1′, x2, x2′). On the impact section (`impact_section`, the
 /// sweeps' default) each impact of the orbit gives a line, from the impact states in time

@@ -5,7 +5,7 @@
 
 use crate::config::{ModelArgs, RunArgs, resolve};
 use crate::figures::{
-    CaseData, Column, Style, UpDownDiagram, case_panel, column_of_three, plot_branches,
+    CaseData, Column, Style, UpDownDiagram, branch_q, case_panel, column_of_three, plot_branches,
     up_down_bifurcation, write_hysteresis, zoom_window,
 };
 use crate::output::{prepare_dir, write_csv, write_json};
@@ -372,15 +372,11 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
             .iter()
             .filter(|(id, _)| claim_figure(id) == Some(section))
             .flat_map(|(_, b)| {
-                let q = b
-                    .points
-                    .first()
-                    .map_or(String::new(), |p| format!("{}/{}", p.impacts, b.periods));
                 plot_branches(
                     b,
                     impact_section,
                     ordinate_of(param).1 - 2,
-                    &format!("{q} orbit by continuation"),
+                    &format!("{} orbit by continuation", branch_q(b)),
                 )
             })
             .collect();

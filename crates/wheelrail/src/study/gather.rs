@@ -36,6 +36,21 @@ use crate::study::locate::{ContinuationGap, locate_bifurcations};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// The sweep a claim is read from, as an index into (fig09-up, fig09-down, fig20-up,
+/// fig20-down, fig23-up, fig23-down): its section's figure, in its direction.
+fn claim_sweep(c: &Claim) -> usize {
+    let figure = match c.section {
+        PaperSection::S51 => 0,
+        PaperSection::S52 => 2,
+        PaperSection::S53 => 4,
+    };
+    figure
+        + match c.direction {
+            Direction::Increasing => 0,
+            Direction::Decreasing => 1,
+        }
+}
+
 /// What locating a claim's bifurcations by continuation gave.
 type LocateResult = Result<(ContinuationEvidence, Branch<4>), ContinuationGap>;
 
@@ -1189,23 +1204,25 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     .collect::<Vec<_>>();
 
     // 5. Continuation of the orbit each bifurcation claim starts from.
-    let run_of = |c: &Claim| match (c.section, c.direction) {
-        (PaperSection::S51, Direction::Decreasing) => &fig9.down,
-        (PaperSection::S51, Direction::Increasing) => &fig9.up,
-        (PaperSection::S52, Direction::Increasing) => &fig20.up,
-        (PaperSection::S52, Direction::Decreasing) => &fig20.down,
-        (PaperSection::S53, Direction::Increasing) => &fig23.up,
-        (PaperSection::S53, Direction::Decreasing) => &fig23.down,
-    };
+    let runs_by_claim = [
+        &fig9.up,
+        &fig9.down,
+        &fig20.up,
+        &fig20.down,
+        &fig23.up,
+        &fig23.down,
+    ];
     let located: Vec<Option<LocateResult>> = claims
         .par_iter()
-        .map(|c| match locate_bifurcations(c, run_of(c)) {
-            Err(ContinuationGap::NotLocatable) => None,
-            r => {
-                hooks.progress(1);
-                Some(r)
-            }
-        })
+        .map(
+            |c| match locate_bifurcations(c, runs_by_claim[claim_sweep(c)]) {
+                Err(ContinuationGap::NotLocatable) => None,
+                r => {
+                    hooks.progress(1);
+                    Some(r)
+                }
+            },
+        )
         .collect();
 
     // 6. Evidence and judgement of every claim.
@@ -1221,13 +1238,18 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
         .iter()
         .zip(&located)
         .map(|(c, located)| {
-            let (sweep, scan_rows) = match (c.section, c.direction) {
-                (PaperSection::S51, Direction::Decreasing) => (&fig9_down, None),
-                (PaperSection::S51, Direction::Increasing) => (&fig9_up, None),
-                (PaperSection::S52, Direction::Increasing) => (&fig20_up, Some(&scan52)),
-                (PaperSection::S52, Direction::Decreasing) => (&fig20_down, Some(&scan52)),
-                (PaperSection::S53, Direction::Increasing) => (&fig23_up, Some(&scan53)),
-                (PaperSection::S53, Direction::Decreasing) => (&fig23_down, Some(&scan53)),
+            let sweep = [
+                &fig9_up,
+                &fig9_down,
+                &fig20_up,
+                &fig20_down,
+                &fig23_up,
+                &fig23_down,
+            ][claim_sweep(c)];
+            let scan_rows = match c.section {
+                PaperSection::S51 => None,
+                PaperSection::S52 => Some(&scan52),
+                PaperSection::S53 => Some(&scan53),
             };
             let case = match c.kind {
                 ClaimKind::State { .. } => case_evidence(&case_name(c)),

@@ -16,7 +16,7 @@ use crate::stability::{
     BifurcationKind as Located, Branch, BranchSpec, ContinuationOptions, Direction, NewtonOptions,
     StabilityError, continue_orbit, find_orbit, stability_map_options,
 };
-use crate::study::claims::{BifurcationKind, Claim, ClaimKind, ClaimedState};
+use crate::study::claims::{BifurcationKind, Claim, ClaimKind, ClaimedState, Location};
 use crate::study::evidence::{ContinuationEvidence, LocatedBifurcation};
 use crate::study::gather::SweepRun;
 
@@ -72,24 +72,19 @@ pub fn claim_kind(kind: &Located) -> Option<BifurcationKind> {
     }
 }
 
-/// The sweep point the continuation of `claim` starts from: a successful point with the
-/// claim's `before` q = p/n, nearest to the paper's location. `None` when the claim is not
-/// a bifurcation from a periodic state, or no point shows it.
-fn start_point<'a>(claim: &Claim, points: &'a [PointResult]) -> Option<(f64, &'a PointData)> {
-    let ClaimKind::Bifurcation {
-        at,
-        before: Some(ClaimedState::Periodic { p, n }),
-        ..
-    } = &claim.kind
-    else {
-        return None;
-    };
+/// The sweep point a continuation of the q = p/n orbit starts from: a successful point
+/// with that q, nearest to the paper's location `at`.
+fn start_point<'a>(
+    at: &Location,
+    (p, n): (usize, usize),
+    points: &'a [PointResult],
+) -> Option<(f64, &'a PointData)> {
     points
         .iter()
         .filter_map(|pt| match &pt.outcome {
             Ok(d)
                 if d.periodicity.label == MotionLabel::Periodic
-                    && (d.periodicity.p, d.periodicity.n) == (*p, *n) =>
+                    && (d.periodicity.p, d.periodicity.n) == (p, n) =>
             {
                 Some((pt.value, d))
             }
@@ -118,20 +113,18 @@ pub fn locate_bifurcations(
 ) -> Result<(ContinuationEvidence, Branch<4>), ContinuationGap> {
     let ClaimKind::Bifurcation {
         bifurcation,
-        before,
+        at,
+        before: Some(ClaimedState::Periodic { p, n }),
         ..
     } = &claim.kind
     else {
-        return Err(ContinuationGap::NotLocatable);
-    };
-    let Some(ClaimedState::Periodic { p, n }) = before else {
         return Err(ContinuationGap::NotLocatable);
     };
     if *bifurcation == BifurcationKind::BoundaryCrisis {
         return Err(ContinuationGap::NotLocatable);
     }
     let (value, data) =
-        start_point(claim, &sweep.points).ok_or_else(|| ContinuationGap::NoStart {
+        start_point(at, (*p, *n), &sweep.points).ok_or_else(|| ContinuationGap::NoStart {
             sweep: sweep.name.clone(),
             p: *p,
             n: *n,

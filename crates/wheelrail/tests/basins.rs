@@ -1,6 +1,5 @@
 //! Basins of attraction against known answers.
 
-use wheelrail::SolverOptions;
 use wheelrail::analysis::PeriodicityOptions;
 use wheelrail::analysis::basins::{
     BasinLabel, BasinRun, BasinRunOptions, Basins, MatchOptions, identify, refine, run_basin_point,
@@ -9,6 +8,7 @@ use wheelrail::analysis::map2d::{LyapunovPlan, evenly_spaced};
 use wheelrail::reference::Duffing;
 use wheelrail::stability::{MapOptions, NewtonOptions};
 use wheelrail::tangent::{TangentErrorControl, TangentOptions};
+use wheelrail::{IntegrationError, SolverOptions};
 
 fn options(transient: u64) -> BasinRunOptions {
     BasinRunOptions {
@@ -24,15 +24,12 @@ fn options(transient: u64) -> BasinRunOptions {
 /// The basins of `sys` on an `n × n` grid over [-r, r]² at `phase`.
 fn grid(sys: &Duffing, n: usize, r: f64, phase: f64, transient: u64) -> Basins {
     let xs = evenly_spaced(-r, r, n);
-    let mut runs: Vec<Result<BasinRun, String>> = Vec::new();
+    let mut runs: Vec<Result<BasinRun, IntegrationError>> = Vec::new();
     let mut starts = Vec::new();
     for v in &xs {
         for x in &xs {
             starts.push(vec![*x, *v]);
-            runs.push(
-                run_basin_point(sys, [*x, *v], phase, &options(transient))
-                    .map_err(|e| e.to_string()),
-            );
+            runs.push(run_basin_point(sys, [*x, *v], phase, &options(transient)));
         }
     }
     let mut b = identify(&runs, &starts, &MatchOptions::default());

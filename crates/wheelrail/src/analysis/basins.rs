@@ -168,7 +168,7 @@ pub struct BasinRun {
     /// λ1 with its evidence, where computed.
     pub lyapunov: Option<ExponentEvidence>,
     /// Why λ1 failed, where it did.
-    pub lyapunov_error: Option<String>,
+    pub lyapunov_error: Option<IntegrationError>,
     /// The last n stroboscopic points of a periodic run (its cycle), in time order.
     pub cycle: Vec<Vec<f64>>,
     /// The box (per-coordinate minimum and maximum) of the recorded stroboscopic points of
@@ -234,7 +234,7 @@ pub fn run_basin_point<S: Forced<N> + TangentDim<N, M>, const N: usize, const M:
         };
         match largest_exponent(sys, solver.time(), solver.state(), opts.solver, l) {
             Ok(e) => (Some(e.evidence), None),
-            Err(e) => (None, Some(e.to_string())),
+            Err(e) => (None, Some(e)),
         }
     } else {
         (None, None)
@@ -485,7 +485,7 @@ fn boxes_overlap(a: &(Vec<f64>, Vec<f64>), b: &(Vec<f64>, Vec<f64>), tol: f64) -
 /// assert_eq!(b.attractors[0].fraction, 2.0 / 3.0);
 /// ```
 pub fn identify(
-    runs: &[Result<BasinRun, String>],
+    runs: &[Result<BasinRun, IntegrationError>],
     starts: &[Vec<f64>],
     opts: &MatchOptions,
 ) -> Basins {
@@ -635,7 +635,7 @@ pub struct BasinPoint {
     /// The initial state.
     pub start: [f64; 4],
     /// The run, or the error that stopped it.
-    pub outcome: Result<BasinRun, String>,
+    pub outcome: Result<BasinRun, IntegrationError>,
 }
 
 /// A chunk of consecutive grid points.
@@ -741,8 +741,7 @@ impl BasinSpec {
         let start = self.start(index);
         let outcome = WheelRail::new(self.base.params, self.base.contact)
             .map_err(IntegrationError::from)
-            .and_then(|sys| run_basin_point(&sys, start, self.phase, &self.run_options()))
-            .map_err(|e| e.to_string());
+            .and_then(|sys| run_basin_point(&sys, start, self.phase, &self.run_options()));
         BasinPoint {
             index,
             i: index % nx,
@@ -810,7 +809,7 @@ impl BasinResult {
             }
             points.extend(c.points);
         }
-        let runs: Vec<Result<BasinRun, String>> =
+        let runs: Vec<Result<BasinRun, IntegrationError>> =
             points.iter().map(|p| p.outcome.clone()).collect();
         let starts: Vec<Vec<f64>> = points.iter().map(|p| p.start.to_vec()).collect();
         let mut basins = identify(&runs, &starts, &spec.matching);

@@ -24,7 +24,7 @@ use crate::analysis::run_summary::lyapunov_after_run;
 use crate::analysis::shard::{AssembleError, Shard, assemble, chunk_ranges, run_units};
 use crate::analysis::sweep::Cancelled;
 use crate::analysis::{MotionLabel, Periodicity};
-use crate::error::{ParamError, check_finite, check_positive, format_number};
+use crate::error::{IntegrationError, ParamError, check_finite, check_positive, format_number};
 use crate::integrate::Stats;
 use crate::model::Param;
 use crate::model::UnknownName;
@@ -283,7 +283,7 @@ pub struct MapPointData {
     pub lyapunov: Option<ExponentEvidence>,
     /// Why λ1 could not be computed, where it failed (the label is then `unclassified`
     /// for an aperiodic point).
-    pub lyapunov_error: Option<String>,
+    pub lyapunov_error: Option<IntegrationError>,
     /// Final state (the start of the next point of a row's continuation).
     pub final_state: [f64; 4],
     /// Work counters of the run.
@@ -310,7 +310,7 @@ pub struct MapPoint {
     /// The state the run started from.
     pub start: [f64; 4],
     /// The data, or the error that stopped the integration.
-    pub outcome: Result<MapPointData, String>,
+    pub outcome: Result<MapPointData, IntegrationError>,
 }
 
 /// A chunk of consecutive points (see [`MapSpec::chunks`]).
@@ -405,28 +405,26 @@ impl MapSpec {
         let x = evenly_spaced(self.x.from, self.x.to, self.x.points)[i];
         let y = evenly_spaced(self.y.from, self.y.to, self.y.points)[j];
         let spec = self.point_spec(x, y, start);
-        let outcome = simulate(&spec)
-            .map(|out| {
-                let (lyapunov, lyapunov_error) = if self.lyapunov.wanted(&out.periodicity) {
-                    match lyapunov_after_run(&spec, &out, self.lyapunov.periods, self.lyapunov.d0) {
-                        Ok(l) => (Some(l.evidence), None),
-                        Err(e) => (None, Some(e.to_string())),
-                    }
-                } else {
-                    (None, None)
-                };
-                MapPointData {
-                    periodicity: out.periodicity,
-                    class: classify(&out.periodicity, lyapunov.as_ref()),
-                    lyapunov,
-                    lyapunov_error,
-                    final_state: out.final_state,
-                    stats: out.stats,
-                    contact_fraction: out.contact_fraction,
-                    transient_used: out.transient_used,
+        let outcome = simulate(&spec).map(|out| {
+            let (lyapunov, lyapunov_error) = if self.lyapunov.wanted(&out.periodicity) {
+                match lyapunov_after_run(&spec, &out, self.lyapunov.periods, self.lyapunov.d0) {
+                    Ok(l) => (Some(l.evidence), None),
+                    Err(e) => (None, Some(e)),
                 }
-            })
-            .map_err(|e| e.to_string());
+            } else {
+                (None, None)
+            };
+            MapPointData {
+                periodicity: out.periodicity,
+                class: classify(&out.periodicity, lyapunov.as_ref()),
+                lyapunov,
+                lyapunov_error,
+                final_state: out.final_state,
+                stats: out.stats,
+                contact_fraction: out.contact_fraction,
+                transient_used: out.transient_used,
+            }
+        });
         MapPoint {
             index,
             i,
@@ -535,7 +533,7 @@ impl MapLabel {
 }
 
 /// The label of a point's outcome.
-pub fn point_label(outcome: &Result<MapPointData, String>) -> MapLabel {
+pub fn point_label(outcome: &Result<MapPointData, IntegrationError>) -> MapLabel {
     match outcome {
         Ok(d) => MapLabel::Motion(d.class),
         Err(_) => MapLabel::Failed,
@@ -569,7 +567,7 @@ pub struct MapSummary {
     /// Accepted steps over all points (with λ1's runs not counted).
     pub accepted_steps: u64,
     /// The failed points: index, x, y, error.
-    pub failures: Vec<(usize, f64, f64, String)>,
+    pub failures: Vec<(usize, f64, f64, IntegrationError)>,
 }
 
 /// A whole map, assembled from its chunks.

@@ -127,11 +127,13 @@ pub fn journal_spec(spec: &BasinSpec) -> serde_json::Value {
 fn check_chunk(spec: &BasinSpec) -> impl Fn(usize, &BasinChunk) -> Result<()> + '_ {
     let ranges = spec.chunks();
     move |k, c| {
-        let indices: Vec<usize> = c.points.iter().map(|p| p.index).collect();
-        if c.index != k || indices != ranges[k].clone().collect::<Vec<_>>() {
-            bail!("it does not hold chunk {k} of this grid");
-        }
-        Ok(())
+        crate::journal::check_chunk_points(
+            k,
+            c.index,
+            c.points.iter().map(|p| p.index),
+            &ranges[k],
+            "grid",
+        )
     }
 }
 

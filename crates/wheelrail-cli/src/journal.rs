@@ -22,6 +22,21 @@ pub fn entry_path(folder: &Path, index: usize) -> PathBuf {
     folder.join(format!("{index:06}.json"))
 }
 
+/// Checks that a journalled chunk is chunk `k` of its grid: its own index is `k` and its
+/// points' indices are exactly `range` (the chunking of the grid's specification).
+pub fn check_chunk_points(
+    k: usize,
+    index: usize,
+    points: impl Iterator<Item = usize>,
+    range: &std::ops::Range<usize>,
+    grid: &str,
+) -> Result<()> {
+    if index != k || !points.eq(range.clone()) {
+        bail!("it does not hold chunk {k} of this {grid}");
+    }
+    Ok(())
+}
+
 /// Reads the units of the journal in `folder` made for `spec_json` (an error when its
 /// `spec.json` differs or is missing): `total` slots, each the unit found there or `None`.
 /// `check(k, unit)` judges every unit read (its index, its value); `what` names the kind of

@@ -144,11 +144,13 @@ pub fn journal_spec(spec: &MapSpec) -> serde_json::Value {
 fn check_chunk(spec: &MapSpec) -> impl Fn(usize, &MapChunk) -> Result<()> + '_ {
     let ranges = spec.chunks();
     move |k, c| {
-        let indices: Vec<usize> = c.points.iter().map(|p| p.index).collect();
-        if c.index != k || indices != ranges[k].clone().collect::<Vec<_>>() {
-            bail!("it does not hold chunk {k} of this map");
-        }
-        Ok(())
+        crate::journal::check_chunk_points(
+            k,
+            c.index,
+            c.points.iter().map(|p| p.index),
+            &ranges[k],
+            "map",
+        )
     }
 }
 

@@ -125,27 +125,9 @@ fn write_branches(path: &Path, param: &str, branches: &[(String, &Branch<4>)]) -
     write_atomic(path, |w| {
         writeln!(w, "{header}")?;
         for (name, b) in branches {
-            for p in &b.points {
+            for i in 0..b.points.len() {
                 write!(w, "{name},")?;
-                let mut row = vec![p.param];
-                row.extend(p.state);
-                row.extend([
-                    b.periods as f64,
-                    p.impacts as f64,
-                    f64::from(u8::from(p.stable())),
-                    p.floquet.unstable as f64,
-                ]);
-                for m in &p.floquet.multipliers {
-                    row.extend([m.re, m.im, m.modulus]);
-                }
-                row.extend([
-                    p.test.fold,
-                    p.test.period_doubling,
-                    p.test.neimark_sacker,
-                    p.test.grazing.unwrap_or(f64::NAN),
-                    p.arclength,
-                ]);
-                write_row(w, &row)?;
+                write_row(w, &b.row(i))?;
             }
         }
         Ok(())

@@ -531,24 +531,7 @@ fn branch_dict<'py>(py: Python<'py>, name: &str, b: &Branch<4>) -> PyResult<Boun
     let mut tangents = Vec::with_capacity(n * 5);
     let mut impact_rows = Vec::new();
     for (i, p) in b.points.iter().enumerate() {
-        table.push(p.param);
-        table.extend(p.state);
-        table.extend([
-            b.periods as f64,
-            p.impacts as f64,
-            f64::from(u8::from(p.stable())),
-            p.floquet.unstable as f64,
-        ]);
-        for m in &p.floquet.multipliers {
-            table.extend([m.re, m.im, m.modulus]);
-        }
-        table.extend([
-            p.test.fold,
-            p.test.period_doubling,
-            p.test.neimark_sacker,
-            p.test.grazing.unwrap_or(f64::NAN),
-            p.arclength,
-        ]);
+        table.extend(b.row(i));
         tangents.extend(&p.tangent);
         for s in &p.impact_states {
             impact_rows.push(i as f64);

@@ -730,6 +730,34 @@ pub(crate) fn critical_argument(f: &Floquet) -> f64 {
 }
 
 impl<const N: usize> Branch<N> {
+    /// The numbers of point `i` as `wheelrail continue` writes them in branch.csv (after the
+    /// branch name): the parameter, the N state components, the period, the impacts, stable
+    /// (1 or 0), the number of unstable multipliers, each multiplier as (re, im, |μ|), the
+    /// fold, period-doubling, Neimark-Sacker and grazing test functions (NaN without a
+    /// grazing test) and the arclength.
+    pub fn row(&self, i: usize) -> Vec<f64> {
+        let p = &self.points[i];
+        let mut row = vec![p.param];
+        row.extend(p.state);
+        row.extend([
+            self.periods as f64,
+            p.impacts as f64,
+            f64::from(u8::from(p.stable())),
+            p.floquet.unstable as f64,
+        ]);
+        for m in &p.floquet.multipliers {
+            row.extend([m.re, m.im, m.modulus]);
+        }
+        row.extend([
+            p.test.fold,
+            p.test.period_doubling,
+            p.test.neimark_sacker,
+            p.test.grazing.unwrap_or(f64::NAN),
+            p.arclength,
+        ]);
+        row
+    }
+
     fn empty(param: String, periods: usize, phase: f64, param_scale: f64) -> Self {
         Branch {
             param,

@@ -5,7 +5,7 @@
 use crate::output::{write_atomic, write_json};
 use anyhow::Result;
 use std::path::Path;
-use wheelrail::study::{RenderContext, StudyReport, render_markdown};
+use wheelrail_study::{RenderContext, StudyReport, render_markdown};
 
 /// Writes REPORT.md, evidence.json and omega_scan.csv into `out`.
 pub fn write_all(out: &Path, report: &StudyReport, ctx: &RenderContext) -> Result<()> {

@@ -1,4 +1,4 @@
-//! `wheelrail reproduce`: runs the paper study of the library (`wheelrail::study`), draws
+//! `wheelrail reproduce`: runs the paper study of the library (`wheelrail_study`), draws
 //! Figs 9–25 with the probes, and writes REPORT.md, evidence.json and the data of every
 //! run. This module only parses the options, journals the sweeps (so `--resume` works),
 //! and draws.
@@ -19,8 +19,8 @@ use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::analysis::sweep::{PointResult, SweepSpec};
 use wheelrail::model::{PhysicalInputs, SpeedMapping};
-use wheelrail::study::gather::{CaseRun, planned_runs};
-use wheelrail::study::{
+use wheelrail_study::gather::{CaseRun, planned_runs};
+use wheelrail_study::{
     ModelSetup, Rules, StudyError, StudyHooks, StudyOptions, StudyOutcome, StudySettings, run_study,
 };
 use wheelrail_plot::{Axes, FigureSize, Series};
@@ -398,7 +398,7 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
             None => skipped.push(format!("{stem}: every sweep point failed")),
         }
     }
-    for (name, ..) in wheelrail::study::gather::OMEGA_FIGURES {
+    for (name, ..) in wheelrail_study::gather::OMEGA_FIGURES {
         if outcome.case(name).is_none() {
             skipped.push(format!("{name}: its run failed or had no start"));
         }
@@ -523,7 +523,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     crate::report::write_all(
         out,
         &outcome.report,
-        &wheelrail::study::RenderContext {
+        &wheelrail_study::RenderContext {
             command,
             elapsed_s: elapsed,
             threads,

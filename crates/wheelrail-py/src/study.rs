@@ -1,4 +1,4 @@
-//! The paper study from Python: `wheelrail::study::run_study` on the engine's threads with
+//! The paper study from Python: `wheelrail_study::run_study` on the engine's threads with
 //! the GIL released (Ctrl-C stops its sweeps), its report as JSON, which the package turns
 //! into Python data, and as the Markdown of `wheelrail reproduce`'s REPORT.md.
 
@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use wheelrail::Tolerances;
 use wheelrail::analysis::sweep::{PointResult, SweepSpec, run_sweep_cancellable};
-use wheelrail::study::{
+use wheelrail_study::{
     ModelSetup, RenderContext, Rules, StudyError, StudyHooks, StudyOptions, StudySettings,
     render_markdown, run_study,
 };
@@ -36,7 +36,7 @@ impl StudyHooks for Stoppable<'_> {
 
 /// Runs the paper study (the `paper` preset with `params` in force, as
 /// `wheelrail reproduce --set ...`) and returns `(report_json, markdown, elapsed_s,
-/// threads)`: the [`wheelrail::study::StudyReport`] (every claim with its evidence and
+/// threads)`: the [`wheelrail_study::StudyReport`] (every claim with its evidence and
 /// verdict) and the report text. No files are written.
 #[pyfunction]
 #[pyo3(signature = (params, contact, method, rtol, atol, quick, threads))]

@@ -15,6 +15,11 @@
 //! assert!(!out.impacts.is_empty());
 //! ```
 //!
+//! The crate is the middle of three layers: below it, `wheelrail-core` holds everything
+//! that does not depend on the model (systems, integrators, events, tangent dynamics, maps,
+//! shooting, Floquet, continuation, generic analyses), re-exported here under the same
+//! module names; above it, `wheelrail-study` holds the paper study.
+//!
 //! Below [`run`], the event-locating [`Solver`] integrates any [`PiecewiseSmooth`] system.
 //! A ball dropped from height 50 onto a floor with restitution 0.5 hits it at
 //! t* = sqrt(100/g) and rebounds at half the impact speed:
@@ -36,16 +41,12 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod error;
-pub mod integrate;
 pub mod model;
-pub mod reference;
 pub mod run;
-pub mod section;
 pub mod stability;
-pub mod study;
-pub mod system;
-pub mod tangent;
+mod tangent_dims;
+
+pub use wheelrail_core::{error, integrate, reference, section, system, tangent};
 
 pub use error::{IntegrationError, ParamError, Tolerances};
 pub use integrate::{Method, Solver, SolverOptions};

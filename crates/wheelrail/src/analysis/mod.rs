@@ -1,19 +1,11 @@
-//! Analyses of trajectories: periodicity q = p/n, spectra, sweeps, two-parameter maps,
-//! basins of attraction, and the sharding of their work.
+//! Analyses of the wheel-rail model: sweeps, two-parameter maps, basins of attraction and
+//! the analyses of a finished run, over the generic analyses of the core
+//! ([`wheelrail_core::analysis`], re-exported here: periodicity, spectra, Lyapunov
+//! exponents, the 0-1 test, the labelling rule, sharding).
+
+pub use wheelrail_core::analysis::*;
 
 pub mod basins;
-pub mod classify;
-pub mod lyapunov;
-pub mod lyapunov_spectrum;
 pub mod map2d;
-pub mod periodicity;
 pub mod run_summary;
-pub mod settling;
-pub mod shard;
-pub mod spectrum;
-pub mod state_spectra;
 pub mod sweep;
-pub mod zero_one;
-
-pub use classify::{ExponentEvidence, MotionClass, classify};
-pub use periodicity::{MotionLabel, Periodicity, PeriodicityOptions, detect_period};

@@ -355,15 +355,8 @@ pub fn run_sweep(
         .expect("a sweep that is never cancelled finishes")
 }
 
-/// A sweep stopped by its `cancel` callback before every point was computed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("sweep cancelled after {finished} of {points} points")]
-pub struct Cancelled {
-    /// Points (or units) finished, computed or reused, when the run stopped.
-    pub finished: usize,
-    /// Points (or units) the run was asked for.
-    pub points: usize,
-}
+pub use wheelrail_core::analysis::shard::Cancelled;
+
 
 /// [`run_sweep`] with a cancellation hook: `cancel` is asked (from worker threads) before
 /// each point is computed, and once it returns `true` no further point starts. Points that

@@ -1,0 +1,16 @@
+//! Analyses of trajectories that hold for any system: periodicity q = p/n, spectra,
+//! Lyapunov exponents and spectra, the 0-1 test, the one labelling rule, settling, and the
+//! sharding of work into units.
+
+pub mod classify;
+pub mod lyapunov;
+pub mod lyapunov_spectrum;
+pub mod periodicity;
+pub mod settling;
+pub mod shard;
+pub mod spectrum;
+pub mod state_spectra;
+pub mod zero_one;
+
+pub use classify::{ExponentEvidence, MotionClass, classify};
+pub use periodicity::{MotionLabel, Periodicity, PeriodicityOptions, detect_period};

@@ -1,0 +1,16 @@
+//! The integration tests of the hybrid-system core, on the reference systems.
+//! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
+//! linked against the whole library.)
+
+mod analysis_spectrum;
+mod bouncing_ball;
+mod classify;
+mod common;
+mod continuation;
+mod convergence;
+mod events;
+mod impact_oscillator;
+mod lyapunov;
+mod periodicity_reference;
+mod periodicity_synthetic;
+mod tableau;

@@ -1,0 +1,308 @@
+//! The evidence a claim is judged on: runs at the claim's value, the sweep it is read from
+//! (with a probe run in each aperiodic band), and, when present, bifurcation points located
+//! by continuation. Every failure is kept as its typed error.
+
+use wheelrail::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use wheelrail::analysis::spectrum::SpectralClass;
+use wheelrail::analysis::{MotionLabel, Periodicity};
+use wheelrail::error::IntegrationError;
+use wheelrail::model::{Param, WheelRailParams};
+use crate::claims::{BifurcationKind, Direction};
+use serde::{Deserialize, Serialize};
+
+/// Where a run started.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "from", rename_all = "kebab-case")]
+pub enum StartSource {
+    /// From rest, x = 0.
+    Rest,
+    /// From the final state of a sweep point.
+    SweepPoint {
+        /// The sweep's name, e.g. `fig09-down`.
+        sweep: String,
+        /// The point's parameter value.
+        value: f64,
+    },
+    /// From the final state of another run.
+    Run {
+        /// The run's name.
+        run: String,
+    },
+    /// Not started: every point of the sweep it would start from failed.
+    Unstarted {
+        /// The sweep.
+        sweep: String,
+    },
+}
+
+/// What a finished run showed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseMeasure {
+    /// q = p/n from the stroboscopic section.
+    pub periodicity: Periodicity,
+    /// The largest Lyapunov exponent with its error evidence: `None` when not computed (a
+    /// periodic motion needs none).
+    pub lyapunov: Option<Result<ExponentEvidence, IntegrationError>>,
+    /// Max − min of each state coordinate over the section points.
+    pub section_span: [f64; 4],
+    /// Number of section points.
+    pub section_points: usize,
+    /// Fraction of the recorded time in contact with the rail.
+    pub contact_fraction: f64,
+    /// The heuristic spectral class of x1 (for the report only; never a verdict).
+    pub spectral_class: Option<SpectralClass>,
+    /// The spectral base frequencies of x1 and whether each is flagged incommensurate.
+    pub base_frequencies: Vec<(f64, bool)>,
+}
+
+impl CaseMeasure {
+    /// The motion class by the one rule of [`wheelrail::analysis::classify`](mod@wheelrail::analysis::classify); the error of the
+    /// Lyapunov estimate when it failed for an aperiodic motion.
+    pub fn class(&self) -> Result<MotionClass, IntegrationError> {
+        match &self.lyapunov {
+            Some(Err(e)) if self.periodicity.label == MotionLabel::Aperiodic => Err(e.clone()),
+            Some(Ok(e)) => Ok(classify(&self.periodicity, Some(e))),
+            _ => Ok(classify(&self.periodicity, None)),
+        }
+    }
+
+    /// The exponent, when computed and successful.
+    pub fn exponent(&self) -> Option<&ExponentEvidence> {
+        self.lyapunov.as_ref().and_then(|l| l.as_ref().ok())
+    }
+}
+
+/// One run at one parameter value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseEvidence {
+    /// The run's name (a figure such as `fig11`, or a probe such as `probe-fig09-down-1.1206`).
+    pub name: String,
+    /// The varied parameter.
+    pub param: Param,
+    /// Its value.
+    pub value: f64,
+    /// Every parameter of the run.
+    pub params: WheelRailParams,
+    /// Where it started.
+    pub start: StartSource,
+    /// What it showed, or why it failed.
+    pub outcome: Result<CaseMeasure, IntegrationError>,
+}
+
+impl CaseEvidence {
+    /// The motion class, or the error of the run or of its Lyapunov estimate.
+    pub fn class(&self) -> Result<MotionClass, IntegrationError> {
+        match &self.outcome {
+            Ok(m) => m.class(),
+            Err(e) => Err(e.clone()),
+        }
+    }
+}
+
+/// What a sweep point showed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointSummary {
+    /// q = p/n.
+    pub periodicity: Periodicity,
+    /// Max − min of each state coordinate over the section points.
+    pub section_span: [f64; 4],
+    /// Number of section points.
+    pub section_points: usize,
+}
+
+/// One point of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPointEvidence {
+    /// The parameter value.
+    pub value: f64,
+    /// What it showed, or why it failed.
+    pub outcome: Result<PointSummary, IntegrationError>,
+}
+
+/// A probe: a run (with a Lyapunov exponent) at one point of an aperiodic band, which gives
+/// the band its class.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProbeEvidence {
+    /// Position of the probed point in the sweep's points.
+    pub point: usize,
+    /// The run.
+    pub case: CaseEvidence,
+}
+
+/// A continuation sweep as evidence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepEvidence {
+    /// The sweep's name, e.g. `fig09-down`.
+    pub name: String,
+    /// The swept parameter.
+    pub param: Param,
+    /// The order of the points.
+    pub direction: Direction,
+    /// The grid step (absolute).
+    pub step: f64,
+    /// The state coordinate (index in x1, x1', x2, x2') the sweep's diagram shows; the
+    /// crisis rule measures the attractor's size in it.
+    pub ordinate: usize,
+    /// Where its first point started.
+    pub start: StartSource,
+    /// The points, in sweep order.
+    pub points: Vec<SweepPointEvidence>,
+    /// The probes of its aperiodic bands.
+    pub probes: Vec<ProbeEvidence>,
+}
+
+/// A bifurcation point located by continuation of a periodic orbit, with the Floquet
+/// multipliers there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LocatedBifurcation {
+    /// The kind, read from the multipliers.
+    pub kind: BifurcationKind,
+    /// The parameter value.
+    pub value: f64,
+    /// The q = (p, n) of the orbit continued, when known.
+    pub orbit: Option<(usize, usize)>,
+    /// The Floquet multipliers at the point, as (re, im).
+    pub multipliers: Vec<(f64, f64)>,
+}
+
+/// The bifurcation points continuation located over a parameter interval. When a claim's
+/// evidence holds this, the judge prefers it to the sweep (see [`crate::judge`](mod@crate::judge)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContinuationEvidence {
+    /// The interval continued.
+    pub from: f64,
+    /// Its other end.
+    pub to: f64,
+    /// The accuracy of the located values (absolute).
+    pub tolerance: f64,
+    /// The located points.
+    pub located: Vec<LocatedBifurcation>,
+}
+
+/// Everything a claim is judged on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Evidence {
+    /// The run at the claim's value (state claims).
+    pub case: Option<CaseEvidence>,
+    /// The sweep the claim is read from.
+    pub sweep: Option<SweepEvidence>,
+    /// Located bifurcation points; preferred to the sweep when present.
+    pub continuation: Option<ContinuationEvidence>,
+    /// Why a bifurcation claim that continuation could locate has no continuation evidence
+    /// (the shooting or the continuation failed, or the sweep never shows the orbit to start
+    /// from); the judge then reads the sweep, and the report says why.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuation_missing: Option<String>,
+}
+
+/// A band of a sweep: a maximal run of consecutive points with the same q (or all
+/// aperiodic, or all failed), with its class.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Band {
+    /// Position of the first point (sweep order).
+    pub first: usize,
+    /// Position of the last point.
+    pub last: usize,
+    /// Value of the first point.
+    pub from: f64,
+    /// Value of the last point.
+    pub to: f64,
+    /// The class: periodic p/n from the periodicity test; for an aperiodic band, the class
+    /// of its probe (unclassified without one); the error for failed points or a failed
+    /// probe.
+    pub class: Result<MotionClass, IntegrationError>,
+    /// Position of the probe in the sweep's probes, for an aperiodic band.
+    pub probe: Option<usize>,
+}
+
+impl Band {
+    /// The smaller and the larger end.
+    pub fn span(&self) -> (f64, f64) {
+        (self.from.min(self.to), self.from.max(self.to))
+    }
+
+    /// Distance from `v` to the band (0 inside) and the band's value nearest to `v`.
+    pub fn distance(&self, v: f64) -> (f64, f64) {
+        let (lo, hi) = self.span();
+        if v < lo {
+            (lo - v, lo)
+        } else if v > hi {
+            (v - hi, hi)
+        } else {
+            (0.0, v)
+        }
+    }
+
+    /// Whether the band is a not-settled motion (contracting: a periodic motion not yet
+    /// reached, typical next to a bifurcation, where the multipliers lie near the unit
+    /// circle).
+    pub fn not_settled(&self) -> bool {
+        matches!(self.class, Ok(MotionClass::NotSettled))
+    }
+}
+
+/// The label of a point for grouping into bands: `Some(Ok((p, n)))` periodic,
+/// `Some(Err(()))` aperiodic, `None` failed.
+fn point_label(p: &SweepPointEvidence) -> Option<Result<(usize, usize), ()>> {
+    match &p.outcome {
+        Ok(s) if s.periodicity.label == MotionLabel::Periodic => {
+            Some(Ok((s.periodicity.p, s.periodicity.n)))
+        }
+        Ok(_) => Some(Err(())),
+        Err(_) => None,
+    }
+}
+
+/// The bands of a sweep, in sweep order. An aperiodic band takes the class of the probe at
+/// one of its points (the rule of the study places it at the middle point).
+///
+/// ```
+/// use wheelrail_study::evidence::{bands, SweepEvidence, StartSource};
+/// use wheelrail_study::Direction;
+/// let empty = SweepEvidence { name: "s".into(), param: wheelrail::Param::Omega,
+///     direction: Direction::Decreasing, step: 0.01, ordinate: 1, start: StartSource::Rest,
+///     points: vec![], probes: vec![] };
+/// assert!(bands(&empty).is_empty());
+/// ```
+pub fn bands(sweep: &SweepEvidence) -> Vec<Band> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for (i, p) in sweep.points.iter().enumerate() {
+        match out.last_mut() {
+            Some((_, last)) if point_label(&sweep.points[*last]) == point_label(p) => *last = i,
+            _ => out.push((i, i)),
+        }
+    }
+    out.into_iter()
+        .map(|(first, last)| {
+            let probe = sweep
+                .probes
+                .iter()
+                .position(|pr| (first..=last).contains(&pr.point));
+            let class = match &sweep.points[first].outcome {
+                Err(e) => Err(e.clone()),
+                Ok(s) if s.periodicity.label == MotionLabel::Periodic => {
+                    Ok(classify(&s.periodicity, None))
+                }
+                Ok(_) => match probe {
+                    Some(k) => sweep.probes[k].case.class(),
+                    None => Ok(MotionClass::Unclassified),
+                },
+            };
+            Band {
+                first,
+                last,
+                from: sweep.points[first].value,
+                to: sweep.points[last].value,
+                class,
+                probe,
+            }
+        })
+        .collect()
+}
+
+/// The point the study probes in an aperiodic band: its middle point (at the band's edge a
+/// periodic motion with multipliers near the unit circle converges too slowly to be told
+/// from a torus in a finite record).
+pub fn probe_point(first: usize, last: usize) -> usize {
+    (first + last) / 2
+}

@@ -1,0 +1,979 @@
+//! REPORT.md of the paper study: its method stated once at the top, then every claim with
+//! its evidence and verdict, the cases, the scans, both directions of each sweep and the
+//! bands the claims are read from. Everything printed comes from the [`StudyReport`]: the
+//! parameters actually run, the verdicts the judge computed, the mechanisms it found.
+
+use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
+use wheelrail::error::IntegrationError;
+use wheelrail::model::speed::empirical_fit;
+use wheelrail::model::{ContactLaw, Param};
+use crate::claims::{BifurcationKind, ClaimKind, ClaimedState};
+use crate::evidence::{CaseEvidence, StartSource, SweepEvidence, SweepPointEvidence, bands};
+use crate::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport};
+use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
+use std::fmt::Write as _;
+
+/// What the report says about how it was made (not part of the study's result).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RenderContext {
+    /// The command line, e.g. `wheelrail reproduce --quick`.
+    pub command: String,
+    /// Wall-clock time in seconds.
+    pub elapsed_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// The figure files written, to list.
+    pub files: Vec<String>,
+    /// The figures not drawn, each with why (e.g. every run behind it failed).
+    pub skipped: Vec<String>,
+}
+
+/// A number with at most 5 decimals, trailing zeros dropped.
+fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let s = format!("{v:.5}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// A parameter's symbol.
+fn symbol(p: Param) -> &'static str {
+    match p {
+        Param::Omega => "ω",
+        Param::Tau => "τ",
+        Param::B => "b",
+        Param::Zeta => "ζ",
+        Param::MuM => "μm",
+        Param::MuC2 => "μc2",
+        Param::MuC3 => "μc3",
+        Param::MuK21 => "μk21",
+        Param::MuK22 => "μk22",
+        Param::MuK3 => "μk3",
+        Param::P2 => "p2",
+        Param::Restitution => "r",
+        Param::Forcing => "F",
+    }
+}
+
+fn class_name(c: &MotionClass) -> String {
+    match c {
+        MotionClass::Periodic { p, n } => format!("{p}/{n}"),
+        other => other.name(),
+    }
+}
+
+fn error_text(e: &IntegrationError) -> String {
+    // The states in an error are long; the first clause says what happened.
+    let s = e.to_string();
+    match s.find(" (state") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+fn class_text(c: &Result<MotionClass, IntegrationError>) -> String {
+    match c {
+        Ok(c) => class_name(c),
+        Err(e) => format!("failed ({})", error_text(e)),
+    }
+}
+
+fn exponent_text(e: &ExponentEvidence) -> String {
+    format!("λ1 = {:.4} ± {:.4}", e.exponent, e.bound())
+}
+
+fn start_text(s: &StartSource) -> String {
+    match s {
+        StartSource::Rest => "from rest".into(),
+        StartSource::SweepPoint { sweep, value } => format!("from {sweep} at {}", num(*value)),
+        StartSource::Run { run } => format!("from the end of {run}"),
+        StartSource::Unstarted { sweep } => format!("no start: every point of {sweep} failed"),
+    }
+}
+
+fn band_text(b: &BandSummary) -> String {
+    let range = if b.from == b.to {
+        format!("at {}", num(b.from))
+    } else {
+        format!("on {}…{}", num(b.from), num(b.to))
+    };
+    let probe = match &b.probe {
+        Some(p) => match &p.exponent {
+            Some(e) => format!(" (probe at {}: {})", num(p.value), exponent_text(e)),
+            None => format!(" (probe at {})", num(p.value)),
+        },
+        None => String::new(),
+    };
+    format!("{} {range}{probe}", class_text(&b.class))
+}
+
+fn mechanism_text(m: &Mechanism) -> String {
+    match m {
+        Mechanism::PeriodDoubling => "a period doubling".into(),
+        Mechanism::Torus { lock: None } => "a torus (quasi-periodic motion follows)".into(),
+        Mechanism::Torus { lock: Some((p, n)) } => {
+            format!("a torus, locked first at {p}/{n}, then quasi-periodic")
+        }
+        Mechanism::Jump { to } => format!("a jump to {}", class_name(to)),
+        Mechanism::Failed => "failed points".into(),
+        Mechanism::EndOfSweep => "the end of the sweep".into(),
+        Mechanism::SuddenGrowth { ratio } => {
+            format!("a sudden growth of the attractor (×{ratio:.2} on the section)")
+        }
+        Mechanism::GradualGrowth { ratio } => {
+            format!("a gradual growth of the attractor (×{ratio:.2} on the section)")
+        }
+    }
+}
+
+fn transition_text(t: &SweepTransition) -> String {
+    let after: Vec<String> = t.after.iter().map(band_text).collect();
+    match t.mechanism {
+        Mechanism::SuddenGrowth { .. } | Mechanism::GradualGrowth { .. } => format!(
+            "{}, then {}: chaos begins at {} with {}",
+            band_text(&t.before),
+            after.join(", then "),
+            num(t.at),
+            mechanism_text(&t.mechanism)
+        ),
+        _ => format!(
+            "{} ends at {}; then {}: {}",
+            band_text(&t.before),
+            num(t.at),
+            after.join(", then "),
+            mechanism_text(&t.mechanism)
+        ),
+    }
+}
+
+/// The state of a run: its class, or "aperiodic" where no λ1 was needed to say more.
+fn run_state(e: &CaseEvidence) -> String {
+    match (e.class(), &e.outcome) {
+        (Ok(MotionClass::Unclassified), Ok(m)) if m.lyapunov.is_none() => "aperiodic".into(),
+        (c, _) => class_text(&c),
+    }
+}
+
+/// "our evidence" of a row.
+fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
+    let sweep_name = sweep.map_or("the sweep".to_string(), |s| s.name.clone());
+    match f {
+        Finding::Nothing => "—".into(),
+        Finding::State {
+            run,
+            value,
+            class,
+            exponent,
+            start,
+            nearest,
+        } => {
+            let mut s = format!(
+                "{run} at {}: {}{} ({})",
+                num(*value),
+                class.as_ref().map_or("failed".into(), class_name),
+                exponent.map_or(String::new(), |e| format!(", {}", exponent_text(&e))),
+                start_text(start)
+            );
+            if let Some((v, b)) = nearest {
+                let _ = write!(
+                    s,
+                    "; on {sweep_name} nearest at {}: {}",
+                    num(*v),
+                    band_text(b)
+                );
+            }
+            s
+        }
+        Finding::Range { band, inside } => match band {
+            Some(b) => format!("{sweep_name}: {}", band_text(b)),
+            None => format!(
+                "{sweep_name}: no such band in the range; there: {}",
+                inside.iter().map(band_text).collect::<Vec<_>>().join("; ")
+            ),
+        },
+        Finding::Window { nearest, step } => match nearest {
+            Some(b) => format!("{sweep_name} (step {}): {}", num(*step), band_text(b)),
+            None => format!(
+                "{sweep_name} (step {}): no band of this state anywhere",
+                num(*step)
+            ),
+        },
+        Finding::Transition {
+            kind,
+            before_found,
+            sweep: t,
+            located,
+        } => {
+            let mut s = match t {
+                Some(t) => format!("{sweep_name}: {}", transition_text(t)),
+                None if *kind == BifurcationKind::BoundaryCrisis => {
+                    format!("{sweep_name}: no chaotic band is entered from a non-chaotic one")
+                }
+                None if !before_found => format!("{sweep_name}: no band of the state before it"),
+                None => format!("{sweep_name}: the state before never ends within the sweep"),
+            };
+            if let Some(l) = located {
+                let _ = write!(
+                    s,
+                    "; continuation locates a {} at {} (multipliers {})",
+                    l.kind.name(),
+                    num(l.value),
+                    l.multipliers
+                        .iter()
+                        .map(|(re, im)| format!("{re:.3}{im:+.3}i"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
+            s
+        }
+        Finding::Route { matched, missing } => {
+            let mut s = format!(
+                "{sweep_name}: {}",
+                matched
+                    .iter()
+                    .map(band_text)
+                    .collect::<Vec<_>>()
+                    .join(" → ")
+            );
+            if let Some(m) = missing {
+                let _ = write!(s, "; no {} after that", m.name());
+            }
+            s
+        }
+    }
+}
+
+fn verdict_text(v: &Verdict, param: Param) -> String {
+    match v {
+        Verdict::Reproduced => "**reproduced**".into(),
+        Verdict::Shifted { paper, ours, shift } => format!(
+            "**reproduced at a shifted value**: {} = {} instead of {} (shift {}{}, {:+.2} %)",
+            symbol(param),
+            num(*ours),
+            num(*paper),
+            if *shift >= 0.0 { "+" } else { "" },
+            num(*shift),
+            100.0 * shift / paper.abs()
+        ),
+        Verdict::NotReproduced => "**not reproduced**".into(),
+        Verdict::CouldNotJudge { reason } => match reason {
+            NotJudged::RunFailed { run, error } => format!(
+                "**could not be judged**: {run} failed: {}",
+                error_text(error)
+            ),
+            NotJudged::MissingEvidence { what } => {
+                format!("**could not be judged**: no evidence: {what}")
+            }
+            NotJudged::Unmeasured { part, measured } => format!(
+                "**could not be judged**: {part} is not measured (the measured part: {})",
+                verdict_text(measured, param).replace("**", "")
+            ),
+        },
+    }
+}
+
+/// The note of a row: the mechanism found, the chosen parameters and the other readings.
+fn note(c: &JudgedClaim) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    if let Finding::Transition { sweep, located, .. } = &c.judgement.finding {
+        if let Some(l) = located {
+            parts.push(format!(
+                "mechanism found by continuation: a {} of the {} orbit at {} = {}",
+                l.kind.name(),
+                l.orbit
+                    .map_or("continued".into(), |(p, n)| format!("{p}/{n}")),
+                symbol(c.claim.param),
+                num(l.value)
+            ));
+        }
+        if let Some(t) = sweep {
+            parts.push(format!(
+                "mechanism found{}: {} at {} = {}",
+                if located.is_some() {
+                    " in the sweep"
+                } else {
+                    ""
+                },
+                mechanism_text(&t.mechanism),
+                symbol(c.claim.param),
+                num(t.at)
+            ));
+        }
+    }
+    if let ClaimKind::Window {
+        state: ClaimedState::Periodic { n, .. },
+        ..
+    } = &c.claim.kind
+        && let Some(s) = &c.evidence.sweep
+    {
+        parts.push(format!(
+            "a {n}-period window narrower than the step {} can be missed",
+            num(s.step)
+        ));
+    }
+    if c.claim.id.starts_with("5.1-fig12") {
+        parts.push(format!("figure: {FIG12_CHOICE}"));
+    }
+    for p in &c.chosen {
+        parts.push(format!(
+            "{} = {} *chosen*: fitted by the §{} scan to this section's state claims, so a \
+             match of a state claim is partly by construction",
+            symbol(p.param),
+            num(p.value),
+            p.section.name()
+        ));
+    }
+    if !c.readings.is_empty() {
+        let r: Vec<String> = c
+            .readings
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} = {} ({}): {}, {}",
+                    symbol(r.param),
+                    num(r.value),
+                    r.why,
+                    run_state(&r.evidence),
+                    r.verdict.label()
+                )
+            })
+            .collect();
+        parts.push(format!(
+            "at other readings (runs from rest): {}",
+            r.join("; ")
+        ));
+    }
+    parts.join(". ")
+}
+
+fn line(out: &mut String, text: impl AsRef<str>) {
+    out.push_str(text.as_ref());
+    out.push('\n');
+}
+
+fn model_lines(r: &StudyReport, out: &mut String) {
+    let m = &r.options.model;
+    let p = &m.params;
+    let overrides = m.overrides();
+    let preset = if overrides.is_empty() {
+        "the `paper` preset (the printed set of §5)".to_string()
+    } else {
+        format!(
+            "the `paper` preset (the printed set of §5) with {}",
+            overrides
+                .iter()
+                .map(|(q, was, now)| format!("{} = {} (preset {})", q.name(), num(*now), num(*was)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    line(
+        out,
+        format!(
+            "- **Model as run**: {preset}: b = {}, ζ = {}, μm = {}, μc2 = {}, μc3 = {}, μk21 = \
+             {}, μk22 = {}, μk3 = {}, p2 = {}, τ = {}, F = {}. §5.2 and §5.3 change ζ (to {} and \
+             {}), ω and μk22 only.",
+            num(p.b),
+            num(p.zeta),
+            num(p.mu_m),
+            num(p.mu_c2),
+            num(p.mu_c3),
+            num(p.mu_k21),
+            num(p.mu_k22),
+            num(p.mu_k3),
+            num(p.p2),
+            num(p.tau),
+            num(p.forcing),
+            crate::claims::ZETA_5_2,
+            crate::claims::ZETA_5_3
+        ),
+    );
+    let b_text = if p.b == 0.55 {
+        "b = 0.55, this study's reading: §5.2 reuses \"the same system\" with 0.55 and Eq 9 \
+         gives δ2/√(δ1²+δ2²) = 0.5547, while §5.1 prints 0.055 (read as a dropped digit)"
+            .to_string()
+    } else if p.b == 0.055 {
+        "b = 0.055, as §5.1 prints it (the default of this study reads 0.55, as §5.2 and Eq 9 \
+         give)"
+            .to_string()
+    } else {
+        format!(
+            "b = {}, set for this run (the paper prints 0.055 in §5.1 and 0.55 in §5.2)",
+            num(p.b)
+        )
+    };
+    line(out, format!("- **Gap**: {b_text}."));
+    let contact = match m.contact {
+        ContactLaw::OneSided => "one-sided: the rail spring and damper act only while x1 > b \
+             (Eq 8 prints them as always present); the spring force is continuous at x1 = b, the \
+             damping force jumps"
+            .to_string(),
+        ContactLaw::AlwaysOn => {
+            "always-on: Eq 8 read literally, the rail spring and damper act at all times".into()
+        }
+        ContactLaw::Rigid => format!(
+            "rigid: a stop at x1 = b with Newton restitution x1' → −r x1', r = {} (the \
+             Kelvin-Voigt contact's equivalent would be r = {:.5})",
+            num(p.restitution),
+            p.equivalent_restitution()
+        ),
+    };
+    line(out, format!("- **Contact law**: {contact}."));
+    line(
+        out,
+        format!(
+            "- **Integration**: {} with rtol = {:e}, atol = {:e}; every contact switch located \
+             on the dense output.",
+            m.method.name(),
+            m.tol.rtol,
+            m.tol.atol
+        ),
+    );
+}
+
+fn method_lines(r: &StudyReport, out: &mut String) {
+    let s = &r.options.settings;
+    let rules = &r.options.rules;
+    let spec = r.options.model.run_spec();
+    line(out, "## Method");
+    line(out, "");
+    line(out, "Stated once; every row below follows it.");
+    line(out, "");
+    model_lines(r, out);
+    line(
+        out,
+        "- **Sections and q = p/n**: the impact section x1 = b, ẋ1 > 0 (the paper's map T); p \
+         impacts in n forcing periods, n from the stroboscopic points, which must repeat after n \
+         periods across the whole record.",
+    );
+    line(
+        out,
+        format!(
+            "- **Motion labels** (the one rule of `wheelrail::analysis::classify`): *periodic \
+             p/n* when the stroboscopic points repeat within a relative {:e} (n ≤ {}); otherwise \
+             the largest Lyapunov exponent λ1 (two orbits {:e} apart, renormalised every forcing \
+             period) decides against its bound ε = max(3σ, drift), σ the standard error over {} \
+             blocks and the drift the difference of its two halves: *chaotic* if λ1 > ε, \
+             *quasi-periodic* if |λ1| ≤ ε, *not settled* if λ1 < −ε (contracting: a periodic \
+             motion not yet reached). λ1 is computed where a label needs it: aperiodic runs.",
+            spec.periodicity.tol,
+            spec.periodicity.n_max,
+            wheelrail::analysis::lyapunov::DEFAULT_D0,
+            EVIDENCE_BLOCKS
+        ),
+    );
+    line(
+        out,
+        format!(
+            "- **Sweeps and bands**: continuations, each point started from the final state of \
+             the one before ({} transient and {} recorded periods per point); Fig 9 runs up from \
+             rest at ω = 1.08, then down from the up sweep's last point; the μk22 sweeps the same \
+             way from 100. A *band* is a run of consecutive points with the same q (or all \
+             aperiodic, or all failed); an aperiodic band takes the class of a *probe* at its \
+             middle point ({} + {} periods from that point's final state, λ1 over {} periods). \
+             Cases at the paper's values run {} + {} periods from the nearest successful sweep \
+             point, λ1 over {} periods.",
+            s.sweep_transient,
+            s.sweep_record,
+            s.probe_transient,
+            s.case_record,
+            s.lyapunov,
+            s.case_transient,
+            s.case_record,
+            s.lyapunov
+        ),
+    );
+    line(
+        out,
+        format!(
+            "- **Verdicts**: *reproduced* — the claim holds at the paper's value (a value read \
+             off a sweep: within one grid step); *reproduced at a shifted value* — it holds at \
+             another value with |shift| ≤ {} % of the paper's value, the same bound for every \
+             row (the shift is printed); *not reproduced* — otherwise; *could not be judged* — \
+             evidence missing, a run it needs failed (a failure within the bound turns \"not \
+             reproduced\" into this: it may hide the state), or the claim has a part this \
+             program does not measure (the measured part's verdict is printed beside).",
+            100.0 * rules.shift_bound
+        ),
+    );
+    line(
+        out,
+        "- **Rules per claim kind** (`wheelrail_study::judge`):",
+    );
+    for rule in [
+        "*state at v*: the case at v decides; if it shows another state, the nearest sweep point more than half a step away in a band of the claimed state gives the shift;".to_string(),
+        "*range [a, b]*: the band of the claimed state overlapping it most; each end of the range inside the sweep is compared with the band's end;".to_string(),
+        "*window [a, b]*: a band of the claimed state overlapping it, else the nearest one;".to_string(),
+        format!(
+            "*torus or period doubling of p/n*: where each p/n band ends, in the paper's direction, the next band (not-settled bands skipped) names the mechanism: 2p/2n a period doubling; quasi-periodic a torus, also after one locked band of period k·n with k ≥ {} (a resonance on the torus; k = 1, 2 would be a fold or a period doubling); anything else a jump. The end nearest the paper's location decides: its mechanism must be the claimed one, and its value gives the shift;",
+            rules.torus_min_resonance
+        ),
+        format!(
+            "*boundary crisis*: the entry into a chaotic band nearest the paper's value; sudden when the span of the sweep's ordinate on the section grows at least ×{} from the point before;",
+            rules.crisis_size_ratio
+        ),
+        "*route*: the states occur as bands in this order along the paper's direction, among the bands within the paper's span of the route widened by the bound.".to_string(),
+    ] {
+        line(out, format!("  - {rule}"));
+    }
+    line(
+        out,
+        "- **Continuation**: for a torus or period-doubling row the orbit of the state before \
+         (its q = p/n) is found by shooting from the point of the row's sweep with that q nearest \
+         the paper's location, and continued over the sweep's range in both directions, stable \
+         and unstable parts alike (pseudo-arclength, DOP853 at rtol 1e-11). The located point of \
+         the claimed kind on that orbit nearest the paper's location decides, within the \
+         location uncertainty or by the shift bound; its Floquet multipliers are printed, and \
+         the sweep's reading beside it. Where continuation fails or finds no start, the row says \
+         why and is read from its sweep by the rules above.",
+    );
+    let mut chosen: Vec<String> = r
+        .chosen
+        .iter()
+        .map(|c| {
+            format!(
+                "{} = {} for §{}: {}",
+                symbol(c.param),
+                num(c.value),
+                c.section.name(),
+                c.how
+            )
+        })
+        .collect();
+    chosen.push(format!("Fig 12: {FIG12_CHOICE}"));
+    chosen.push(
+        "the probes: the middle point of each aperiodic band (the rule above); their figures are \
+         `probe-…`"
+            .into(),
+    );
+    line(
+        out,
+        format!(
+            "- **Chosen parameters** (the paper does not state them; marked *chosen* in every row \
+             that uses them; beside each state claim of §5.2 and §5.3, its verdict on the scan's \
+             runs from rest at the other plausible readings ω = 1.15 and ω = 1.08, the ends of \
+             §5.1's range; a bifurcation or route row would need a whole sweep per reading and \
+             has none): {}.",
+            chosen.join("; ")
+        ),
+    );
+    line(
+        out,
+        format!(
+            "- **Speed**: the paper's empirical mapping v = {:.2} km/h per unit ω (least squares \
+             over its printed pairs); Eq 9 does not give the printed speeds.",
+            empirical_fit().0
+        ),
+    );
+}
+
+fn claims_table(r: &StudyReport, out: &mut String) {
+    line(out, "## Claims of section 5 against our results");
+    line(out, "");
+    let count = |label: &str| {
+        r.claims
+            .iter()
+            .filter(|c| c.judgement.verdict.label() == label)
+            .count()
+    };
+    line(
+        out,
+        format!(
+            "Summary: {} reproduced, {} reproduced at a shifted value, {} not reproduced, {} \
+             could not be judged (of {}).",
+            count("reproduced"),
+            count("reproduced at a shifted value"),
+            count("not reproduced"),
+            count("could not be judged"),
+            r.claims.len()
+        ),
+    );
+    line(out, "");
+    line(
+        out,
+        "| § | id | figure | the paper | our evidence | verdict | note |",
+    );
+    line(out, "|---|---|---|---|---|---|---|");
+    for c in &r.claims {
+        line(
+            out,
+            format!(
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                c.claim.section.name(),
+                c.claim.id,
+                c.claim.figure,
+                c.claim.statement,
+                finding_with_gap(c),
+                verdict_text(&c.judgement.verdict, c.claim.param),
+                note(c)
+            ),
+        );
+    }
+}
+
+/// The finding, with why continuation gave no evidence where it was tried.
+fn finding_with_gap(c: &JudgedClaim) -> String {
+    let mut s = finding_text(&c.judgement.finding, c.evidence.sweep.as_ref());
+    if let (
+        Finding::Transition {
+            kind,
+            located: None,
+            ..
+        },
+        Some(cont),
+    ) = (&c.judgement.finding, &c.evidence.continuation)
+    {
+        let found: Vec<String> = cont
+            .located
+            .iter()
+            .map(|l| format!("{} at {}", l.kind.name(), num(l.value)))
+            .collect();
+        let _ = write!(
+            s,
+            "; continuation of the orbit over [{}, {}] locates no {}{}",
+            num(cont.from),
+            num(cont.to),
+            kind.name(),
+            if found.is_empty() {
+                String::new()
+            } else {
+                format!(" (it locates: {})", found.join(", "))
+            }
+        );
+    }
+    if let Some(why) = &c.evidence.continuation_missing {
+        let _ = write!(s, "; no continuation evidence ({why})");
+    }
+    s
+}
+
+fn point_q(p: &SweepPointEvidence) -> String {
+    match &p.outcome {
+        Ok(s) => s.periodicity.q(),
+        Err(_) => "failed".into(),
+    }
+}
+
+fn coexistence_lines(r: &StudyReport, out: &mut String) {
+    let c = &r.coexistence;
+    line(
+        out,
+        format!(
+            "## A finding of this implementation: two motions at ω = {}",
+            num(c.omega)
+        ),
+    );
+    line(out, "");
+    let q = |e: &CaseEvidence| {
+        e.outcome.as_ref().map_or_else(
+            |e| format!("failed ({})", error_text(e)),
+            |m| m.periodicity.q(),
+        )
+    };
+    let rest: Vec<String> = c
+        .from_rest
+        .iter()
+        .map(|(t, e)| format!("rtol = {:.0e}: {}", t.rtol, q(e)))
+        .collect();
+    line(
+        out,
+        format!(
+            "Continued from below (the first point of fig09-down): {}. From rest: {}.",
+            point_q(&c.continued),
+            rest.join(", ")
+        ),
+    );
+    match (c.coexisting(), &c.confirmed) {
+        (Some((a, b)), Some(e)) => line(
+            out,
+            format!(
+                "The {}/{} motion reached from rest, continued {} at the base tolerance, stays \
+                 {} over {} recorded periods: a stable {}/{} motion coexists with the {}/{} one \
+                 at the same parameters, and which one a run reaches depends on its start (and, \
+                 from rest, on the tolerance). The continuation sweeps stay on one branch.",
+                b.0,
+                b.1,
+                start_text(&e.start),
+                q(e),
+                r.options.settings.case_record,
+                b.0,
+                b.1,
+                a.0,
+                a.1
+            ),
+        ),
+        (None, Some(e)) => line(
+            out,
+            format!(
+                "The differing motion from rest did not persist at the base tolerance ({}): no \
+                 second stable motion is shown.",
+                q(e)
+            ),
+        ),
+        (_, None) => line(
+            out,
+            "No run from rest reached a periodic motion other than the continued one: no \
+             second stable motion is shown by these runs.",
+        ),
+    }
+}
+
+fn paper_words(name: &str, r: &StudyReport) -> String {
+    if let Some((_, _, words, chosen)) = OMEGA_FIGURES.iter().find(|f| f.0 == name) {
+        return format!("{words}{}", if *chosen { " (ω chosen)" } else { "" });
+    }
+    if name.starts_with("probe-") {
+        return "probe of an aperiodic band".into();
+    }
+    r.claims
+        .iter()
+        .find(|c| crate::gather::case_name(&c.claim) == name)
+        .map_or(String::new(), |c| c.claim.statement.clone())
+}
+
+fn cases_table(r: &StudyReport, out: &mut String) {
+    line(out, "## The cases and probes");
+    line(out, "");
+    line(
+        out,
+        "| case | parameter | the paper | start | our state | λ1 ± ε | spectral base frequencies of x1 (* incommensurate) | spectral class (heuristic, no verdict uses it) |",
+    );
+    line(out, "|---|---|---|---|---|---|---|---|");
+    for c in &r.cases {
+        let (lambda, bases, spectral) = match &c.outcome {
+            Ok(m) => (
+                match &m.lyapunov {
+                    Some(Ok(e)) => format!("{:.4} ± {:.4}", e.exponent, e.bound()),
+                    Some(Err(e)) => format!("failed ({})", error_text(e)),
+                    None => "—".into(),
+                },
+                m.base_frequencies
+                    .iter()
+                    .map(|(w, inc)| format!("{w:.4}{}", if *inc { "*" } else { "" }))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                m.spectral_class
+                    .map_or("—".into(), |s| s.name().to_string()),
+            ),
+            Err(_) => ("—".into(), "—".into(), "—".into()),
+        };
+        line(
+            out,
+            format!(
+                "| {} | {} = {} | {} | {} | {} | {} | {} | {} |",
+                c.name,
+                symbol(c.param),
+                num(c.value),
+                paper_words(&c.name, r),
+                start_text(&c.start),
+                run_state(c),
+                lambda,
+                bases,
+                spectral
+            ),
+        );
+    }
+}
+
+fn scans(r: &StudyReport, out: &mut String) {
+    line(out, "## The ω scans of §5.2 and §5.3");
+    line(out, "");
+    line(
+        out,
+        "Each row runs the section's three state claims from rest at that ω and judges each \
+         alone (✓ reproduced); the score counts them. The chosen ω is the middle of the longest \
+         run of best-scoring rows: it is fitted to the very claims judged in §5.2 and §5.3.",
+    );
+    for s in &r.scans {
+        line(out, "");
+        line(
+            out,
+            format!(
+                "§{}: best score {}/{} on ω ∈ [{}, {}] → ω = {} (*chosen*).",
+                s.section.name(),
+                s.best.0,
+                s.rows.first().map_or(0, |x| x.entries.len()),
+                num(s.best.1),
+                num(s.best.2),
+                num(s.chosen)
+            ),
+        );
+        line(out, "");
+        let heads: Vec<String> = r
+            .claims
+            .iter()
+            .filter(|c| {
+                s.rows
+                    .first()
+                    .is_some_and(|row| row.entries.iter().any(|e| e.claim == c.claim.id))
+            })
+            .map(|c| c.claim.statement.clone())
+            .collect();
+        line(out, format!("| ω | {} | score |", heads.join(" | ")));
+        line(out, format!("|---|{}---|", "---|".repeat(heads.len())));
+        for row in &s.rows {
+            let cells: Vec<String> = row
+                .entries
+                .iter()
+                .map(|e| {
+                    let mut t = run_state(&e.evidence);
+                    if e.verdict == Verdict::Reproduced {
+                        t.push_str(" ✓");
+                    }
+                    t
+                })
+                .collect();
+            line(
+                out,
+                format!(
+                    "| {} | {} | {} |",
+                    num(row.omega),
+                    cells.join(" | "),
+                    row.score
+                ),
+            );
+        }
+    }
+}
+
+fn hysteresis(up: &SweepEvidence, down: &SweepEvidence) -> String {
+    let mut ranges: Vec<(f64, f64)> = Vec::new();
+    for (k, u) in up.points.iter().enumerate() {
+        let Some(d) = down.points.get(down.points.len().wrapping_sub(1 + k)) else {
+            continue;
+        };
+        if point_q(u) != point_q(d) {
+            match ranges.last_mut() {
+                Some(r) if (u.value - r.1).abs() <= 1.5 * up.step => r.1 = u.value,
+                _ => ranges.push((u.value, u.value)),
+            }
+        }
+    }
+    if ranges.is_empty() {
+        "the two directions give the same q at every point".into()
+    } else {
+        format!(
+            "the two directions differ on {} ranges: {}",
+            ranges.len(),
+            ranges
+                .iter()
+                .map(|(a, b)| format!("[{}, {}]", num(*a), num(*b)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+fn sweeps(r: &StudyReport, out: &mut String) {
+    line(out, "## Both directions of each sweep");
+    line(out, "");
+    for pair in r.sweeps.chunks(2) {
+        if let [up, down] = pair {
+            let stem = up.name.trim_end_matches("-up");
+            line(out, format!("- {stem}: {}.", hysteresis(up, down)));
+        }
+    }
+    line(out, "");
+    line(out, "## The bands the claims are read from");
+    for s in r
+        .sweeps
+        .iter()
+        .filter(|s| !s.probes.is_empty() || s.name == "fig09-down")
+    {
+        line(out, "");
+        line(
+            out,
+            format!("### {} ({}, step {})", s.name, s.param.name(), num(s.step)),
+        );
+        line(out, "");
+        line(out, "| from | to | class |");
+        line(out, "|---|---|---|");
+        for b in bands(s) {
+            let probe = b.probe.map_or(String::new(), |k| {
+                let p = &s.probes[k].case;
+                match p.outcome.as_ref().ok().and_then(|m| m.exponent()) {
+                    Some(e) => format!(" (probe at {}: {})", num(p.value), exponent_text(e)),
+                    None => format!(" (probe at {})", num(p.value)),
+                }
+            });
+            line(
+                out,
+                format!(
+                    "| {} | {} | {}{probe} |",
+                    num(b.from),
+                    num(b.to),
+                    class_text(&b.class)
+                ),
+            );
+        }
+    }
+}
+
+/// Writes REPORT.md.
+///
+/// ```no_run
+/// use wheelrail_study::{InMemory, RenderContext, StudyOptions, StudySettings, ModelSetup, Rules, render_markdown, run_study};
+/// let o = StudyOptions { model: ModelSetup::paper(), settings: StudySettings::quick(), rules: Rules::default() };
+/// let outcome = run_study(&o, &InMemory).unwrap();
+/// let md = render_markdown(&outcome.report, &RenderContext::default());
+/// assert!(md.starts_with("# Reproduction"));
+/// ```
+pub fn render_markdown(r: &StudyReport, ctx: &RenderContext) -> String {
+    let mut out = String::new();
+    line(&mut out, "# Reproduction of section 5 of Jin, Li & Zhang");
+    line(&mut out, "");
+    line(
+        &mut out,
+        format!(
+            "Generated by `{}` (wheelrail {}) in {:.0} s on {} threads.{}",
+            ctx.command,
+            env!("CARGO_PKG_VERSION"),
+            ctx.elapsed_s,
+            ctx.threads,
+            if r.options.settings.quick {
+                " **This is the coarse --quick version: its grids and records are too short for \
+                 conclusions; run without --quick.**"
+            } else {
+                ""
+            }
+        ),
+    );
+    line(&mut out, "");
+    method_lines(r, &mut out);
+    line(&mut out, "");
+    claims_table(r, &mut out);
+    line(&mut out, "");
+    coexistence_lines(r, &mut out);
+    line(&mut out, "");
+    cases_table(r, &mut out);
+    line(&mut out, "");
+    scans(r, &mut out);
+    line(&mut out, "");
+    sweeps(r, &mut out);
+    line(&mut out, "");
+    line(&mut out, "## Files");
+    line(&mut out, "");
+    for f in &ctx.files {
+        line(&mut out, format!("- [{f}]({f}) (and the .svg beside it)"));
+    }
+    for f in &ctx.skipped {
+        line(&mut out, format!("- not drawn: {f}"));
+    }
+    line(
+        &mut out,
+        "- `evidence.json`: every claim with its evidence and verdict (`wheelrail_study::StudyReport`), to judge again.",
+    );
+    line(
+        &mut out,
+        "- `fig09/`, `fig20/`, `fig23/`: the sweeps (`up/`, `down/`: sweep.csv, summary.csv, run.json), `hysteresis.csv`.",
+    );
+    line(
+        &mut out,
+        "- one folder per case and probe: section.csv, timeseries.csv (with the contact state), trajectory.csv (the resolved last periods), spectrum.csv, run.json.",
+    );
+    line(&mut out, "- `omega_scan.csv`: the ω scans.");
+    out
+}

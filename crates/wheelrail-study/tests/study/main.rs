@@ -1,0 +1,6 @@
+//! The integration tests of the paper study.
+//! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
+//! linked against the whole library.)
+
+mod study_judge;
+mod study_locate;

@@ -1,0 +1,13 @@
+//! The tangent dimensions of the wheel-rail model (its state of 4 and the 4 × 4 + 4 + 4
+//! tangent state of [`wheelrail_core::tangent`]).
+//!
+//! tr ∂f/∂y = −2ζ(1 + μc3 H) − 2ζ(1 + μc2)/μm is constant within each contact mode, and
+//! x1' = v1, x2' = v2 are kinematic rows.
+
+use crate::model::WheelRail;
+use wheelrail_core::tangent::TangentDim;
+
+impl TangentDim<4, 24> for WheelRail {
+    const MODE_CONSTANT_TRACE: bool = true;
+    const KINEMATIC_ROWS: &'static [(usize, usize)] = &[(0, 1), (2, 3)];
+}

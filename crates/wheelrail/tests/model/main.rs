@@ -1,0 +1,16 @@
+//! The integration tests of the wheel-rail model, its runs, sweeps, maps and basins.
+//! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
+//! linked against the whole library.)
+
+mod basins;
+mod common;
+mod feasibility;
+mod impacts;
+mod lyapunov_spectrum;
+mod map2d;
+mod settle;
+mod sweep;
+mod tangent;
+mod trajectory;
+mod wheel_rail;
+mod wheel_rail_bifurcations;

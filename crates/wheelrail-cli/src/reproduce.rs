@@ -19,11 +19,11 @@ use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::analysis::sweep::{PointResult, SweepSpec};
 use wheelrail::model::{PhysicalInputs, SpeedMapping};
+use wheelrail_plot::{Axes, FigureSize, Series};
 use wheelrail_study::gather::{CaseRun, planned_runs};
 use wheelrail_study::{
     ModelSetup, Rules, StudyError, StudyHooks, StudyOptions, StudyOutcome, StudySettings, run_study,
 };
-use wheelrail_plot::{Axes, FigureSize, Series};
 
 /// Options of `wheelrail reproduce`.
 #[derive(Debug, Clone, clap::Args)]

@@ -1,9 +1,9 @@
 //! The claims of the paper's section 5, as data: where each is made, the parameter it is
 //! about, the paper's value, and the state or bifurcation it states.
 
+use serde::{Deserialize, Serialize};
 use wheelrail::analysis::MotionClass;
 use wheelrail::model::Param;
-use serde::{Deserialize, Serialize};
 
 /// A subsection of the paper's section 5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -27,6 +27,42 @@ impl PaperSection {
             PaperSection::S52 => "5.2",
             PaperSection::S53 => "5.3",
         }
+    }
+
+    /// The parameter window the section studies: the axis of its bifurcation diagram
+    /// (Fig 9: ω ∈ [1.08, 1.15]; Fig 20: μk22 ∈ [100, 1100]; Fig 23: μk22 ∈ [100, 1450]).
+    /// The judge's shift bound is a fraction of its width.
+    ///
+    /// ```
+    /// use wheelrail_study::PaperSection;
+    /// assert!((PaperSection::S51.window().width() - 0.07).abs() < 1e-15);
+    /// assert_eq!(PaperSection::S53.window().width(), 1350.0);
+    /// ```
+    pub fn window(self) -> StudyWindow {
+        let (param, from, to) = match self {
+            PaperSection::S51 => (Param::Omega, 1.08, 1.15),
+            PaperSection::S52 => (Param::MuK22, 100.0, 1100.0),
+            PaperSection::S53 => (Param::MuK22, 100.0, 1450.0),
+        };
+        StudyWindow { param, from, to }
+    }
+}
+
+/// A parameter window of the paper: the range of a bifurcation diagram's axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StudyWindow {
+    /// The parameter on the axis.
+    pub param: Param,
+    /// The lower end.
+    pub from: f64,
+    /// The upper end.
+    pub to: f64,
+}
+
+impl StudyWindow {
+    /// `to − from`.
+    pub fn width(&self) -> f64 {
+        self.to - self.from
     }
 }
 

@@ -2,13 +2,14 @@
 //! (with a probe run in each aperiodic band), and, when present, bifurcation points located
 //! by continuation. Every failure is kept as its typed error.
 
+use crate::claims::{BifurcationKind, Direction};
+use serde::{Deserialize, Serialize};
 use wheelrail::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use wheelrail::analysis::crisis::Collision;
 use wheelrail::analysis::spectrum::SpectralClass;
 use wheelrail::analysis::{MotionLabel, Periodicity};
 use wheelrail::error::IntegrationError;
 use wheelrail::model::{Param, WheelRailParams};
-use crate::claims::{BifurcationKind, Direction};
-use serde::{Deserialize, Serialize};
 
 /// Where a run started.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -193,6 +194,24 @@ pub struct Evidence {
     /// from); the judge then reads the sweep, and the report says why.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub continuation_missing: Option<String>,
+    /// For a crisis claim: the collision evidence of each entry of the sweep into aperiodic
+    /// motion ([`crate::locate::crisis_collisions`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub collisions: Vec<CrisisCollision>,
+}
+
+/// How close the attractor at an entry into aperiodic motion comes to the periodic orbit of
+/// the point before, continued to the entry's parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CrisisCollision {
+    /// The entry's parameter value.
+    pub value: f64,
+    /// The q = (p, n) of the orbit.
+    pub orbit: (usize, usize),
+    /// Whether the orbit is stable there by its multipliers (the rule wants an unstable one).
+    pub stable: bool,
+    /// The distance and the contact distance.
+    pub collision: Collision,
 }
 
 /// A band of a sweep: a maximal run of consecutive points with the same q (or all

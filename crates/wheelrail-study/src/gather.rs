@@ -13,6 +13,17 @@
 //!    ([`crate::locate`]).
 //! 6. Each claim's evidence, and its judgement.
 
+use crate::claims::{
+    BifurcationKind, Claim, ClaimKind, ClaimedState, Direction, PaperSection, paper_claims,
+};
+use crate::evidence::{
+    CaseEvidence, CaseMeasure, ContinuationEvidence, CrisisCollision, Evidence, PointSummary,
+    ProbeEvidence, StartSource, SweepEvidence, SweepPointEvidence, probe_point,
+};
+use crate::judge::{Judgement, Rules, Verdict, judge};
+use crate::locate::{ContinuationGap, crisis_collisions, locate_bifurcations};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use wheelrail::analysis::MotionLabel;
 use wheelrail::analysis::lyapunov::LyapunovOptions;
 use wheelrail::analysis::state_spectra::{StateSpectra, state_spectra};
@@ -26,15 +37,6 @@ use wheelrail::run::{
 };
 use wheelrail::section::SectionPoint;
 use wheelrail::stability::Branch;
-use crate::claims::{Claim, ClaimKind, ClaimedState, Direction, PaperSection, paper_claims};
-use crate::evidence::{
-    CaseEvidence, CaseMeasure, ContinuationEvidence, Evidence, PointSummary, ProbeEvidence,
-    StartSource, SweepEvidence, SweepPointEvidence, probe_point,
-};
-use crate::judge::{Judgement, Rules, Verdict, judge};
-use crate::locate::{ContinuationGap, locate_bifurcations};
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 /// The sweep a claim is read from, as an index into (fig09-up, fig09-down, fig20-up,
 /// fig20-down, fig23-up, fig23-down): its section's figure, in its direction.
@@ -1225,6 +1227,18 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
         )
         .collect();
 
+    // 5b. The collision evidence of each crisis claim's entries into chaos.
+    let collisions: Vec<Vec<CrisisCollision>> = claims
+        .par_iter()
+        .map(|c| match c.kind {
+            ClaimKind::Bifurcation {
+                bifurcation: BifurcationKind::BoundaryCrisis,
+                ..
+            } => crisis_collisions(runs_by_claim[claim_sweep(c)], &o.rules.crisis),
+            _ => Vec::new(),
+        })
+        .collect();
+
     // 6. Evidence and judgement of every claim.
     let case_evidence = |name: &str| {
         results
@@ -1237,7 +1251,8 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     let judged = claims
         .iter()
         .zip(&located)
-        .map(|(c, located)| {
+        .zip(collisions)
+        .map(|((c, located), collisions)| {
             let sweep = [
                 &fig9_up,
                 &fig9_down,
@@ -1265,6 +1280,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 sweep: Some(sweep.clone()),
                 continuation,
                 continuation_missing,
+                collisions,
             };
             let judgement = judge(c, &evidence, &o.rules);
             let used: Vec<ChosenParameter> = chosen

@@ -9,7 +9,8 @@
 //! - *reproduced*: the claim holds at the paper's value; for a value read off a sweep
 //!   (a range end, a bifurcation), within one grid step of it;
 //! - *reproduced at a shifted value*: it holds at another value, |shift| ≤
-//!   [`SHIFT_BOUND`] × |the paper's value|;
+//!   [`SHIFT_BOUND`] × the width of the parameter window the claim's section studies
+//!   ([`PaperSection::window`](crate::claims::PaperSection::window));
 //! - *not reproduced*: otherwise;
 //! - *could not be judged*: the evidence is missing, a run it needs failed (a failure within
 //!   the bound of the claimed value turns "not reproduced" into this, since it may hide the
@@ -32,26 +33,41 @@
 //!   nearest the paper's location decides instead (reproduced within the continuation's
 //!   tolerance), the sweep's reading is kept beside it, and a continuation that does not
 //!   reach the paper's location cannot judge.
-//! - *Boundary crisis*: the entry into a chaotic band nearest the paper's value; it is
-//!   sudden when the attractor's size on the section (the span of the sweep's ordinate)
-//!   grows by at least [`CRISIS_SIZE_RATIO`] from the point before.
+//! - *Boundary crisis*: the entry into a chaotic band nearest the paper's value, read by the
+//!   crisis rule of [`wheelrail::analysis::crisis`](mod@wheelrail::analysis::crisis): the
+//!   attractor's size on the section (the span of the sweep's ordinate) must grow suddenly
+//!   (by the ratio and above the absolute floor of [`Rules::crisis`]) and the chaotic
+//!   attractor must touch the orbit of the point before, continued to the entry and unstable
+//!   there ([`Evidence::collisions`]). Only a boundary crisis reproduces the claim; gradual
+//!   growth or a sudden change without collision does not, and an entry next to a
+//!   not-settled point cannot be judged.
 //! - *Route*: the states occur as bands in this order along the claim's direction, among
 //!   the bands within the paper's span of the route widened by the bound.
 
-use wheelrail::analysis::classify::{ExponentEvidence, MotionClass};
-use wheelrail::error::IntegrationError;
 use crate::claims::{BifurcationKind, Claim, ClaimKind, ClaimedState, Location};
 use crate::evidence::{
-    Band, ContinuationEvidence, Evidence, LocatedBifurcation, StartSource, SweepEvidence, bands,
+    Band, ContinuationEvidence, CrisisCollision, Evidence, LocatedBifurcation, StartSource,
+    SweepEvidence, bands,
 };
 use serde::{Deserialize, Serialize};
+use wheelrail::analysis::classify::{ExponentEvidence, MotionClass};
+use wheelrail::analysis::crisis::{
+    AttractorSample, CrisisOptions, CrisisVerdict, SampleState, judge_crisis,
+};
+use wheelrail::error::IntegrationError;
 
-/// The largest shift, relative to the paper's value, that still counts as "reproduced at a
-/// shifted value".
-pub const SHIFT_BOUND: f64 = 0.02;
-
-/// The growth of the attractor's size that makes the onset of chaos sudden (a crisis).
-pub const CRISIS_SIZE_RATIO: f64 = 2.0;
+/// The largest shift that still counts as "reproduced at a shifted value", as a fraction of
+/// the width of the parameter window the paper's section studies
+/// ([`PaperSection::window`](crate::claims::PaperSection::window)): a twentieth, about 0.0035
+/// in ω (0.8 km/h) in §5.1, 50 in μk22 in §5.2 and 67.5 in §5.3.
+///
+/// Why a twentieth of the window: the paper reads its values off bifurcation diagrams of that
+/// window (Figs 9, 20 and 23, each about 8 cm wide in print); two locations a twentieth of
+/// the width apart (4 mm) are visibly different places on such a figure, so a larger shift
+/// is not the paper's location read with the figure's precision but another place. The bound
+/// is relative to the window, not to the value: 2 % of ω ≈ 1.1 was ±0.023, a third of the
+/// §5.1 window and six times the spread of all its claims.
+pub const SHIFT_BOUND: f64 = 0.05;
 
 /// The smallest resonance k of a locked band of period k·n read as lying on a torus born from
 /// a period-n motion.
@@ -62,8 +78,8 @@ pub const TORUS_MIN_RESONANCE: usize = 3;
 pub struct Rules {
     /// See [`SHIFT_BOUND`].
     pub shift_bound: f64,
-    /// See [`CRISIS_SIZE_RATIO`].
-    pub crisis_size_ratio: f64,
+    /// The thresholds of the crisis rule ([`wheelrail::analysis::crisis`](mod@wheelrail::analysis::crisis)).
+    pub crisis: CrisisOptions,
     /// See [`TORUS_MIN_RESONANCE`].
     pub torus_min_resonance: usize,
 }
@@ -72,7 +88,7 @@ impl Default for Rules {
     fn default() -> Self {
         Rules {
             shift_bound: SHIFT_BOUND,
-            crisis_size_ratio: CRISIS_SIZE_RATIO,
+            crisis: CrisisOptions::default(),
             torus_min_resonance: TORUS_MIN_RESONANCE,
         }
     }
@@ -184,16 +200,8 @@ pub enum Mechanism {
     Failed,
     /// The sweep ends.
     EndOfSweep,
-    /// Chaos begins with the attractor's size growing by `ratio` from the point before.
-    SuddenGrowth {
-        /// The size ratio.
-        ratio: f64,
-    },
-    /// Chaos begins with the size growing by less than the crisis ratio.
-    GradualGrowth {
-        /// The size ratio.
-        ratio: f64,
-    },
+    /// Chaos begins: what the crisis rule reads there.
+    Crisis(CrisisVerdict),
 }
 
 /// A transition read off a sweep.
@@ -284,22 +292,31 @@ pub struct Judgement {
 /// assert!(matches!(j.verdict, Verdict::CouldNotJudge { .. }));
 /// ```
 pub fn judge(claim: &Claim, evidence: &Evidence, method: &Rules) -> Judgement {
+    let bound = method.shift_bound * claim.section.window().width();
     let j = match &claim.kind {
-        ClaimKind::State { value, state } => judge_state(*value, state, evidence, method),
+        ClaimKind::State { value, state } => judge_state(*value, state, evidence, bound),
         ClaimKind::Range { from, to, state } => {
-            judge_range(*from, *to, state, evidence.sweep.as_ref(), method)
+            judge_range(*from, *to, state, evidence.sweep.as_ref(), bound)
         }
         ClaimKind::Window { from, to, state } => {
-            judge_window(*from, *to, state, evidence.sweep.as_ref(), method)
+            judge_window(*from, *to, state, evidence.sweep.as_ref(), bound)
         }
         ClaimKind::Bifurcation {
             bifurcation,
             at,
             before,
             after,
-        } => judge_bifurcation(*bifurcation, at, before.as_ref(), after, evidence, method),
+        } => judge_bifurcation(
+            *bifurcation,
+            at,
+            before.as_ref(),
+            after,
+            evidence,
+            method,
+            bound,
+        ),
         ClaimKind::Route { states, from, to } => {
-            judge_route(states, (*from, *to), evidence.sweep.as_ref(), method)
+            judge_route(states, (*from, *to), evidence.sweep.as_ref(), bound)
         }
     };
     match (&claim.unmeasured, &j.verdict) {
@@ -326,11 +343,11 @@ fn missing(what: impl Into<String>) -> Judgement {
 }
 
 /// Reproduced within `resolution`, shifted within the bound, else not reproduced.
-fn shift_verdict(paper: f64, ours: f64, resolution: f64, scale: f64, m: &Rules) -> Verdict {
+fn shift_verdict(paper: f64, ours: f64, resolution: f64, bound: f64) -> Verdict {
     let shift = ours - paper;
     if shift.abs() <= resolution {
         Verdict::Reproduced
-    } else if shift.abs() <= m.shift_bound * scale {
+    } else if shift.abs() <= bound {
         Verdict::Shifted { paper, ours, shift }
     } else {
         Verdict::NotReproduced
@@ -399,7 +416,7 @@ fn unless_failed(
     }
 }
 
-fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, m: &Rules) -> Judgement {
+fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, bound: f64) -> Judgement {
     let Some(case) = &ev.case else {
         return missing(format!("a run at {value}"));
     };
@@ -461,10 +478,9 @@ fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, m: &Rules) -> Ju
         .filter(|(v, _)| (v - value).abs() > half)
         .min_by(|a, b| (a.0 - value).abs().total_cmp(&(b.0 - value).abs()));
     let verdict = match nearest {
-        Some((v, _)) => shift_verdict(value, v, 0.0, value.abs(), m),
+        Some((v, _)) => shift_verdict(value, v, 0.0, bound),
         None => Verdict::NotReproduced,
     };
-    let bound = m.shift_bound * value.abs();
     let verdict = unless_failed(verdict, sweep, &all, value - bound, value + bound);
     let shown = match (&verdict, nearest) {
         (Verdict::Shifted { .. }, Some((v, b))) => Some((v, summary(sweep, b))),
@@ -492,7 +508,7 @@ fn judge_range(
     to: f64,
     state: &ClaimedState,
     sweep: Option<&SweepEvidence>,
-    m: &Rules,
+    bound: f64,
 ) -> Judgement {
     let Some(sweep) = sweep else {
         return missing("a sweep over the range");
@@ -525,12 +541,11 @@ fn judge_range(
                 }
             }
             match worst {
-                Some((paper, ours)) => shift_verdict(paper, ours, sweep.step, paper.abs(), m),
+                Some((paper, ours)) => shift_verdict(paper, ours, sweep.step, bound),
                 None => Verdict::Reproduced,
             }
         }
     };
-    let bound = m.shift_bound * from.abs().max(to.abs());
     let verdict = unless_failed(verdict, sweep, &all, from - bound, to + bound);
     Judgement {
         verdict,
@@ -546,7 +561,7 @@ fn judge_window(
     to: f64,
     state: &ClaimedState,
     sweep: Option<&SweepEvidence>,
-    m: &Rules,
+    bound: f64,
 ) -> Judgement {
     let Some(sweep) = sweep else {
         return missing("a sweep over the window");
@@ -569,10 +584,9 @@ fn judge_window(
         .min_by(|a, b| gap(a).0.total_cmp(&gap(b).0));
     let verdict = match nearest.map(gap) {
         Some((d, _, _)) if d <= 0.0 => Verdict::Reproduced,
-        Some((_, paper, ours)) => shift_verdict(paper, ours, 0.0, from.abs().max(to.abs()), m),
+        Some((_, paper, ours)) => shift_verdict(paper, ours, 0.0, bound),
         None => Verdict::NotReproduced,
     };
-    let bound = m.shift_bound * from.abs().max(to.abs());
     let verdict = unless_failed(verdict, sweep, &all, from - bound, to + bound);
     Judgement {
         verdict,
@@ -628,6 +642,7 @@ fn sweep_transitions(
     all: &[Band],
     kind: BifurcationKind,
     before: Option<&ClaimedState>,
+    collisions: &[CrisisCollision],
     m: &Rules,
 ) -> Vec<SweepTransition> {
     let mut out = Vec::new();
@@ -651,12 +666,34 @@ fn sweep_transitions(
                 let (Some(a), Some(c)) = (span(b.first - 1), span(b.first)) else {
                     continue;
                 };
-                let ratio = if a > 0.0 { c / a } else { f64::INFINITY };
-                let mechanism = if ratio >= m.crisis_size_ratio {
-                    Mechanism::SuddenGrowth { ratio }
-                } else {
-                    Mechanism::GradualGrowth { ratio }
+                let state = |band: &Band| match &band.class {
+                    Ok(MotionClass::Chaotic) => SampleState::Chaotic,
+                    Ok(MotionClass::Periodic { .. } | MotionClass::QuasiPeriodic) => {
+                        SampleState::Regular
+                    }
+                    _ => SampleState::NotSettled,
                 };
+                let before_sample = AttractorSample {
+                    param: sweep.points[b.first - 1].value,
+                    state: state(&all[k - 1]),
+                    size: a,
+                };
+                let after_sample = AttractorSample {
+                    param: b.from,
+                    state: SampleState::Chaotic,
+                    size: c,
+                };
+                // The orbit of the point before, continued to the entry, unstable there.
+                let contact = collisions
+                    .iter()
+                    .find(|x| x.value == b.from && !x.stable)
+                    .map(|x| x.collision);
+                let mechanism = Mechanism::Crisis(judge_crisis(
+                    &before_sample,
+                    &after_sample,
+                    contact.as_ref(),
+                    &m.crisis,
+                ));
                 out.push(SweepTransition {
                     at: b.from,
                     mechanism,
@@ -696,7 +733,7 @@ fn mechanism_is(kind: BifurcationKind, mech: &Mechanism) -> bool {
             | (BifurcationKind::PeriodDoubling, Mechanism::PeriodDoubling)
             | (
                 BifurcationKind::BoundaryCrisis,
-                Mechanism::SuddenGrowth { .. }
+                Mechanism::Crisis(CrisisVerdict::BoundaryCrisis { .. })
             )
     )
 }
@@ -706,7 +743,7 @@ fn judge_from_continuation(
     at: &Location,
     before: Option<&ClaimedState>,
     c: &ContinuationEvidence,
-    m: &Rules,
+    bound: f64,
 ) -> (Verdict, Option<LocatedBifurcation>) {
     let orbit = match before {
         Some(ClaimedState::Periodic { p, n }) => Some((*p, *n)),
@@ -721,7 +758,7 @@ fn judge_from_continuation(
         Some(l) => {
             let (_, paper) = at.distance(l.value);
             (
-                shift_verdict(paper, l.value, c.tolerance, at.scale(), m),
+                shift_verdict(paper, l.value, c.tolerance, bound),
                 Some(l.clone()),
             )
         }
@@ -757,10 +794,11 @@ fn judge_bifurcation(
     after: &ClaimedState,
     ev: &Evidence,
     m: &Rules,
+    bound: f64,
 ) -> Judgement {
     let sweep_reading = ev.sweep.as_ref().map(|sweep| {
         let all = bands(sweep);
-        let nearest = sweep_transitions(sweep, &all, kind, before, m)
+        let nearest = sweep_transitions(sweep, &all, kind, before, &ev.collisions, m)
             .into_iter()
             .min_by(|a, b| at.distance(a.at).0.total_cmp(&at.distance(b.at).0));
         (sweep, all, nearest)
@@ -777,7 +815,7 @@ fn judge_bifurcation(
             | BifurcationKind::Grazing
     );
     if let (true, Some(c)) = (locatable, &ev.continuation) {
-        let (verdict, located) = judge_from_continuation(kind, at, before, c, m);
+        let (verdict, located) = judge_from_continuation(kind, at, before, c, bound);
         return Judgement {
             verdict,
             finding: Finding::Transition {
@@ -811,9 +849,16 @@ fn judge_bifurcation(
             };
             if after_ok {
                 let (_, paper) = at.distance(t.at);
-                shift_verdict(paper, t.at, sweep.step, at.scale(), m)
+                shift_verdict(paper, t.at, sweep.step, bound)
             } else {
                 Verdict::NotReproduced
+            }
+        }
+        Some(t) if t.mechanism == Mechanism::Crisis(CrisisVerdict::NotSettled) => {
+            Verdict::CouldNotJudge {
+                reason: NotJudged::MissingEvidence {
+                    what: "settled motion on both sides of the entry into chaos".into(),
+                },
             }
         }
         Some(t) if t.mechanism == Mechanism::Failed => Verdict::CouldNotJudge {
@@ -825,7 +870,6 @@ fn judge_bifurcation(
         },
         Some(_) => Verdict::NotReproduced,
     };
-    let bound = m.shift_bound * at.scale();
     let (lo, hi) = match *at {
         Location::At { value } => (value - bound, value + bound),
         Location::Between { lo, hi } => (lo - bound, hi + bound),
@@ -846,17 +890,14 @@ fn judge_route(
     states: &[ClaimedState],
     (from, to): (f64, f64),
     sweep: Option<&SweepEvidence>,
-    m: &Rules,
+    bound: f64,
 ) -> Judgement {
     let Some(sweep) = sweep else {
         return missing("a sweep along the route");
     };
     let all = bands(sweep);
     // Only bands within the paper's span of the route, widened by the bound, count.
-    let (lo, hi) = (
-        from - m.shift_bound * from.abs(),
-        to + m.shift_bound * to.abs(),
-    );
+    let (lo, hi) = (from - bound, to + bound);
     let within = |b: &Band| {
         let (a, c) = b.span();
         c >= lo && a <= hi

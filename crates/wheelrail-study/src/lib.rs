@@ -20,11 +20,11 @@ pub mod render;
 
 pub use claims::{
     BifurcationKind, Claim, ClaimKind, ClaimedState, Direction, Location, PaperSection,
-    paper_claims,
+    StudyWindow, paper_claims,
 };
 pub use evidence::{
-    Band, CaseEvidence, CaseMeasure, ContinuationEvidence, Evidence, LocatedBifurcation,
-    StartSource, SweepEvidence, bands,
+    Band, CaseEvidence, CaseMeasure, ContinuationEvidence, CrisisCollision, Evidence,
+    LocatedBifurcation, StartSource, SweepEvidence, bands,
 };
 pub use gather::{
     InMemory, ModelSetup, StudyError, StudyHooks, StudyOptions, StudyOutcome, StudyReport,

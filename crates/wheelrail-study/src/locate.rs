@@ -9,16 +9,18 @@
 //! own tolerance: the located values are then limited by the location tolerance, not by
 //! the integration.
 
+use crate::claims::{BifurcationKind, Claim, ClaimKind, ClaimedState, Location};
+use crate::evidence::{ContinuationEvidence, CrisisCollision, LocatedBifurcation};
+use crate::gather::SweepRun;
 use wheelrail::analysis::MotionLabel;
+use wheelrail::analysis::crisis::{CrisisOptions, collision};
 use wheelrail::analysis::sweep::{PointData, PointResult};
 use wheelrail::model::{Param, WheelRail};
+use wheelrail::run::{RunSpec, simulate};
 use wheelrail::stability::{
     BifurcationKind as Located, Branch, BranchSpec, ContinuationOptions, Direction, NewtonOptions,
     StabilityError, continue_orbit, find_orbit, stability_map_options,
 };
-use crate::claims::{BifurcationKind, Claim, ClaimKind, ClaimedState, Location};
-use crate::evidence::{ContinuationEvidence, LocatedBifurcation};
-use crate::gather::SweepRun;
 
 /// Why a claim has no continuation evidence.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -205,4 +207,72 @@ pub fn evidence_of(branch: &Branch<4>, locate_tol: f64) -> ContinuationEvidence 
         tolerance,
         located,
     }
+}
+
+/// The collision evidence of every entry into aperiodic motion of `sweep` (a point whose
+/// periodicity test fails right after a point with q = p/n): the p/n orbit is found by
+/// shooting at the entry's parameter from the end state of the point before (Newton's
+/// method converges to the orbit whether or not it is still stable), its impact-section
+/// points are integrated over its n periods, and their distance to the entry point's
+/// section points is compared with the contact distance of the crisis rule
+/// ([`wheelrail::analysis::crisis::collision`]), in the section coordinates
+/// (phase, x1', x2, x2'). An entry whose shooting fails, or converges to an orbit of another
+/// period, has no collision evidence (the judge then finds no collision).
+pub fn crisis_collisions(sweep: &SweepRun, opts: &CrisisOptions) -> Vec<CrisisCollision> {
+    let section = |d: &PointData| -> Vec<Vec<f64>> {
+        d.section
+            .iter()
+            .map(|p| vec![p.phase, p.state[1], p.state[2], p.state[3]])
+            .collect()
+    };
+    let map = stability_map_options();
+    sweep
+        .points
+        .windows(2)
+        .filter_map(|pair| {
+            let (Ok(prev), Ok(entry)) = (&pair[0].outcome, &pair[1].outcome) else {
+                return None;
+            };
+            if prev.periodicity.label != MotionLabel::Periodic
+                || entry.periodicity.label == MotionLabel::Periodic
+            {
+                return None;
+            }
+            let n = prev.periodicity.n;
+            let value = pair[1].value;
+            let spec = sweep.spec.point_spec(value, prev.final_state);
+            let sys = WheelRail::new(spec.params, spec.contact).ok()?;
+            let orbit = find_orbit(
+                &sys,
+                prev.final_state,
+                spec.params.tau,
+                n,
+                &NewtonOptions::default(),
+                &map,
+            )
+            .ok()?;
+            if orbit.minimal_periods != n {
+                return None;
+            }
+            let run = RunSpec {
+                initial: orbit.state,
+                transient_periods: 0,
+                record_periods: n as u64,
+                ..spec
+            };
+            let out = simulate(&run).ok()?;
+            let orbit_points: Vec<Vec<f64>> = out
+                .section
+                .iter()
+                .map(|p| vec![p.phase, p.state[1], p.state[2], p.state[3]])
+                .collect();
+            let c = collision(&section(entry), &orbit_points, opts)?;
+            Some(CrisisCollision {
+                value,
+                orbit: (prev.periodicity.p, n),
+                stable: orbit.floquet.is_stable(),
+                collision: c,
+            })
+        })
+        .collect()
 }

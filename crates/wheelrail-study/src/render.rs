@@ -3,15 +3,18 @@
 //! bands the claims are read from. Everything printed comes from the [`StudyReport`]: the
 //! parameters actually run, the verdicts the judge computed, the mechanisms it found.
 
-use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
-use wheelrail::error::IntegrationError;
-use wheelrail::model::speed::empirical_fit;
-use wheelrail::model::{ContactLaw, Param};
-use crate::claims::{BifurcationKind, ClaimKind, ClaimedState};
+use crate::claims::{BifurcationKind, ClaimKind, ClaimedState, PaperSection};
 use crate::evidence::{CaseEvidence, StartSource, SweepEvidence, SweepPointEvidence, bands};
 use crate::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport};
 use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
 use std::fmt::Write as _;
+use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
+use wheelrail::analysis::crisis::CrisisVerdict;
+use wheelrail::error::IntegrationError;
+use wheelrail::model::physical::PhysicalInputs;
+use wheelrail::model::speed::{PAPER_SPEED_PAIRS, SpeedMapping, empirical_fit};
+use wheelrail::model::{ContactLaw, Param};
+use wheelrail::stability::stability_map_options;
 
 /// What the report says about how it was made (not part of the study's result).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -119,19 +122,59 @@ fn mechanism_text(m: &Mechanism) -> String {
         Mechanism::Jump { to } => format!("a jump to {}", class_name(to)),
         Mechanism::Failed => "failed points".into(),
         Mechanism::EndOfSweep => "the end of the sweep".into(),
-        Mechanism::SuddenGrowth { ratio } => {
-            format!("a sudden growth of the attractor (×{ratio:.2} on the section)")
-        }
-        Mechanism::GradualGrowth { ratio } => {
-            format!("a gradual growth of the attractor (×{ratio:.2} on the section)")
-        }
+        Mechanism::Crisis(v) => crisis_text(v),
+    }
+}
+
+fn crisis_text(v: &CrisisVerdict) -> String {
+    let touch = |d: f64, c: f64| {
+        format!(
+            "distance {} to the unstable orbit, contact {}",
+            num(d),
+            num(c)
+        )
+    };
+    match *v {
+        CrisisVerdict::BoundaryCrisis {
+            ratio,
+            distance,
+            contact,
+        } => format!(
+            "a boundary crisis (size ×{ratio:.2} on the section; {})",
+            touch(distance, contact)
+        ),
+        CrisisVerdict::InteriorCrisis {
+            ratio,
+            distance,
+            contact,
+        } => format!(
+            "an interior crisis (size ×{ratio:.2} on the section; {})",
+            touch(distance, contact)
+        ),
+        CrisisVerdict::SuddenNoCollision {
+            ratio,
+            distance: Some(d),
+            contact: Some(c),
+        } => format!(
+            "a sudden change without collision (size ×{ratio:.2} on the section; {})",
+            touch(d, c)
+        ),
+        CrisisVerdict::SuddenNoCollision { ratio, .. } => format!(
+            "a sudden change (size ×{ratio:.2} on the section) with no unstable orbit continued \
+             to the entry to collide with"
+        ),
+        CrisisVerdict::GradualGrowth { ratio, increase } => format!(
+            "a gradual growth of the attractor (size ×{ratio:.2}, +{increase:.2e} on the \
+             section)"
+        ),
+        CrisisVerdict::NotSettled => "a not-settled point beside the entry".into(),
     }
 }
 
 fn transition_text(t: &SweepTransition) -> String {
     let after: Vec<String> = t.after.iter().map(band_text).collect();
     match t.mechanism {
-        Mechanism::SuddenGrowth { .. } | Mechanism::GradualGrowth { .. } => format!(
+        Mechanism::Crisis(_) => format!(
             "{}, then {}: chaos begins at {} with {}",
             band_text(&t.before),
             after.join(", then "),
@@ -491,12 +534,29 @@ fn method_lines(r: &StudyReport, out: &mut String) {
         format!(
             "- **Verdicts**: *reproduced* — the claim holds at the paper's value (a value read \
              off a sweep: within one grid step); *reproduced at a shifted value* — it holds at \
-             another value with |shift| ≤ {} % of the paper's value, the same bound for every \
-             row (the shift is printed); *not reproduced* — otherwise; *could not be judged* — \
-             evidence missing, a run it needs failed (a failure within the bound turns \"not \
-             reproduced\" into this: it may hide the state), or the claim has a part this \
-             program does not measure (the measured part's verdict is printed beside).",
-            100.0 * rules.shift_bound
+             another value with |shift| ≤ {} % of the width of the parameter window the \
+             claim's section studies ({}): a location on the paper's diagram read with the \
+             figure's precision (the shift is printed); *not reproduced* — otherwise; *could \
+             not be judged* — evidence missing, a run it needs failed (a failure within the \
+             bound turns \"not reproduced\" into this: it may hide the state), or the claim \
+             has a part this program does not measure (the measured part's verdict is printed \
+             beside).",
+            100.0 * rules.shift_bound,
+            [PaperSection::S51, PaperSection::S52, PaperSection::S53]
+                .iter()
+                .map(|s| {
+                    let w = s.window();
+                    format!(
+                        "§{}: {} ∈ [{}, {}], bound ±{}",
+                        s.name(),
+                        w.param.name(),
+                        w.from,
+                        w.to,
+                        rules.shift_bound * w.width()
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
         ),
     );
     line(
@@ -512,23 +572,28 @@ fn method_lines(r: &StudyReport, out: &mut String) {
             rules.torus_min_resonance
         ),
         format!(
-            "*boundary crisis*: the entry into a chaotic band nearest the paper's value; sudden when the span of the sweep's ordinate on the section grows at least ×{} from the point before;",
-            rules.crisis_size_ratio
+            "*boundary crisis* (Grebogi, Ott & Yorke 1983): the entry into a chaotic band nearest the paper's value; the size of the attractor (the span of the sweep's ordinate on the section) must grow suddenly, at least ×{} and by at least {} from the point before (the floor keeps sizes at the tolerance's level from counting), and the chaotic attractor must touch the orbit of the point before, found by shooting at the entry and unstable there (its section points within {} median nearest-neighbour spacings of the attractor's); a regular motion before makes it a boundary crisis, a chaotic one an interior crisis; without the contact it is a sudden change without collision, not a crisis;",
+            rules.crisis.size_ratio, rules.crisis.absolute_floor, rules.crisis.contact_factor
         ),
         "*route*: the states occur as bands in this order along the paper's direction, among the bands within the paper's span of the route widened by the bound.".to_string(),
     ] {
         line(out, format!("  - {rule}"));
     }
+    let map = stability_map_options();
     line(
         out,
-        "- **Continuation**: for a torus or period-doubling row the orbit of the state before \
+        format!(
+            "- **Continuation**: for a torus or period-doubling row the orbit of the state before \
          (its q = p/n) is found by shooting from the point of the row's sweep with that q nearest \
          the paper's location, and continued over the sweep's range in both directions, stable \
-         and unstable parts alike (pseudo-arclength, DOP853 at rtol 1e-11). The located point of \
+         and unstable parts alike (pseudo-arclength, {} at {}). The located point of \
          the claimed kind on that orbit nearest the paper's location decides, within the \
          location uncertainty or by the shift bound; its Floquet multipliers are printed, and \
          the sweep's reading beside it. Where continuation fails or finds no start, the row says \
          why and is read from its sweep by the rules above.",
+            map.solver.method.name(),
+            map.solver.tol
+        ),
     );
     let mut chosen: Vec<String> = r
         .chosen
@@ -554,9 +619,11 @@ fn method_lines(r: &StudyReport, out: &mut String) {
         format!(
             "- **Chosen parameters** (the paper does not state them; marked *chosen* in every row \
              that uses them; beside each state claim of §5.2 and §5.3, its verdict on the scan's \
-             runs from rest at the other plausible readings ω = 1.15 and ω = 1.08, the ends of \
-             §5.1's range; a bifurcation or route row would need a whole sweep per reading and \
+             runs from rest at the other plausible readings ω = {} and ω = {}, the ends of \
+             §5.1's window; a bifurcation or route row would need a whole sweep per reading and \
              has none): {}.",
+            num(PaperSection::S51.window().to),
+            num(PaperSection::S51.window().from),
             chosen.join("; ")
         ),
     );
@@ -564,10 +631,29 @@ fn method_lines(r: &StudyReport, out: &mut String) {
         out,
         format!(
             "- **Speed**: the paper's empirical mapping v = {:.2} km/h per unit ω (least squares \
-             over its printed pairs); Eq 9 does not give the printed speeds.",
-            empirical_fit().0
+             over its printed pairs); {}",
+            empirical_fit().0,
+            eq9_text()
         ),
     );
+}
+
+/// What Eq 9 makes of the paper's first printed (speed, ω) pair, with Table 2's M1 and K1.
+fn eq9_text() -> String {
+    let (v, w) = PAPER_SPEED_PAIRS[0];
+    let phys = PhysicalInputs::default();
+    let of = |m: SpeedMapping| {
+        m.omega_from_speed(v, phys.m1, phys.k1)
+            .map_or_else(|e| e.to_string(), num)
+    };
+    format!(
+        "Eq 9 with Table 2's M1 and K1 maps the printed {} km/h to ω = {} as printed and to \
+         ω = {} made dimensionally consistent, where the paper pairs it with ω = {}.",
+        num(v),
+        of(SpeedMapping::Eq9Printed),
+        of(SpeedMapping::Eq9Consistent),
+        num(w)
+    )
 }
 
 fn claims_table(r: &StudyReport, out: &mut String) {
@@ -686,14 +772,18 @@ fn coexistence_lines(r: &StudyReport, out: &mut String) {
             rest.join(", ")
         ),
     );
+    // What decides which motion a run from rest reaches, read from these runs: the
+    // tolerance only if the runs from rest disagree among themselves.
+    let rest_q: Vec<String> = c.from_rest.iter().map(|(_, e)| q(e)).collect();
+    let tolerance_matters = rest_q.windows(2).any(|w| w[0] != w[1]);
+    let method = r.options.model.method.name();
     match (c.coexisting(), &c.confirmed) {
         (Some((a, b)), Some(e)) => line(
             out,
             format!(
                 "The {}/{} motion reached from rest, continued {} at the base tolerance, stays \
                  {} over {} recorded periods: a stable {}/{} motion coexists with the {}/{} one \
-                 at the same parameters, and which one a run reaches depends on its start (and, \
-                 from rest, on the tolerance). The continuation sweeps stay on one branch.",
+                 at the same parameters, and which one a run reaches depends on its start. {}",
                 b.0,
                 b.1,
                 start_text(&e.start),
@@ -702,7 +792,19 @@ fn coexistence_lines(r: &StudyReport, out: &mut String) {
                 b.0,
                 b.1,
                 a.0,
-                a.1
+                a.1,
+                if tolerance_matters {
+                    format!(
+                        "From rest, {method} reaches different motions at different tolerances \
+                         (above)."
+                    )
+                } else {
+                    format!(
+                        "From rest, {method} reaches the same motion at all {} tolerances: here \
+                         the tolerance does not decide (the method or the start can).",
+                        c.from_rest.len()
+                    )
+                }
             ),
         ),
         (None, Some(e)) => line(
@@ -718,6 +820,55 @@ fn coexistence_lines(r: &StudyReport, out: &mut String) {
             "No run from rest reached a periodic motion other than the continued one: no \
              second stable motion is shown by these runs.",
         ),
+    }
+    line(out, "");
+    line(out, branch_jumps_text(r));
+}
+
+/// Where the continuation sweeps must leave a branch: the folds that continuation located
+/// on the orbits it continued over each sweep's range (past a fold the followed orbit no
+/// longer exists, so the sweep jumps to another attractor there).
+fn branch_jumps_text(r: &StudyReport) -> String {
+    let mut jumps: Vec<String> = Vec::new();
+    for c in &r.claims {
+        let (Some(sweep), Some(cont)) = (&c.evidence.sweep, &c.evidence.continuation) else {
+            continue;
+        };
+        let (lo, hi) = sweep
+            .points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.value), b.max(p.value))
+            });
+        for l in &cont.located {
+            if l.kind != BifurcationKind::Fold || l.value < lo || l.value > hi {
+                continue;
+            }
+            let orbit = l
+                .orbit
+                .map_or(String::new(), |(p, n)| format!(" of the {p}/{n} orbit"));
+            let text = format!(
+                "{} at {} = {}{orbit}",
+                sweep.name,
+                symbol(sweep.param),
+                num(l.value)
+            );
+            if !jumps.contains(&text) {
+                jumps.push(text);
+            }
+        }
+    }
+    if jumps.is_empty() {
+        "Branch jumps: continuation located no fold on the continued orbits within the \
+         continuation sweeps' ranges, so none of them is forced off a branch there."
+            .into()
+    } else {
+        format!(
+            "Branch jumps: a continuation sweep that follows an orbit to a fold must leave its \
+             branch there (past the fold the orbit does not exist); continuation located such \
+             folds within the sweeps' ranges: {}.",
+            jumps.join("; ")
+        )
     }
 }
 
@@ -783,7 +934,7 @@ fn scans(r: &StudyReport, out: &mut String) {
     line(out, "");
     line(
         out,
-        "Each row runs the section's three state claims from rest at that ω and judges each \
+        "Each row runs the section's state claims from rest at that ω and judges each \
          alone (✓ reproduced); the score counts them. The chosen ω is the middle of the longest \
          run of best-scoring rows: it is fitted to the very claims judged in §5.2 and §5.3.",
     );

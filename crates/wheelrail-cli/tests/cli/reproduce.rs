@@ -112,7 +112,10 @@ fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
     let claims = md.find("## Claims of section 5").expect("a claims section");
     assert!(method < claims);
     assert_eq!(md.matches("## Method").count(), 1);
-    assert!(md.contains("2 %"), "the shift bound is stated");
+    assert!(
+        md.contains("5 % of the width of the parameter window"),
+        "the shift bound is stated"
+    );
     let rows = claim_rows(&md);
     let mut counts: HashMap<&str, usize> = HashMap::new();
     for c in &report.claims {
@@ -128,12 +131,8 @@ fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
         );
         if let Verdict::Shifted { shift, .. } = c.judgement.verdict {
             assert!(row.contains("shift"), "{row}");
-            let bound = Rules::default().shift_bound;
-            let paper = match c.judgement.verdict {
-                Verdict::Shifted { paper, .. } => paper,
-                _ => unreachable!(),
-            };
-            assert!(shift.abs() <= bound * paper.abs() + 1e-12, "{row}");
+            let bound = Rules::default().shift_bound * c.claim.section.window().width();
+            assert!(shift.abs() <= bound + 1e-12, "{row}");
         }
         // Every row of §5.2 and §5.3 marks its chosen ω, and its state rows the readings.
         if c.claim.unstated.contains(&wheelrail::Param::Omega) {

@@ -1,16 +1,28 @@
-//! Slow validation, opt-in: `cargo test --workspace --release -- --ignored`.
+//! Slow validation, opt-in: `cargo test --release -- --ignored` (`.ci/run` runs it).
 //!
 //! The full `wheelrail reproduce` run: its written evidence, judged again, gives its written
-//! verdicts, and the claims of the paper it reproduces keep their verdicts (see REPORT.md):
-//! a change that loses one of them is a regression of the model or the numerics.
+//! verdicts; every shifted verdict lies within the bound of its section; and every claim's
+//! verdict equals the one recorded in `full_verdicts.txt` beside this file. A change of the
+//! model, the numerics or the rules that flips a verdict fails here until the record is
+//! rewritten on purpose (`WHEELRAIL_BLESS=1 cargo test --release -- --ignored`), in the
+//! same commit that says why.
 
+use std::path::Path;
 use std::process::Command;
-use wheelrail_study::judge::{Finding, Mechanism};
 use wheelrail_study::{Rules, StudyReport, Verdict};
 
+/// One line per claim: `id<TAB>verdict label`, in the report's order.
+fn verdict_lines(report: &StudyReport) -> String {
+    report
+        .claims
+        .iter()
+        .map(|c| format!("{}\t{}\n", c.claim.id, c.judgement.verdict.label()))
+        .collect()
+}
+
 #[test]
-#[ignore = "runs the full reproduce (about 1 to 2 minutes in release)"]
-fn full_reproduce_keeps_the_reproduced_claims() {
+#[ignore = "runs the full reproduce (about 1 to 3 minutes in release)"]
+fn full_reproduce_is_consistent_and_keeps_its_recorded_verdicts() {
     let dir = std::env::temp_dir().join(format!("wheelrail-slow-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
@@ -24,50 +36,43 @@ fn full_reproduce_keeps_the_reproduced_claims() {
     );
     let text = std::fs::read_to_string(dir.join("evidence.json")).unwrap();
     let report: StudyReport = serde_json::from_str(&text).unwrap();
-    for (id, again) in report.rejudge(&Rules::default()) {
+    let rules = Rules::default();
+    for (id, again) in report.rejudge(&rules) {
         let written = report.claims.iter().find(|c| c.claim.id == id).unwrap();
         assert_eq!(again, written.judgement, "{id}");
     }
-    let verdict = |id: &str| {
-        &report
-            .claims
-            .iter()
-            .find(|c| c.claim.id == id)
-            .unwrap_or_else(|| panic!("no claim {id}"))
-            .judgement
-    };
-    for id in [
-        "5.1-fig19",
-        "5.1-route",
-        "5.2-fig21a",
-        "5.2-pd",
-        "5.2-fig21c",
-        "5.3-fig24a",
-        "5.3-pd",
-        "5.3-fig24b",
-    ] {
-        assert_eq!(
-            verdict(id).verdict,
-            Verdict::Reproduced,
-            "{id}: {:?}",
-            verdict(id)
-        );
-    }
-    // The 1/1 range ends about 1 % below the paper's 1.1382, where a torus is born (after a
-    // 5/5 lock): shifted, within the bound.
-    for id in ["5.1-range-1/1", "5.1-hopf"] {
-        assert!(
-            matches!(verdict(id).verdict, Verdict::Shifted { .. }),
-            "{id}: {:?}",
-            verdict(id)
-        );
-    }
-    match &verdict("5.1-hopf").finding {
-        Finding::Transition { sweep: Some(t), .. } => {
-            assert!(matches!(t.mechanism, Mechanism::Torus { .. }), "{t:?}")
+    for c in &report.claims {
+        if let Verdict::Shifted { shift, .. } = c.judgement.verdict {
+            let bound = rules.shift_bound * c.claim.section.window().width();
+            assert!(
+                shift.abs() <= bound,
+                "{}: shift {shift} > {bound}",
+                c.claim.id
+            );
         }
-        other => panic!("{other:?}"),
     }
-    // The coexisting 2/2 motion at ω = 1.15 is computed.
-    assert_eq!(report.coexistence.coexisting(), Some(((1, 1), (2, 2))));
+    let record = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cli/full_verdicts.txt");
+    let now = verdict_lines(&report);
+    if std::env::var_os("WHEELRAIL_BLESS").is_some() {
+        std::fs::write(&record, &now).unwrap();
+    }
+    let recorded = std::fs::read_to_string(&record).unwrap_or_default();
+    let changed: Vec<String> = now
+        .lines()
+        .filter(|l| !recorded.lines().any(|r| r == *l))
+        .map(|l| format!("now {l}"))
+        .chain(
+            recorded
+                .lines()
+                .filter(|r| !now.lines().any(|l| l == *r))
+                .map(|r| format!("was {r}")),
+        )
+        .collect();
+    assert!(
+        changed.is_empty(),
+        "verdicts differ from {}:\n{}",
+        record.display(),
+        changed.join("\n")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,6 +3,7 @@
 //! sharding of work into units.
 
 pub mod classify;
+pub mod crisis;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod periodicity;

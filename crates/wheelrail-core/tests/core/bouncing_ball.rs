@@ -2,7 +2,6 @@
 //! Mehta 1993): period-1 existence at Γ = π(1−e)/(1+e), period doubling at
 //! Γ_PD = sqrt[(π(1−e)/(1+e))² + (2(1+e²)/(1+e)²)²], and det J = e² on the period-1 orbit.
 
-
 use crate::common::{StopAt, tolerant};
 use std::f64::consts::{PI, TAU};
 use wheelrail_core::integrate::Crossing;

@@ -147,7 +147,8 @@ fn bouncing_ball_doubled_branch_is_a_two_period_orbit() {
     assert!(p.stable());
     // It is no fixed point of the single map.
     let sys = ball.with_gamma(p.param);
-    let once = wheelrail_core::stability::stroboscopic_map(&sys, p.state, phase, 1, None, &m).unwrap();
+    let once =
+        wheelrail_core::stability::stroboscopic_map(&sys, p.state, phase, 1, None, &m).unwrap();
     let split = (once.coords[0] - p.state[0])
         .abs()
         .max((once.coords[1] - p.state[1]).abs());

@@ -9,7 +9,6 @@
 //! degree d = p instead, where the local error is exactly `C h^(p+1)` (no higher terms), so
 //! the slopes are the nominal orders; the oscillator checks that they are at least that.
 
-
 use crate::common::{Midpoints, fixed_step, max_diff};
 use wheelrail_core::reference::HarmonicOscillator;
 use wheelrail_core::{Method, Solver};
@@ -122,7 +121,8 @@ fn dense_output_error_shrinks_with_tolerance() {
         let mut worst = Vec::new();
         for rtol in [1e-6, 1e-9] {
             let sys = HarmonicOscillator::default();
-            let mut s = Solver::new(&sys, 0.0, [0.0, 1.0], crate::common::tolerant(method, rtol)).unwrap();
+            let mut s =
+                Solver::new(&sys, 0.0, [0.0, 1.0], crate::common::tolerant(method, rtol)).unwrap();
             let mut mids = Midpoints::default();
             s.integrate_to(20.0, &mut mids).unwrap();
             let e = mids

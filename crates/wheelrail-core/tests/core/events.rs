@@ -1,6 +1,5 @@
 //! Event times against closed forms (`known-values.md`).
 
-
 use crate::common::{Crossings, tolerant};
 use wheelrail_core::integrate::ActionKind;
 use wheelrail_core::reference::{FreeFall, HarmonicOscillator};

@@ -2,7 +2,6 @@
 //! stop at x = d (known-values.md): the non-impacting period-1 orbit grazes the stop at
 //! A_gr(ω) = d·sqrt((k − ω²)² + (cω)²).
 
-
 use crate::common::{Crossings, tolerant};
 use wheelrail_core::reference::ImpactOscillator;
 use wheelrail_core::{Method, Solver};

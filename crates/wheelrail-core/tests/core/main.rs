@@ -8,6 +8,7 @@ mod classify;
 mod common;
 mod continuation;
 mod convergence;
+mod crisis;
 mod events;
 mod impact_oscillator;
 mod lyapunov;

@@ -1,19 +1,22 @@
 //! The judge of the paper study on synthetic evidence: for every kind of claim each verdict
-//! is reached, and each threshold of the rules (the 2 % shift bound, the grid resolution,
+//! is reached, and each threshold of the rules (the shift bound of a twentieth of the
+//! section's window, the grid resolution,
 //! the half-step exclusion, the crisis ratio, the torus resonance, the failure rule) is
 //! tested on both sides, so that a change flipping any verdict fails here.
 
 use wheelrail::analysis::classify::ExponentEvidence;
+use wheelrail::analysis::crisis::{Collision, CrisisVerdict};
 use wheelrail::analysis::{MotionLabel, Periodicity};
+use wheelrail::{IntegrationError, Param, Tolerances, WheelRailParams};
 use wheelrail_study::evidence::{
     CaseMeasure, PointSummary, ProbeEvidence, SweepPointEvidence, probe_point,
 };
-use wheelrail_study::judge::{Finding, Mechanism, NotJudged};
+use wheelrail_study::judge::{Finding, Mechanism, NotJudged, SHIFT_BOUND};
 use wheelrail_study::{
-    BifurcationKind, CaseEvidence, Claim, ContinuationEvidence, Direction, Evidence,
-    LocatedBifurcation, Rules, StartSource, SweepEvidence, Verdict, judge, paper_claims,
+    BifurcationKind, CaseEvidence, Claim, ContinuationEvidence, CrisisCollision, Direction,
+    Evidence, LocatedBifurcation, PaperSection, Rules, StartSource, SweepEvidence, Verdict, judge,
+    paper_claims,
 };
-use wheelrail::{IntegrationError, Param, Tolerances, WheelRailParams};
 
 fn claim(id: &str) -> Claim {
     paper_claims()
@@ -211,9 +214,9 @@ fn state_claim_reaches_every_verdict() {
         ..Evidence::default()
     };
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
-    // Shifted: quasi-periodic at the value, chaos on the sweep from 1.083 down (index 17),
-    // shift −0.0105, inside 2 % of 1.0935 = 0.02187.
-    let s = omega_sweep(&cat(&[run(S::Q(1, 1), 17), run(S::Chaos, 5)]));
+    // Shifted: quasi-periodic at the value, chaos on the sweep from 1.091 down (index 9),
+    // shift −0.0025, inside a twentieth of §5.1's window (0.0035).
+    let s = omega_sweep(&cat(&[run(S::Q(1, 1), 9), run(S::Chaos, 5)]));
     let e = Evidence {
         case: at(S::Quasi),
         sweep: Some(s),
@@ -221,9 +224,9 @@ fn state_claim_reaches_every_verdict() {
     };
     let (paper, ours, shift) = shifted(&verdict(&c, &e));
     assert_eq!(paper, 1.0935);
-    assert!((ours - 1.083).abs() < 1e-12 && (shift + 0.0105).abs() < 1e-12);
-    // Beyond the bound: chaos only from 1.07 (shift −0.0235).
-    let s = omega_sweep(&cat(&[run(S::Q(1, 1), 30), run(S::Chaos, 5)]));
+    assert!((ours - 1.091).abs() < 1e-12 && (shift + 0.0025).abs() < 1e-12);
+    // Beyond the bound: chaos only from 1.089 (shift −0.0045).
+    let s = omega_sweep(&cat(&[run(S::Q(1, 1), 11), run(S::Chaos, 5)]));
     let e = Evidence {
         case: at(S::Quasi),
         sweep: Some(s.clone()),
@@ -269,20 +272,24 @@ fn state_claim_reaches_every_verdict() {
     ));
 }
 
-/// The shift bound is 2 % of the paper's value, on both sides of it.
+/// The shift bound is a twentieth of the section's window (§5.3: μk22 ∈ [100, 1450], so
+/// ±67.5), on both sides of the paper's value; a bound relative to the value (2 % of 1377 =
+/// 27.5) or to another fraction fails this test.
 #[test]
-fn state_shift_bound_is_two_percent() {
-    let c = claim("5.3-fig24c"); // chaos at μk22 = 1377: the bound is 27.54
+fn state_shift_bound_is_a_twentieth_of_the_window() {
+    let c = claim("5.3-fig24c"); // chaos at μk22 = 1377
+    let bound = SHIFT_BOUND * PaperSection::S53.window().width();
+    assert!((bound - 67.5).abs() < 1e-9);
     let at = Some(case(Param::MuK22, 1377.0, S::Quasi));
     for (chaos_at, expected_shifted) in [
-        (1350.0, true),
-        (1349.0, false),
-        (1404.5, true),
-        (1405.0, false),
+        (1309.5, true),
+        (1309.0, false),
+        (1444.5, true),
+        (1445.0, false),
     ] {
         // A sweep up in steps of 0.5 with chaos only at `chaos_at`.
         let from = 1300.0;
-        let n = 230;
+        let n = 320;
         let states: Vec<S> = (0..n)
             .map(|i| {
                 if (from + 0.5 * i as f64 - chaos_at).abs() < 1e-9 {
@@ -427,12 +434,12 @@ fn range_claim_reaches_every_verdict() {
     let (p, o, _) = shifted(&verdict(&c, &e(range_sweep(58, S::Quasi))));
     assert_eq!(p, 1.1382);
     assert!((o - 1.1386).abs() < 1e-12);
-    // Down to 1.124 (shift −0.0142, inside 2 % = 0.02276): shifted.
-    let (_, o, s) = shifted(&verdict(&c, &e(range_sweep(131, S::Quasi))));
-    assert!((o - 1.124).abs() < 1e-9 && (s + 0.0142).abs() < 1e-9);
-    // Down to 1.115 (shift −0.0232): beyond the bound.
+    // Down to 1.1352 (shift −0.003, inside the bound 0.0035): shifted.
+    let (_, o, s) = shifted(&verdict(&c, &e(range_sweep(75, S::Quasi))));
+    assert!((o - 1.1352).abs() < 1e-9 && (s + 0.003).abs() < 1e-9);
+    // Down to 1.1342 (shift −0.004): beyond the bound.
     assert_eq!(
-        verdict(&c, &e(range_sweep(176, S::Quasi))),
+        verdict(&c, &e(range_sweep(80, S::Quasi))),
         Verdict::NotReproduced
     );
     // No 1/1 at all.
@@ -472,13 +479,13 @@ fn window_claim_reaches_every_verdict() {
         verdict(&c, &with_lock_at(26, S::Quasi)),
         Verdict::Reproduced
     );
-    // Index 40: 1.13, below the window by 0.0052: shifted.
-    let (p, o, s) = shifted(&verdict(&c, &with_lock_at(40, S::Quasi)));
+    // Index 33: 1.1335, below the window by 0.0017: shifted (bound 0.0035).
+    let (p, o, s) = shifted(&verdict(&c, &with_lock_at(33, S::Quasi)));
     assert_eq!(p, 1.1352);
-    assert!((o - 1.13).abs() < 1e-12 && (s + 0.0052).abs() < 1e-9);
-    // Index 100: 1.1, 0.0352 below: not reproduced.
+    assert!((o - 1.1335).abs() < 1e-12 && (s + 0.0017).abs() < 1e-9);
+    // Index 38: 1.131, 0.0042 below: not reproduced.
     assert_eq!(
-        verdict(&c, &with_lock_at(100, S::Quasi)),
+        verdict(&c, &with_lock_at(38, S::Quasi)),
         Verdict::NotReproduced
     );
     // None at all, but failed points in the window: could not be judged.
@@ -525,15 +532,19 @@ fn torus_claim_reaches_every_verdict_and_names_the_mechanism() {
     let e = hopf_sweep(13, &[run(S::Quasi, 20)]);
     assert_eq!(verdict(&c, &e), Verdict::Reproduced);
     assert_eq!(mechanism(&c, &e), Mechanism::Torus { lock: None });
-    // 1/1 down to 1.128, a 5/5 lock, then quasi-periodic: a torus, shifted by −0.01005.
-    let e = hopf_sweep(23, &[run(S::Q(5, 5), 2), run(S::Quasi, 20)]);
+    // 1/1 down to 1.135, a 5/5 lock, then quasi-periodic: a torus, shifted by −0.00305
+    // (inside the bound 0.0035).
+    let e = hopf_sweep(16, &[run(S::Q(5, 5), 2), run(S::Quasi, 20)]);
     let (_, o, _) = shifted(&verdict(&c, &e));
-    assert!((o - 1.128).abs() < 1e-12);
+    assert!((o - 1.135).abs() < 1e-12);
     assert_eq!(mechanism(&c, &e), Mechanism::Torus { lock: Some((5, 5)) });
+    // Down to 1.133 (shift −0.00505): beyond the bound.
+    let e = hopf_sweep(18, &[run(S::Q(5, 5), 2), run(S::Quasi, 20)]);
+    assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
     // A 3/3 lock is the smallest resonance on a torus; 2/2 is a period doubling.
-    let e = hopf_sweep(23, &[run(S::Q(3, 3), 2), run(S::Quasi, 20)]);
+    let e = hopf_sweep(16, &[run(S::Q(3, 3), 2), run(S::Quasi, 20)]);
     assert!(matches!(verdict(&c, &e), Verdict::Shifted { .. }));
-    let e = hopf_sweep(23, &[run(S::Q(2, 2), 2), run(S::Quasi, 20)]);
+    let e = hopf_sweep(16, &[run(S::Q(2, 2), 2), run(S::Quasi, 20)]);
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
     assert_eq!(mechanism(&c, &e), Mechanism::PeriodDoubling);
     // A not-settled band between is skipped (slow convergence next to the bifurcation).
@@ -543,7 +554,7 @@ fn torus_claim_reaches_every_verdict_and_names_the_mechanism() {
     let e = hopf_sweep(13, &[run(S::Chaos, 20)]);
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
     assert!(matches!(mechanism(&c, &e), Mechanism::Jump { .. }));
-    // A torus too far away: 1/1 down to 1.11 (shift −0.028 > 0.02276).
+    // A torus too far away: 1/1 down to 1.11 (shift −0.028 > 0.0035).
     let e = hopf_sweep(41, &[run(S::Quasi, 20)]);
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
     // Failed points after the 1/1 motion: could not be judged.
@@ -635,14 +646,14 @@ fn period_doubling_claim_reaches_every_verdict() {
     assert_eq!(verdict(&c, &pd_sweep(33, S::Q(4, 4))), Verdict::Reproduced);
     // 2/2 up to 905 (one step past 900): within the resolution.
     assert_eq!(verdict(&c, &pd_sweep(37, S::Q(4, 4))), Verdict::Reproduced);
-    // Up to 915: shifted by 15 (bound 18).
+    // Up to 945: shifted by 45 (bound 50, a twentieth of §5.2's window).
     assert_eq!(
-        shifted(&verdict(&c, &pd_sweep(39, S::Q(4, 4)))),
-        (900.0, 915.0, 15.0)
+        shifted(&verdict(&c, &pd_sweep(45, S::Q(4, 4)))),
+        (900.0, 945.0, 45.0)
     );
-    // Up to 920: 20 > 18.
+    // Up to 955: 55 > 50.
     assert_eq!(
-        verdict(&c, &pd_sweep(40, S::Q(4, 4))),
+        verdict(&c, &pd_sweep(47, S::Q(4, 4))),
         Verdict::NotReproduced
     );
     // The 2/2 motion ends in chaos or in a 6/6 state: not a period doubling.
@@ -679,39 +690,124 @@ fn period_doubling_claim_reaches_every_verdict() {
 // Boundary crisis at μk22 = 1377 (increasing).
 
 /// An up sweep from 1300 in steps of 5: 2/2 up to index k − 1, chaos from index k, the
-/// span growing by `ratio` at the entry.
-fn crisis_sweep(k: usize, ratio: f64) -> Evidence {
+/// span growing from 0.01 by `ratio` at the entry, and the 2/2 orbit continued to the entry
+/// at `distance` from the attractor (contact distance 1e-3), unstable there.
+fn crisis_sweep_at(k: usize, ratio: f64, distance: Option<f64>, stable: bool) -> Evidence {
+    crisis_sweep_sized(k, 0.01, ratio, distance, stable)
+}
+
+fn crisis_sweep_sized(
+    k: usize,
+    size: f64,
+    ratio: f64,
+    distance: Option<f64>,
+    stable: bool,
+) -> Evidence {
     let n = 30;
     let states: Vec<S> = (0..n)
         .map(|i| if i < k { S::Q(2, 2) } else { S::Chaos })
         .collect();
     let spans: Vec<f64> = (0..n)
-        .map(|i| if i < k { 0.01 } else { 0.01 * ratio })
+        .map(|i| if i < k { size } else { size * ratio })
         .collect();
+    let sweep = sweep(Param::MuK22, 1300.0, 5.0, &states, &spans);
+    let collisions = match (distance, sweep.points.get(k)) {
+        (Some(distance), Some(entry)) => vec![CrisisCollision {
+            value: entry.value,
+            orbit: (2, 2),
+            stable,
+            collision: Collision {
+                distance,
+                contact: 1e-3,
+            },
+        }],
+        _ => Vec::new(),
+    };
     Evidence {
-        sweep: Some(sweep(Param::MuK22, 1300.0, 5.0, &states, &spans)),
+        sweep: Some(sweep),
+        collisions,
         ..Evidence::default()
     }
+}
+
+/// A touching, unstable orbit at the entry.
+fn crisis_sweep(k: usize, ratio: f64) -> Evidence {
+    crisis_sweep_at(k, ratio, Some(0.0), false)
 }
 
 #[test]
 fn crisis_claim_reaches_every_verdict() {
     let c = claim("5.3-crisis");
-    // Chaos from 1375 with a threefold growth: reproduced (|1375 − 1377| ≤ 5).
+    // Chaos from 1375 with a threefold growth touching the unstable 2/2: reproduced
+    // (|1375 − 1377| ≤ 5).
     assert_eq!(verdict(&c, &crisis_sweep(15, 3.0)), Verdict::Reproduced);
+    assert!(matches!(
+        mechanism(&c, &crisis_sweep(15, 3.0)),
+        Mechanism::Crisis(CrisisVerdict::BoundaryCrisis { .. })
+    ));
     // A growth of exactly ×2 is sudden; ×1.99 is not.
     assert_eq!(verdict(&c, &crisis_sweep(15, 2.0)), Verdict::Reproduced);
     let e = crisis_sweep(15, 1.99);
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
-    assert!(matches!(mechanism(&c, &e), Mechanism::GradualGrowth { .. }));
-    // From 1350: shifted by −27 (bound 27.54); from 1345: −32, not reproduced.
+    assert!(matches!(
+        mechanism(&c, &e),
+        Mechanism::Crisis(CrisisVerdict::GradualGrowth { .. })
+    ));
+    // From 1310: shifted by −67 (bound 67.5, a twentieth of §5.3's window); from 1305: −72,
+    // not reproduced.
     assert_eq!(
-        shifted(&verdict(&c, &crisis_sweep(10, 3.0))),
-        (1377.0, 1350.0, -27.0)
+        shifted(&verdict(&c, &crisis_sweep(2, 3.0))),
+        (1377.0, 1310.0, -67.0)
     );
-    assert_eq!(verdict(&c, &crisis_sweep(9, 3.0)), Verdict::NotReproduced);
+    assert_eq!(verdict(&c, &crisis_sweep(1, 3.0)), Verdict::NotReproduced);
     // No chaos at all.
     assert_eq!(verdict(&c, &crisis_sweep(100, 3.0)), Verdict::NotReproduced);
+}
+
+#[test]
+fn a_crisis_needs_a_collision_with_an_unstable_orbit() {
+    let c = claim("5.3-crisis");
+    for (e, what) in [
+        (
+            crisis_sweep_at(15, 3.0, None, false),
+            "no orbit continued to the entry",
+        ),
+        (
+            crisis_sweep_at(15, 3.0, Some(2e-3), false),
+            "the orbit outside the contact distance",
+        ),
+        (
+            crisis_sweep_at(15, 3.0, Some(0.0), true),
+            "a touching orbit that is still stable",
+        ),
+    ] {
+        assert_eq!(verdict(&c, &e), Verdict::NotReproduced, "{what}");
+        assert!(
+            matches!(
+                mechanism(&c, &e),
+                Mechanism::Crisis(CrisisVerdict::SuddenNoCollision { .. })
+            ),
+            "{what}"
+        );
+    }
+    // At the contact distance it touches.
+    assert_eq!(
+        verdict(&c, &crisis_sweep_at(15, 3.0, Some(1e-3), false)),
+        Verdict::Reproduced
+    );
+}
+
+#[test]
+fn a_crisis_size_jump_below_the_absolute_floor_is_noise() {
+    // Issue 15: section spans of 3.1e-7 and 9.0e-7 (below the periodicity tolerance) gave
+    // a "×2.90 sudden growth". The floor (1e-3) makes it gradual.
+    let c = claim("5.3-crisis");
+    let e = crisis_sweep_sized(15, 3.1e-7, 9.0 / 3.1, Some(0.0), false);
+    assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
+    assert!(matches!(
+        mechanism(&c, &e),
+        Mechanism::Crisis(CrisisVerdict::GradualGrowth { .. })
+    ));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -734,18 +830,23 @@ fn route_claim_reaches_every_verdict() {
         run(S::Chaos, 5),
     ]);
     assert_eq!(verdict(&c, &e(good.clone())), Verdict::Reproduced);
-    // The same route far below the paper's span (750 to 1091, widened by 2 %) does not count.
+    // The same route far below the paper's span (750 to 1091, widened by the bound 50, a
+    // twentieth of §5.2's window) does not count.
     assert_eq!(
         verdict(&c, &from(100.0)(good.clone())),
         Verdict::NotReproduced
     );
-    // Chaos from 1065 (inside 1091 + 21.8): it counts.
+    // Chaos from 1065 (inside 1091 + 50): it counts.
     assert_eq!(
         verdict(&c, &from(1005.0)(good.clone())),
         Verdict::Reproduced
     );
-    // Chaos from 1120 (beyond 1112.82): it does not.
-    assert_eq!(verdict(&c, &from(1060.0)(good)), Verdict::NotReproduced);
+    // Chaos from 1145 (beyond 1141): it does not; from 1140 it does.
+    assert_eq!(
+        verdict(&c, &from(1085.0)(good.clone())),
+        Verdict::NotReproduced
+    );
+    assert_eq!(verdict(&c, &from(1080.0)(good)), Verdict::Reproduced);
     // Out of order: chaos before 4/4, and no chaos after it.
     let bad = cat(&[run(S::Q(2, 2), 5), run(S::Chaos, 5), run(S::Q(4, 4), 2)]);
     let j = judge(&c, &e(bad.clone()), &Rules::default());

@@ -3,10 +3,10 @@
 
 use wheelrail::analysis::sweep::{SweepMode, SweepSpec, run_sweep};
 use wheelrail::run::RunSpec;
+use wheelrail::{Method, Param};
 use wheelrail_study::gather::SweepRun;
 use wheelrail_study::locate::{ContinuationGap, locate_bifurcations};
 use wheelrail_study::{BifurcationKind, Claim, paper_claims};
-use wheelrail::{Method, Param};
 
 /// An independent ω sweep from rest of the paper preset, with DP5 at rtol 1e-9 (which
 /// reaches the 1/1 motion at ω = 1.15, where DOP853 reaches the coexisting 2/2 one).

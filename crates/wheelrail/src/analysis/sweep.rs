@@ -357,7 +357,6 @@ pub fn run_sweep(
 
 pub use wheelrail_core::analysis::shard::Cancelled;
 
-
 /// [`run_sweep`] with a cancellation hook: `cancel` is asked (from worker threads) before
 /// each point is computed, and once it returns `true` no further point starts. Points that
 /// were already running finish (and are passed to `on_point`, so a journal stays valid);

@@ -101,4 +101,3 @@ pub fn paper_at(omega: f64) -> WheelRailParams {
         ..WheelRailParams::paper()
     }
 }
-

@@ -1,6 +1,5 @@
 //! Impact handling: no crossing reported twice, none missed, chattering caught.
 
-
 use crate::common::{Crossings, fixed_step, tolerant};
 use wheelrail::integrate::{Observer, Segment};
 use wheelrail::reference::{FreeFall, HarmonicOscillator};

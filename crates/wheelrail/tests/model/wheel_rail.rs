@@ -2,7 +2,6 @@
 //! and of a slow oracle on a periodic orbit, energy conservation without damping and
 //! forcing, and the stable 1/1 orbit of the `paper` preset at ω = 1.15.
 
-
 use crate::common::{Crossings, StopAt, max_diff, oracle_next_impact, paper_at, tolerant};
 use std::f64::consts::TAU;
 use wheelrail::integrate::{ActionKind, Crossing};

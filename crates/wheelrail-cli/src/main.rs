@@ -3,6 +3,7 @@
 mod basins;
 mod config;
 mod continuation;
+mod explore;
 mod figures;
 mod irregularity;
 mod journal;
@@ -61,6 +62,8 @@ enum Command {
     Basins(Box<basins::BasinsArgs>),
     /// Assemble the shards of a sweep, map or basins run (`--shard I/N`) into its outputs.
     Merge(merge::MergeArgs),
+    /// Serve the interactive explorer on 127.0.0.1 and print its URL (with its token).
+    Explore(Box<explore::ExploreArgs>),
 }
 
 /// Whether an option's values are numbers (its parser yields a number type).
@@ -118,6 +121,7 @@ fn dispatch(cli: &Cli) -> anyhow::Result<()> {
         Command::Map(a) => map::run(a),
         Command::Basins(a) => basins::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Explore(a) => explore::run(a),
     }
 }
 

@@ -4,7 +4,7 @@
 use crate::analysis::lyapunov::{LyapunovEstimate, LyapunovOptions, largest_exponent};
 use crate::analysis::{Periodicity, PeriodicityOptions, detect_period};
 use crate::error::{IntegrationError, ParamError};
-use crate::integrate::{Solver, SolverOptions, Stats};
+use crate::integrate::{Crossing, Flow, Observer, Segment, Solver, SolverOptions, Stats};
 use crate::model::{CONTACT_SURFACE, ContactLaw, ContactMode, WheelRail, WheelRailParams};
 use crate::section::{Recorder, SectionPoint, SectionSpec, TrajectorySample, plane_of};
 use serde::{Deserialize, Serialize};
@@ -320,7 +320,49 @@ impl RunSpec {
 /// assert_eq!(out.strobe.len(), 3);
 /// ```
 pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
-    simulate_with(spec, None)
+    simulate_with(spec, None, &|| false).map(|out| out.expect("a run never cancelled finishes"))
+}
+
+/// [`simulate`] (with the trajectory of [`simulate_with_trajectory`] when `trajectory` is
+/// given) that asks `cancel` after every accepted step and returns `Ok(None)` as soon as it
+/// answers `true`: the hook of an interactive front end, whose newest request makes the
+/// running one stale. A run that is not cancelled is the same, bit for bit, as
+/// [`simulate`]'s: the check only ends the integration at the end of a step.
+///
+/// ```
+/// use wheelrail::run::{RunSpec, simulate, simulate_cancellable};
+/// let spec = RunSpec { transient_periods: 20, record_periods: 2, ..RunSpec::default() };
+/// assert!(simulate_cancellable(&spec, None, &|| true).unwrap().is_none());
+/// let out = simulate_cancellable(&spec, None, &|| false).unwrap().unwrap();
+/// assert_eq!(out, simulate(&spec).unwrap());
+/// ```
+pub fn simulate_cancellable(
+    spec: &RunSpec,
+    trajectory: Option<TrajectoryRequest>,
+    cancel: &dyn Fn() -> bool,
+) -> Result<Option<RunOutput>, IntegrationError> {
+    if let Some(r) = trajectory {
+        crate::error::check_positive("trajectory dt", r.dt)?;
+    }
+    simulate_with(spec, trajectory, cancel)
+}
+
+/// An observer that forwards everything to `inner` and also stops when `cancel` says so.
+struct Cancellable<'a, O> {
+    inner: &'a mut O,
+    cancel: &'a dyn Fn() -> bool,
+}
+
+impl<const N: usize, M, O: Observer<N, M>> Observer<N, M> for Cancellable<'_, O> {
+    fn on_segment(&mut self, segment: &Segment<'_, N, M>) {
+        self.inner.on_segment(segment);
+    }
+    fn on_crossing(&mut self, crossing: &Crossing<N, M>) -> Flow {
+        self.inner.on_crossing(crossing)
+    }
+    fn stop_requested(&self) -> bool {
+        self.inner.stop_requested() || (self.cancel)()
+    }
 }
 
 /// A resolved trajectory over the last `last_periods` forcing periods of a run, with grid
@@ -351,13 +393,15 @@ pub fn simulate_with_trajectory(
     request: TrajectoryRequest,
 ) -> Result<RunOutput, IntegrationError> {
     crate::error::check_positive("trajectory dt", request.dt)?;
-    simulate_with(spec, Some(request))
+    simulate_with(spec, Some(request), &|| false)
+        .map(|out| out.expect("a run never cancelled finishes"))
 }
 
 fn simulate_with(
     spec: &RunSpec,
     trajectory: Option<TrajectoryRequest>,
-) -> Result<RunOutput, IntegrationError> {
+    cancel: &dyn Fn() -> bool,
+) -> Result<Option<RunOutput>, IntegrationError> {
     let sys = spec.validate()?;
     let period = spec.params.forcing_period();
     let mut solver = Solver::new(&sys, 0.0, spec.initial, spec.solver)?;
@@ -396,7 +440,7 @@ fn simulate_with(
     // and a recorder that starts at the next whole period takes over.
     let transient_used = match spec.settle {
         None => {
-            solver.integrate_to(full_end, &mut rec)?;
+            solver.integrate_to(full_end, &mut Cancellable { inner: &mut rec, cancel })?;
             spec.transient_periods
         }
         Some(settle) => {
@@ -413,18 +457,22 @@ fn simulate_with(
                 full_end,
                 &mut watch,
                 spec.periodicity,
-                &mut rec,
+                &mut Cancellable { inner: &mut rec, cancel },
             )? {
                 None => spec.transient_periods,
+                Some(_) if cancel() => return Ok(None),
                 Some(used) => {
                     rec = recorder(used as f64 * period);
                     let end = (used + spec.record_periods) as f64 * period;
-                    solver.integrate_to(end, &mut rec)?;
+                    solver.integrate_to(end, &mut Cancellable { inner: &mut rec, cancel })?;
                     used
                 }
             }
         }
     };
+    if cancel() {
+        return Ok(None);
+    }
     let record_start = transient_used as f64 * period;
     let strobe_states: Vec<[f64; 4]> = rec.strobe.iter().map(|p| p.state).collect();
     let impact_times: Vec<f64> = rec.impacts.iter().map(|p| p.t).collect();
@@ -446,7 +494,7 @@ fn simulate_with(
     } else {
         0.0
     };
-    Ok(RunOutput {
+    Ok(Some(RunOutput {
         impacts: rec.impacts,
         section,
         strobe: rec.strobe,
@@ -462,7 +510,7 @@ fn simulate_with(
         record_start,
         period,
         transient_used,
-    })
+    }))
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out` (the run of `spec`),

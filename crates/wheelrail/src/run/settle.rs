@@ -314,7 +314,7 @@ where
         }
     }
     fn stop_requested(&self) -> bool {
-        self.0.stop_requested()
+        self.0.stop_requested() || self.1.stop_requested()
     }
 }
 

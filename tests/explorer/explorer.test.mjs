@@ -15,7 +15,7 @@ import { chromium } from 'playwright-core';
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const BIN = process.env.WHEELRAIL_BIN ?? path.join(ROOT, 'target/release/wheelrail');
 const SHOTS = path.join(ROOT, 'target/explorer-shots');
-const TIMEOUT = 120_000;
+const TIMEOUT = Number(process.env.EXPLORER_TIMEOUT_MS ?? 120_000);
 
 let server, origin, tokenUrl, browser;
 

@@ -33,6 +33,8 @@ const view = { params: {}, transient: 500, record: 100, section: 'impact', initi
 let debounce = null, controller = null, orbitController = null;
 let plots = {};
 let lastFrame = null;
+// This page's id: the server counts generations per page.
+const PAGE = Array.from(crypto.getRandomValues(new Uint8Array(8)), (b) => b.toString(16).padStart(2, '0')).join('');
 
 // ---- numbers and the hash ----
 const fmt = (v) => (v === null || v === undefined ? '–' : Math.abs(v) >= 1e5 || (Math.abs(v) < 1e-3 && v !== 0)
@@ -187,7 +189,7 @@ async function request(push) {
   controller = new AbortController();
   ex.busy = true; ex.requests++;
   setStatus('computing…', 'busy');
-  const body = { gen, settings: settings(), poincare_axes: view.axes, windows: view.windows };
+  const body = { gen, page: PAGE, settings: settings(), poincare_axes: view.axes, windows: view.windows };
   ex.settings = body.settings;
   let res;
   try {
@@ -248,7 +250,7 @@ async function requestOrbit(gen) {
   $('orbit-facts').innerHTML = '<dt>…</dt><dd>computing</dd>';
   try {
     const res = await fetch('/api/orbit', { method: 'POST', headers: { 'Content-Type': 'application/json' },
-      body: JSON.stringify({ gen, settings: settings() }), signal: orbitController.signal });
+      body: JSON.stringify({ gen, page: PAGE, settings: settings() }), signal: orbitController.signal });
     if (gen !== ex.gen || res.status === 409) return;
     const j = await res.json();
     if (!res.ok) { $('orbit-facts').innerHTML = `<dt>error</dt><dd>${escapeHtml(j.error)}</dd>`; return; }
@@ -611,7 +613,7 @@ async function stopSweep() {
 // ---- downloads ----
 async function download(kind) {
   const res = await fetch('/api/run', { method: 'POST', headers: { 'Content-Type': 'application/json' },
-    body: JSON.stringify({ gen: ex.gen, settings: settings(), poincare_axes: view.axes, windows: view.windows, format: 'json' }) });
+    body: JSON.stringify({ gen: ex.gen, page: PAGE + '-download', settings: settings(), poincare_axes: view.axes, windows: view.windows, format: 'json' }) });
   const j = await res.json();
   if (!res.ok) { showError(j.field, j.error); return; }
   let text, type;

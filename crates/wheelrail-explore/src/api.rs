@@ -162,6 +162,10 @@ pub struct RunRequest {
     /// The page's generation number: a newer one makes this request stale.
     #[serde(rename = "gen")]
     pub generation: u64,
+    /// The page that sent it (a random id per page load): generations are counted per
+    /// page, so that two tabs do not cancel each other's work.
+    #[serde(default)]
+    pub page: String,
     /// Model and run settings.
     #[serde(default)]
     pub settings: Settings,
@@ -536,6 +540,10 @@ pub struct OrbitRequest {
     /// The generation of the run this panel belongs to.
     #[serde(rename = "gen")]
     pub generation: u64,
+    /// The page that sent it (a random id per page load): generations are counted per
+    /// page, so that two tabs do not cancel each other's work.
+    #[serde(default)]
+    pub page: String,
     /// Model and run settings (the run's).
     #[serde(default)]
     pub settings: Settings,

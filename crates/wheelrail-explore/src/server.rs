@@ -68,7 +68,8 @@ struct State {
     active: AtomicUsize,
     shutdown: Arc<AtomicBool>,
     last_request: Mutex<Instant>,
-    generations: BTreeMap<&'static str, AtomicU64>,
+    /// The newest generation of each (page, view).
+    generations: Mutex<BTreeMap<(String, &'static str), Arc<AtomicU64>>>,
     hub: Arc<Hub>,
     sweep: Arc<SweepSlot>,
     /// Computations stopped because a newer generation of their view arrived.
@@ -118,10 +119,6 @@ impl Explorer {
         })?;
         let token = Token::random().map_err(StartError::Random)?;
         let port = listener.local_addr().map_or(options.port, |a| a.port());
-        let generations = ["run", "orbit"]
-            .into_iter()
-            .map(|v| (v, AtomicU64::new(0)))
-            .collect();
         let state = State {
             options,
             token,
@@ -129,7 +126,7 @@ impl Explorer {
             active: AtomicUsize::new(0),
             shutdown: Arc::new(AtomicBool::new(false)),
             last_request: Mutex::new(Instant::now()),
-            generations,
+            generations: Mutex::new(BTreeMap::new()),
             hub: Arc::new(Hub::default()),
             sweep: Arc::new(SweepSlot::default()),
             superseded: AtomicU64::new(0),
@@ -353,22 +350,43 @@ fn error(e: ApiError) -> Response {
     Response::json(e.status, &e.to_json())
 }
 
-/// Makes `generation` the newest generation of `view` (unless a newer one came) and returns the
-/// cancellation test of its computation: stale, past the time limit, or shutting down.
-fn canceller<'a>(state: &'a State, view: &str, generation: u64) -> (impl Fn() -> bool + 'a, Instant) {
-    let counter = &state.generations[view];
+/// The most (page, view) counters kept; past it the table starts afresh (a page whose
+/// counter went keeps working: its next request is the newest again).
+const MAX_COUNTERS: usize = 1024;
+
+/// The generation counter of a page's view.
+fn counter(state: &State, page: &str, view: &'static str) -> Arc<AtomicU64> {
+    let mut table = state.generations.lock().unwrap_or_else(|e| e.into_inner());
+    if table.len() >= MAX_COUNTERS {
+        table.clear();
+    }
+    let key = (page.chars().take(64).collect::<String>(), view);
+    Arc::clone(table.entry(key).or_default())
+}
+
+/// Makes `generation` the newest of the page's `view` (unless a newer one came) and returns
+/// the counter and the cancellation test of its computation: stale, past the time limit,
+/// or shutting down.
+fn canceller<'a>(
+    state: &'a State,
+    page: &str,
+    view: &'static str,
+    generation: u64,
+) -> (impl Fn() -> bool + 'a, Arc<AtomicU64>, Instant) {
+    let counter = counter(state, page, view);
     counter.fetch_max(generation, Ordering::SeqCst);
     let deadline = Instant::now() + MAX_REQUEST_TIME;
+    let newest = Arc::clone(&counter);
     let cancel = move || {
-        counter.load(Ordering::Relaxed) > generation
+        newest.load(Ordering::Relaxed) > generation
             || state.shutdown.load(Ordering::Relaxed)
             || Instant::now() > deadline
     };
-    (cancel, deadline)
+    (cancel, counter, deadline)
 }
 
-fn cancelled(state: &State, view: &str, generation: u64, deadline: Instant) -> Response {
-    if state.generations[view].load(Ordering::SeqCst) > generation {
+fn cancelled(state: &State, counter: &AtomicU64, generation: u64, deadline: Instant) -> Response {
+    if counter.load(Ordering::SeqCst) > generation {
         state.superseded.fetch_add(1, Ordering::SeqCst);
         Response::json(
             409,
@@ -400,10 +418,10 @@ fn run(state: &State, body: &[u8]) -> Response {
         Err(e) => return error(e),
     };
     let started = Instant::now();
-    let (cancel, deadline) = canceller(state, "run", req.generation);
+    let (cancel, counter, deadline) = canceller(state, &req.page, "run", req.generation);
     let data = match api::compute_run(&spec, &cancel) {
         Ok(Some(d)) => d,
-        Ok(None) => return cancelled(state, "run", req.generation, deadline),
+        Ok(None) => return cancelled(state, &counter, req.generation, deadline),
         Err(e) => return error(e),
     };
     let mut frame =
@@ -432,10 +450,10 @@ fn orbit(state: &State, body: &[u8]) -> Response {
         Ok(s) => s,
         Err(e) => return error(e),
     };
-    let (cancel, deadline) = canceller(state, "orbit", req.generation);
+    let (cancel, counter, deadline) = canceller(state, &req.page, "orbit", req.generation);
     match api::compute_orbit(&spec, req.generation, &cancel) {
         Ok(Some(v)) => Response::json(200, &v),
-        Ok(None) => cancelled(state, "orbit", req.generation, deadline),
+        Ok(None) => cancelled(state, &counter, req.generation, deadline),
         Err(e) => error(e),
     }
 }

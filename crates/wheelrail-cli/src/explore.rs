@@ -54,7 +54,9 @@ pub fn run(args: &ExploreArgs) -> Result<()> {
     let idle_exit = match args.idle_exit {
         None => None,
         Some(m) if m.is_finite() && m > 0.0 && m <= 1e6 => Some(Duration::from_secs_f64(m * 60.0)),
-        Some(m) => bail!("invalid value {m} for `--idle-exit`: must be > 0 and at most 1e6 minutes"),
+        Some(m) => {
+            bail!("invalid value {m} for `--idle-exit`: must be > 0 and at most 1e6 minutes")
+        }
     };
     let resolved = resolve(&args.model, &RunArgs::default())?;
     let explorer = Explorer::bind(Options {
@@ -68,7 +70,11 @@ pub fn run(args: &ExploreArgs) -> Result<()> {
     eprintln!("wheelrail explore: open {url}");
     eprintln!("  (Ctrl-C stops it; the token in the URL is this session's key: do not share it)");
     if !args.no_open {
-        let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+        let opener = if cfg!(target_os = "macos") {
+            "open"
+        } else {
+            "xdg-open"
+        };
         if let Err(e) = std::process::Command::new(opener)
             .arg(&url)
             .stdout(std::process::Stdio::null())

@@ -218,7 +218,7 @@ async function request(push) {
   const url = location.pathname + (hash ? '#' + hash : '');
   if (push && '#' + hash !== location.hash && (hash || location.hash)) history.pushState(null, '', url);
   else history.replaceState(null, '', url);
-  setStatus(`${frame.header.q ? frame.header.q + ' periodic' : frame.header.label} · ${frame.header.compute_ms.toFixed(0)} ms`, '');
+  setStatus(`${frame.header.q ? frame.header.q + ' periodic' : 'aperiodic'} · ${frame.header.compute_ms.toFixed(0)} ms`, '');
   requestOrbit(gen);
 }
 
@@ -267,6 +267,13 @@ function plotSize(el, aspect) {
   return { width: w, height: Math.round(w * aspect) };
 }
 
+// Tick labels with as many decimals as the tick spacing needs (deep zooms show distinct
+// labels, not 1.583 five times).
+function ticks(u, vals, axis, space, incr) {
+  const d = Math.max(0, Math.min(15, Math.ceil(-Math.log10(incr) - 1e-9)));
+  return vals.map((v) => (v == null ? '' : Math.abs(v) >= 1e5 ? v.toExponential(3) : v.toFixed(d)));
+}
+
 function scatterPlot(id, xlabel, ylabel, onDraw, zoomable) {
   const el = $(id);
   const opts = {
@@ -274,7 +281,8 @@ function scatterPlot(id, xlabel, ylabel, onDraw, zoomable) {
     legend: { show: false },
     scales: { x: { time: false, range: (u) => u._win ? [u._win[0], u._win[1]] : [0, 1] },
       y: { range: (u) => u._win ? [u._win[2], u._win[3]] : [0, 1] } },
-    axes: [{ label: xlabel, size: 36, labelSize: 18 }, { label: ylabel, size: 56, labelSize: 18 }],
+    axes: [{ label: xlabel, size: 36, labelSize: 18, values: ticks },
+      { label: ylabel, size: 80, labelSize: 18, values: ticks }],
     series: [{}, { show: false }],
     cursor: { drag: { x: zoomable, y: zoomable, setScale: false }, points: { show: false } },
     hooks: { draw: [(u) => onDraw(u)], setSelect: zoomable ? [(u) => zoomTo(id, u)] : [] },
@@ -301,12 +309,13 @@ function makePlots() {
   const lineOpts = (id, extra) => ({ ...plotSize($(id), 0.6), legend: { show: false }, cursor: { points: { show: false } }, ...extra });
   plots.time = new uPlot(lineOpts('time', {
     scales: { x: { time: false } },
-    axes: [{ label: 't', size: 36, labelSize: 18 }, { label: 'displacement', size: 56, labelSize: 18 }],
+    axes: [{ label: 't (last 10 periods; drag to zoom, double-click: whole record)', size: 36, labelSize: 18 }, { label: 'displacement', size: 56, labelSize: 18 }],
     series: [{}, { stroke: '#1f5fbf', width: 1 }, { stroke: '#2e9d57', width: 1 }],
   }), [[], [], []], $('time'));
   plots.spectrum = new uPlot(lineOpts('spectrum', {
     scales: { x: { time: false }, y: { distr: 3 } },
-    axes: [{ label: 'angular frequency', size: 36, labelSize: 18 }, { label: 'amplitude', size: 56, labelSize: 18 }],
+    axes: [{ label: 'angular frequency', size: 36, labelSize: 18 },
+      { label: 'amplitude', size: 56, labelSize: 18, values: (u, vals) => vals.map((v) => (v == null ? '' : v.toExponential(0))) }],
     series: [{}, { stroke: '#7a3fb0', width: 1 }],
     hooks: { draw: [(u) => drawPeaks(u)] },
   }), [[], []], $('spectrum'));
@@ -327,32 +336,45 @@ function drawCloud(u, id) {
   const b = u.bbox;
   const box = { left: Math.round(b.left), top: Math.round(b.top), width: Math.round(b.width), height: Math.round(b.height) };
   const ctx = u.ctx;
-  let layers;
   if (id === 'poincare') {
-    layers = [{ ...countHits(arrays['poincare.x'].f, arrays['poincare.y'].f, box.width, box.height), rgb: [31, 95, 191] }];
-  } else {
-    const c = arrays['phase.contact'].f;
-    layers = [
-      { ...countHits(arrays['phase.x'].f, arrays['phase.y'].f, box.width, box.height, (i) => c[i] < 0.5), rgb: [31, 95, 191] },
-      { ...countHits(arrays['phase.x'].f, arrays['phase.y'].f, box.width, box.height, (i) => c[i] >= 0.5), rgb: [224, 123, 0] },
-    ];
+    const xs = arrays['poincare.x'].f, ys = arrays['poincare.y'].f;
+    // Sparse sections (a periodic orbit's few points) get dots of 5 device pixels.
+    const dot = xs.length < 20000 ? Math.round(3 * devicePixelRatio) | 1 : 1;
+    ex.views[id].ink = blend(ctx, box, [{ ...countHits(xs, ys, box.width, box.height), rgb: [31, 95, 191] }], dot);
+    return;
   }
-  const inked = blend(ctx, box, layers);
-  ex.views[id].ink = inked;
-  if (id === 'phase') {
-    ctx.save();
-    // The rail: x1 = b.
-    const xb = u.valToPos(header.views.phase.b, 'x', true);
-    ctx.strokeStyle = '#888'; ctx.setLineDash([4, 4]); ctx.beginPath(); ctx.moveTo(xb, b.top); ctx.lineTo(xb, b.top + b.height); ctx.stroke();
-    ctx.setLineDash([]);
-    ctx.strokeStyle = '#c0162b'; ctx.lineWidth = 1.5 * devicePixelRatio;
-    const ix = arrays['phase.impact_x'].f, iy = arrays['phase.impact_y'].f, r = 4 * devicePixelRatio;
-    for (let i = 0; i < ix.length; i++) {
-      const x = b.left + ix[i] * b.width, y = b.top + (1 - iy[i]) * b.height;
-      ctx.beginPath(); ctx.moveTo(x - r, y - r); ctx.lineTo(x + r, y + r); ctx.moveTo(x - r, y + r); ctx.lineTo(x + r, y - r); ctx.stroke();
+  // The phase plane: the resolved trajectory of the last periods as a path, blue in free
+  // flight and orange in contact with the rail; the rail x1 = b dashed; impacts as crosses.
+  const xs = arrays['phase.x'].f, ys = arrays['phase.y'].f, c = arrays['phase.contact'].f;
+  const X = (f) => b.left + f * b.width, Y = (f) => b.top + (1 - f) * b.height;
+  ctx.save();
+  ctx.beginPath(); ctx.rect(b.left, b.top, b.width, b.height); ctx.clip();
+  ctx.lineWidth = 1.2 * devicePixelRatio;
+  let inked = 0;
+  for (const [flag, colour] of [[0, '#1f5fbf'], [1, '#e07b00']]) {
+    ctx.strokeStyle = colour;
+    ctx.beginPath();
+    for (let i = 1; i < xs.length; i++) {
+      if ((c[i] >= 0.5 ? 1 : 0) !== flag || (c[i - 1] >= 0.5 ? 1 : 0) !== flag) continue;
+      ctx.moveTo(X(xs[i - 1]), Y(ys[i - 1])); ctx.lineTo(X(xs[i]), Y(ys[i]));
+      inked++;
     }
-    ctx.restore();
+    ctx.stroke();
   }
+  const xb = u.valToPos(header.views.phase.b, 'x', true);
+  ctx.strokeStyle = '#888'; ctx.setLineDash([4, 4]); ctx.lineWidth = 1;
+  ctx.beginPath(); ctx.moveTo(xb, b.top); ctx.lineTo(xb, b.top + b.height); ctx.stroke();
+  ctx.setLineDash([]);
+  ctx.fillStyle = '#666'; ctx.font = `${11 * devicePixelRatio}px system-ui`;
+  ctx.fillText('rail x1 = b', xb - 70 * devicePixelRatio, b.top + 12 * devicePixelRatio);
+  ctx.strokeStyle = '#c0162b'; ctx.lineWidth = 1.5 * devicePixelRatio;
+  const ix = arrays['phase.impact_x'].f, iy = arrays['phase.impact_y'].f, r = 5 * devicePixelRatio;
+  for (let i = 0; i < ix.length; i++) {
+    const x = X(ix[i]), y = Y(iy[i]);
+    ctx.beginPath(); ctx.moveTo(x - r, y - r); ctx.lineTo(x + r, y + r); ctx.moveTo(x - r, y + r); ctx.lineTo(x + r, y - r); ctx.stroke();
+  }
+  ctx.restore();
+  ex.views[id].ink = inked;
 }
 
 function drawPeaks(u) {
@@ -378,7 +400,7 @@ function draw(frame) {
   $('command').textContent = header.command;
   const kmh = header.speed_kmh;
   if ($('kmh')) $('kmh').textContent = kmh ? `≈ ${kmh.toFixed(0)} km/h (empirical mapping)` : '';
-  $('pc-info').textContent = `${v.poincare.count} points${v.poincare.truncated ? ' (last ones)' : ''} · q = ${header.q || header.label}`;
+  $('pc-info').textContent = `${v.poincare.count} points${v.poincare.truncated ? ' (last ones)' : ''} · ${header.q ? 'q = ' + header.q : 'aperiodic'}`;
   ex.views = {
     poincare: { points: v.poincare.count, hash: fnv1a(arrays['poincare.x'].f, arrays['poincare.y'].f), window: v.poincare.window },
     phase: { points: v.phase.count, impacts: v.phase.impacts, hash: fnv1a(arrays['phase.x'].f, arrays['phase.y'].f), window: v.phase.window },
@@ -391,7 +413,11 @@ function draw(frame) {
     setAxes(u, LABEL[v[id].axes[0]] || v[id].axes[0], LABEL[v[id].axes[1]] || v[id].axes[1]);
     u.setData([[u._win[0], u._win[1]], [null, null]]);
   }
-  plots.time.setData([real(arrays['time.t']), real(arrays['time.x1']), real(arrays['time.x2'])]);
+  const t = real(arrays['time.t']);
+  plots.time.setData([t, real(arrays['time.x1']), real(arrays['time.x2'])], false);
+  // The last 10 forcing periods at first (drag to zoom, double-click for the whole record).
+  const t1 = t[t.length - 1], t0 = Math.max(t[0], t1 - 10 * header.period);
+  if (t.length) plots.time.setScale('x', { min: t0, max: t1 });
   plots.spectrum.setData([real(arrays['spectrum.omega']), real(arrays['spectrum.amplitude'])]);
   plots.strip.redraw();
 }
@@ -441,6 +467,11 @@ function drawStrip(u) {
     ctx.fillStyle = pointColour(p);
     const x = u.valToPos(p.value, 'x', true);
     for (const y of p.ys) ctx.fillRect(x - s / 2 + (p.dir === 'down' ? s : 0), u.valToPos(y, 'y', true) - s / 2, s, s);
+  }
+  if (!pts.length) {
+    ctx.fillStyle = '#5b6575'; ctx.font = `${13 * devicePixelRatio}px system-ui`; ctx.textAlign = 'center';
+    ctx.fillText('Start a sweep: its points stream in here, coloured by period; click one to load its stored end state',
+      b.left + b.width / 2, b.top + b.height / 2);
   }
   if (ex.loaded) {
     const x = u.valToPos(ex.loaded.value, 'x', true);

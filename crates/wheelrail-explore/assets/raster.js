@@ -26,7 +26,9 @@ export function countHits(xs, ys, w, h, keep) {
 // Blends layers of counts ({counts, max, rgb}) into the plot area of `ctx` at `box`
 // (device pixels: left, top, width, height). Alpha = 0.35 + 0.65·ln(1+c)/ln(1+max), so a
 // single hit stays visible and dense regions saturate.
-export function blend(ctx, box, layers) {
+// `dot` is the side in pixels of the square each hit paints (1 for dense clouds; more for
+// sparse ones, such as the few points of a periodic orbit, so that they can be seen).
+export function blend(ctx, box, layers, dot = 1) {
   const { left, top, width, height } = box;
   if (width < 1 || height < 1) return 0;
   const img = ctx.getImageData(left, top, width, height);
@@ -41,11 +43,21 @@ export function blend(ctx, box, layers) {
       const c = counts[k];
       if (!c) continue;
       const a = 0.35 + 0.65 * Math.log1p(c) * norm;
-      const o = 4 * k;
-      px[o] = px[o] * (1 - a) + r * a;
-      px[o + 1] = px[o + 1] * (1 - a) + g * a;
-      px[o + 2] = px[o + 2] * (1 - a) + b * a;
-      px[o + 3] = 255;
+      const x0 = k % width, y0 = (k / width) | 0;
+      const lo = -((dot - 1) >> 1), hi = dot >> 1;
+      for (let dy = lo; dy <= hi; dy++) {
+        const y = y0 + dy;
+        if (y < 0 || y >= height) continue;
+        for (let dx = lo; dx <= hi; dx++) {
+          const x = x0 + dx;
+          if (x < 0 || x >= width) continue;
+          const o = 4 * (y * width + x);
+          px[o] = px[o] * (1 - a) + r * a;
+          px[o + 1] = px[o + 1] * (1 - a) + g * a;
+          px[o + 2] = px[o + 2] * (1 - a) + b * a;
+          px[o + 3] = 255;
+        }
+      }
       inked++;
     }
   }

@@ -32,6 +32,9 @@ pub const MAX_SAMPLES: f64 = 65_536.0;
 pub const PHASE_PERIODS: u64 = 20;
 /// Renormalisation intervals (forcing periods) of λ1 in the orbit panel.
 pub const LYAPUNOV_INTERVALS: u64 = 200;
+/// The margin around the data of a view whose window is not given, as a fraction of its
+/// span.
+pub const WINDOW_MARGIN: f64 = 0.05;
 /// Peaks of the spectrum labelled on the page.
 pub const SPECTRUM_PEAKS: usize = 6;
 /// The spectrum is sent up to this multiple of ω.
@@ -214,7 +217,10 @@ pub fn bounds(values: &[f64]) -> (f64, f64) {
     if lo > hi {
         (0.0, 1.0)
     } else if lo == hi {
-        (lo - 0.5 * lo.abs().max(1e-12), hi + 0.5 * hi.abs().max(1e-12))
+        (
+            lo - 0.5 * lo.abs().max(1e-12),
+            hi + 0.5 * hi.abs().max(1e-12),
+        )
     } else {
         (lo, hi)
     }
@@ -240,8 +246,10 @@ impl Frame {
         let mut offset = 0usize;
         let mut table = Vec::with_capacity(self.series.len());
         for s in &self.series {
-            table.push(json!({ "name": s.name, "offset": offset, "len": s.values.len(),
-                               "lo": s.lo, "hi": s.hi }));
+            table.push(
+                json!({ "name": s.name, "offset": offset, "len": s.values.len(),
+                               "lo": s.lo, "hi": s.hi }),
+            );
             offset += 4 * s.values.len();
         }
         header["arrays"] = Value::Array(table);
@@ -278,7 +286,11 @@ impl Frame {
 pub fn sample_dt(spec: &RunSpec) -> f64 {
     let dt = spec.default_sample_dt();
     let n = spec.sample_count(dt);
-    if n > MAX_SAMPLES { dt * n / MAX_SAMPLES } else { dt }
+    if n > MAX_SAMPLES {
+        dt * n / MAX_SAMPLES
+    } else {
+        dt
+    }
 }
 
 /// The km/h of ω on the empirical mapping (the default of `--speed`).
@@ -352,10 +364,7 @@ pub struct RunData {
 }
 
 /// Runs the four panels' computation: `None` when `cancel` stopped it.
-pub fn compute_run(
-    spec: &RunSpec,
-    cancel: &dyn Fn() -> bool,
-) -> Result<Option<RunData>, ApiError> {
+pub fn compute_run(spec: &RunSpec, cancel: &dyn Fn() -> bool) -> Result<Option<RunData>, ApiError> {
     let mut spec = *spec;
     let dt = sample_dt(&spec);
     spec.sample_dt = Some(dt);
@@ -384,8 +393,14 @@ fn window_of(
             Ok(*w)
         }
         None => {
-            let (x0, x1) = bounds(x);
-            let (y0, y1) = bounds(y);
+            // The data's bounds with a margin of WINDOW_MARGIN each side, so that points on
+            // the edge stay visible.
+            let pad = |(lo, hi): (f64, f64)| {
+                let m = WINDOW_MARGIN * (hi - lo);
+                (lo - m, hi + m)
+            };
+            let (x0, x1) = pad(bounds(x));
+            let (y0, y1) = pad(bounds(y));
             Ok([x0, x1, y0, y1])
         }
     }
@@ -418,8 +433,14 @@ pub fn run_frame(
         1 => p.phase,
         k => p.state[k - 2],
     };
-    let px = last(out.section.iter().map(|p| row(p, ix)).collect(), MAX_VIEW_POINTS);
-    let py = last(out.section.iter().map(|p| row(p, iy)).collect(), MAX_VIEW_POINTS);
+    let px = last(
+        out.section.iter().map(|p| row(p, ix)).collect(),
+        MAX_VIEW_POINTS,
+    );
+    let py = last(
+        out.section.iter().map(|p| row(p, iy)).collect(),
+        MAX_VIEW_POINTS,
+    );
     let pw = window_of(&req.windows, "poincare", &px, &py)?;
 
     let phx: Vec<f64> = out.trajectory.iter().map(|s| s.state[0]).collect();
@@ -670,7 +691,9 @@ mod tests {
             let len = arrays[k]["len"].as_u64().unwrap() as usize;
             assert_eq!(off % 4, 0);
             (0..len)
-                .map(|i| f32::from_le_bytes(bytes[off + 4 * i..off + 4 * i + 4].try_into().unwrap()))
+                .map(|i| {
+                    f32::from_le_bytes(bytes[off + 4 * i..off + 4 * i + 4].try_into().unwrap())
+                })
                 .collect()
         };
         assert_eq!(read(0), vec![0.0, 0.5, 1.0]);

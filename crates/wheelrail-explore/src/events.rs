@@ -41,7 +41,11 @@ impl Hub {
 
     /// Writes events from `rx` to `out` until the peer goes away or `stop` says so.
     pub fn pump<W: Write>(rx: &Receiver<String>, out: &mut W, stop: &dyn Fn() -> bool) {
-        if out.write_all(b"retry: 2000\n\n").and_then(|_| out.flush()).is_err() {
+        if out
+            .write_all(b"retry: 2000\n\n")
+            .and_then(|_| out.flush())
+            .is_err()
+        {
             return;
         }
         let mut quiet = Duration::ZERO;
@@ -59,7 +63,11 @@ impl Hub {
                 Err(RecvTimeoutError::Disconnected) => return,
             };
             quiet = Duration::ZERO;
-            if out.write_all(chunk.as_bytes()).and_then(|_| out.flush()).is_err() {
+            if out
+                .write_all(chunk.as_bytes())
+                .and_then(|_| out.flush())
+                .is_err()
+            {
                 return;
             }
         }

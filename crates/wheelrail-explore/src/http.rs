@@ -332,7 +332,8 @@ mod tests {
 
     #[test]
     fn body_is_read_by_content_length_only() {
-        let raw = b"POST /api/run HTTP/1.1\r\nHost: localhost\r\nContent-Length: 4\r\n\r\nabcdEXTRA";
+        let raw =
+            b"POST /api/run HTTP/1.1\r\nHost: localhost\r\nContent-Length: 4\r\n\r\nabcdEXTRA";
         let r = read_request(&mut &raw[..]).unwrap();
         assert_eq!(r.body, b"abcd");
         let short = b"POST / HTTP/1.1\r\nContent-Length: 10\r\n\r\nabc";
@@ -344,7 +345,10 @@ mod tests {
 
     #[test]
     fn limits_and_refusals() {
-        let big = format!("POST / HTTP/1.1\r\nContent-Length: {}\r\n\r\n", MAX_BODY + 1);
+        let big = format!(
+            "POST / HTTP/1.1\r\nContent-Length: {}\r\n\r\n",
+            MAX_BODY + 1
+        );
         assert_eq!(
             parse_head(big.as_bytes()),
             Err(HttpError::BodyTooLarge(MAX_BODY as u64 + 1))
@@ -360,12 +364,17 @@ mod tests {
             Err(HttpError::TransferEncoding)
         );
         let two_hosts = b"GET / HTTP/1.1\r\nHost: a\r\nHost: localhost\r\n\r\n";
-        assert!(matches!(parse_head(two_hosts), Err(HttpError::Malformed(_))));
+        assert!(matches!(
+            parse_head(two_hosts),
+            Err(HttpError::Malformed(_))
+        ));
         let signed = b"POST / HTTP/1.1\r\nContent-Length: +5\r\n\r\n";
         assert!(matches!(parse_head(signed), Err(HttpError::Malformed(_))));
         let long = format!("GET / HTTP/1.1\r\nX: {}\r\n", "a".repeat(MAX_HEAD));
         assert_eq!(parse_head(long.as_bytes()), Err(HttpError::HeadTooLarge));
-        let many: String = (0..MAX_HEADERS + 1).map(|i| format!("X{i}: 1\r\n")).collect();
+        let many: String = (0..MAX_HEADERS + 1)
+            .map(|i| format!("X{i}: 1\r\n"))
+            .collect();
         let many = format!("GET / HTTP/1.1\r\n{many}\r\n");
         assert_eq!(parse_head(many.as_bytes()), Err(HttpError::HeadTooLarge));
     }

@@ -211,7 +211,10 @@ mod tests {
         assert!(origin_allowed(Some("http://localhost:1"), "localhost:1"));
         assert!(!origin_allowed(Some("http://localhost:2"), "localhost:1"));
         assert!(!origin_allowed(Some("https://localhost:1"), "localhost:1"));
-        assert!(!origin_allowed(Some("http://localhost:1.evil"), "localhost:1"));
+        assert!(!origin_allowed(
+            Some("http://localhost:1.evil"),
+            "localhost:1"
+        ));
         assert!(!origin_allowed(Some("null"), "localhost:1"));
         assert!(fetch_site_allowed(None));
         assert!(fetch_site_allowed(Some("same-origin")) && fetch_site_allowed(Some("none")));

@@ -225,8 +225,7 @@ fn handle_connection(state: &State, mut stream: TcpStream) {
         }
     };
     *state.last_request.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
-    if req.method == Method::Get && req.path == "/api/events" && authorised(state, &req).is_ok()
-    {
+    if req.method == Method::Get && req.path == "/api/events" && authorised(state, &req).is_ok() {
         serve_events(state, stream);
         return;
     }
@@ -237,7 +236,11 @@ fn handle_connection(state: &State, mut stream: TcpStream) {
                 .map(String::as_str)
                 .or_else(|| panic.downcast_ref::<&str>().copied())
                 .unwrap_or("unknown");
-            Response::error(500, &format!("internal error in the computation: {why}"), None)
+            Response::error(
+                500,
+                &format!("internal error in the computation: {why}"),
+                None,
+            )
         });
     let _ = response.write_to(&mut stream);
     finish(stream);
@@ -263,7 +266,11 @@ fn finish(mut stream: TcpStream) {
 fn authorised(state: &State, req: &Request) -> Result<(), Response> {
     security::check_origin(req).map_err(|r| Response::error(403, r.message(), None))?;
     if !security::has_token(req, &state.token, &state.cookie_name) {
-        return Err(Response::error(403, security::Refusal::Token.message(), None));
+        return Err(Response::error(
+            403,
+            security::Refusal::Token.message(),
+            None,
+        ));
     }
     Ok(())
 }
@@ -281,7 +288,11 @@ fn route(state: &State, req: &Request) -> Response {
     // The token exchange: `/?token=…` sets the cookie and redirects to `/`, so the token
     // leaves the address bar, the history and any Referer.
     if req.method == Method::Get && req.path == "/" {
-        if let Some(t) = req.query.as_deref().and_then(|q| security::query_value(q, "token")) {
+        if let Some(t) = req
+            .query
+            .as_deref()
+            .and_then(|q| security::query_value(q, "token"))
+        {
             if !state.token.matches(t) {
                 return Response::error(403, security::Refusal::Token.message(), None);
             }
@@ -301,7 +312,12 @@ fn route(state: &State, req: &Request) -> Response {
     if let Err(r) = authorised(state, req) {
         return r;
     }
-    let post_routes = ["/api/run", "/api/orbit", "/api/sweep/start", "/api/sweep/stop"];
+    let post_routes = [
+        "/api/run",
+        "/api/orbit",
+        "/api/sweep/start",
+        "/api/sweep/stop",
+    ];
     if post_routes.contains(&req.path.as_str()) {
         if req.method != Method::Post {
             return Response::error(405, "this route takes POST with a JSON body", None);

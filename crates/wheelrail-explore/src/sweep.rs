@@ -63,7 +63,10 @@ pub fn plans(req: &SweepRequest, base: &RunSpec) -> Result<(Vec<Plan>, usize), A
     let ordinate = COORDS.iter().position(|c| *c == ordinate).ok_or_else(|| {
         ApiError::field(
             "ordinate",
-            format!("unknown ordinate `{ordinate}`; known: {}", COORDS.join(", ")),
+            format!(
+                "unknown ordinate `{ordinate}`; known: {}",
+                COORDS.join(", ")
+            ),
         )
     })?;
     let (lo, hi) = (req.from.min(req.to), req.from.max(req.to));

@@ -121,13 +121,19 @@ fn wrong_host_is_refused() {
     assert_eq!(status, 403);
     assert!(error_of(&body).contains("Host"));
     // A rebinding name that starts with a loopback name is still refused.
-    let t = format!("GET /api/config HTTP/1.1\r\nHost: localhost.evil.example\r\n{}\r\n", auth());
+    let t = format!(
+        "GET /api/config HTTP/1.1\r\nHost: localhost.evil.example\r\n{}\r\n",
+        auth()
+    );
     assert_eq!(raw(t.as_bytes()).0, 403);
     // No Host at all.
     let t = format!("GET /api/config HTTP/1.1\r\n{}\r\n", auth());
     assert_eq!(raw(t.as_bytes()).0, 403);
     // The port is ignored (ssh -L): localhost on another port is accepted.
-    let t = format!("GET /api/config HTTP/1.1\r\nHost: localhost:1\r\n{}\r\n", auth());
+    let t = format!(
+        "GET /api/config HTTP/1.1\r\nHost: localhost:1\r\n{}\r\n",
+        auth()
+    );
     assert_eq!(raw(t.as_bytes()).0, 200);
 }
 
@@ -170,7 +176,10 @@ fn missing_or_wrong_token_is_refused() {
         "f".repeat(64)
     );
     assert_eq!(request("GET", "/api/config", &cookie, "").0, 403);
-    assert_eq!(request("GET", &format!("/?token={}", "1".repeat(64)), "", "").0, 403);
+    assert_eq!(
+        request("GET", &format!("/?token={}", "1".repeat(64)), "", "").0,
+        403
+    );
     assert_eq!(request("GET", "/api/events", "", "").0, 403);
 }
 
@@ -182,7 +191,9 @@ fn token_becomes_an_httponly_cookie_and_a_redirect() {
     assert!(head.contains("Location: /\r\n"), "{head}");
     let cookie = format!("wr_token_{}={}", s.addr.port(), s.token);
     assert!(
-        head.contains(&format!("Set-Cookie: {cookie}; HttpOnly; SameSite=Strict; Path=/")),
+        head.contains(&format!(
+            "Set-Cookie: {cookie}; HttpOnly; SameSite=Strict; Path=/"
+        )),
         "{head}"
     );
     let (status, head, body) = request("GET", "/", &format!("Cookie: {cookie}\r\n"), "");
@@ -303,8 +314,7 @@ fn run_json_equals_the_library_run_bit_for_bit() {
         .collect();
     assert_eq!(fin, out.final_state.to_vec());
     assert_eq!(
-        v["command"],
-        "wheelrail simulate --set omega=1.1",
+        v["command"], "wheelrail simulate --set omega=1.1",
         "the command names what differs from the base"
     );
 }
@@ -337,7 +347,13 @@ fn binary_frame_decodes_to_the_json_values() {
         }
     }
     assert!(header["views"]["poincare"]["count"].as_u64().unwrap() > 0);
-    assert!(header["views"]["spectrum"]["peaks"].as_array().unwrap().len() > 0);
+    assert!(
+        header["views"]["spectrum"]["peaks"]
+            .as_array()
+            .unwrap()
+            .len()
+            > 0
+    );
 }
 
 #[test]

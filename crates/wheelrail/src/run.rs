@@ -440,7 +440,13 @@ fn simulate_with(
     // and a recorder that starts at the next whole period takes over.
     let transient_used = match spec.settle {
         None => {
-            solver.integrate_to(full_end, &mut Cancellable { inner: &mut rec, cancel })?;
+            solver.integrate_to(
+                full_end,
+                &mut Cancellable {
+                    inner: &mut rec,
+                    cancel,
+                },
+            )?;
             spec.transient_periods
         }
         Some(settle) => {
@@ -457,14 +463,23 @@ fn simulate_with(
                 full_end,
                 &mut watch,
                 spec.periodicity,
-                &mut Cancellable { inner: &mut rec, cancel },
+                &mut Cancellable {
+                    inner: &mut rec,
+                    cancel,
+                },
             )? {
                 None => spec.transient_periods,
                 Some(_) if cancel() => return Ok(None),
                 Some(used) => {
                     rec = recorder(used as f64 * period);
                     let end = (used + spec.record_periods) as f64 * period;
-                    solver.integrate_to(end, &mut Cancellable { inner: &mut rec, cancel })?;
+                    solver.integrate_to(
+                        end,
+                        &mut Cancellable {
+                            inner: &mut rec,
+                            cancel,
+                        },
+                    )?;
                     used
                 }
             }

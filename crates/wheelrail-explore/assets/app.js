@@ -178,6 +178,7 @@ function settings() {
 }
 
 function schedule() {
+  ex.editAt = performance.now();
   clearTimeout(debounce);
   ex.params = { ...view.params };
   debounce = setTimeout(() => request(true), 50);
@@ -189,6 +190,7 @@ async function request(push) {
   controller = new AbortController();
   ex.busy = true; ex.requests++;
   setStatus('computing…', 'busy');
+  const tStart = performance.now();
   const body = { gen, page: PAGE, settings: settings(), poincare_axes: view.axes, windows: view.windows };
   ex.settings = body.settings;
   let res;
@@ -207,11 +209,19 @@ async function request(push) {
   }
   const buf = await res.arrayBuffer();
   if (gen !== ex.gen) { ex.stale++; return; }
+  const tNet = performance.now();
   const frame = decode(buf);
   lastFrame = frame;
   showError(null, null);
   ex.lastError = null;
   draw(frame);
+  // Timings for scripts/explorer_latency.mjs: to the next animation frame after the draw
+  // (uPlot may commit a redraw in a microtask).
+  await new Promise((r) => requestAnimationFrame(() => r()));
+  if (gen !== ex.gen) { ex.stale++; return; }
+  const tDraw = performance.now();
+  ex.timing = { gen, bytes: buf.byteLength, compute_ms: frame.header.compute_ms, request_ms: tNet - tStart,
+    draw_ms: tDraw - tNet, edit_to_draw_ms: tDraw - (ex.editAt ?? tStart), points: frame.header.views.poincare.count };
   ex.busy = false;
   ex.shown = gen;
   const hash = toHash();

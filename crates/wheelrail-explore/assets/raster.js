@@ -1,8 +1,8 @@
 // Density rasteriser for dense point clouds (Poincaré map, phase plane): hits per pixel
 // counted in a Uint32Array, mapped through a log-alpha ramp, blended over what the plot
-// already drew (background and grid) and written back with putImageData. Measured at
-// 18–27 ms for 10^6 points in headless Chromium, where per-point fillRect or WebGL points
-// are 10–30 times slower (docs/explorer.md).
+// already drew (background and grid) and written back with putImageData: CPU only, so it
+// behaves the same in headless Chromium as on a laptop (scripts/explorer_latency.mjs
+// measures a 10^6-point frame).
 
 // Points are given normalised to the view window: (0, 0) is the lower left corner of the
 // plot area, (1, 1) the upper right; points outside are skipped.

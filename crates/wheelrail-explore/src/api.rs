@@ -93,13 +93,13 @@ pub struct Settings {
     /// Parameters by name (`omega`, `mu_k22`, …), replacing the base's.
     #[serde(default)]
     pub params: BTreeMap<String, f64>,
-    /// Forcing periods of transient [the base's].
+    /// Forcing periods of transient (default: the base's).
     pub transient: Option<u64>,
-    /// Forcing periods recorded [the base's].
+    /// Forcing periods recorded (default: the base's).
     pub record: Option<u64>,
-    /// `impact` or `strobe` [the base's].
+    /// `impact` or `strobe` (default: the base's).
     pub section: Option<String>,
-    /// Initial state `[x1, x1', x2, x2']` [the base's]: a stored end state.
+    /// Initial state `[x1, x1', x2, x2']` (default: the base's): a stored end state.
     pub initial: Option<[f64; 4]>,
 }
 
@@ -172,7 +172,7 @@ pub struct RunRequest {
     /// Model and run settings.
     #[serde(default)]
     pub settings: Settings,
-    /// Axes of the Poincaré view, `[x, y]` among t, phase, x1, v1, x2, v2 [phase, v1].
+    /// Axes of the Poincaré view, `[x, y]` among t, phase, x1, v1, x2, v2 (default: phase, v1).
     pub poincare_axes: Option<[String; 2]>,
     /// Windows `[x0, x1, y0, y1]` by view (`poincare`, `phase`); absent: the data's bounds.
     #[serde(default)]

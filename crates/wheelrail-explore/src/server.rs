@@ -287,27 +287,27 @@ fn route(state: &State, req: &Request) -> Response {
     }
     // The token exchange: `/?token=…` sets the cookie and redirects to `/`, so the token
     // leaves the address bar, the history and any Referer.
-    if req.method == Method::Get && req.path == "/" {
-        if let Some(t) = req
+    if req.method == Method::Get
+        && req.path == "/"
+        && let Some(t) = req
             .query
             .as_deref()
             .and_then(|q| security::query_value(q, "token"))
-        {
-            if !state.token.matches(t) {
-                return Response::error(403, security::Refusal::Token.message(), None);
-            }
-            let mut r = Response::new(303, "text/plain; charset=utf-8", Vec::new());
-            r.extra.push(("Location", "/".into()));
-            r.extra.push((
-                "Set-Cookie",
-                format!(
-                    "{}={}; HttpOnly; SameSite=Strict; Path=/",
-                    state.cookie_name,
-                    state.token.hex()
-                ),
-            ));
-            return r;
+    {
+        if !state.token.matches(t) {
+            return Response::error(403, security::Refusal::Token.message(), None);
         }
+        let mut r = Response::new(303, "text/plain; charset=utf-8", Vec::new());
+        r.extra.push(("Location", "/".into()));
+        r.extra.push((
+            "Set-Cookie",
+            format!(
+                "{}={}; HttpOnly; SameSite=Strict; Path=/",
+                state.cookie_name,
+                state.token.hex()
+            ),
+        ));
+        return r;
     }
     if let Err(r) = authorised(state, req) {
         return r;

@@ -27,7 +27,7 @@ pub struct SweepRequest {
     /// Model and run settings of every point (the swept parameter's value is replaced).
     #[serde(default)]
     pub settings: Settings,
-    /// The swept parameter [omega].
+    /// The swept parameter (default: omega).
     pub param: Option<String>,
     /// First value.
     pub from: f64,
@@ -35,11 +35,11 @@ pub struct SweepRequest {
     pub to: f64,
     /// Number of values, both ends included.
     pub points: usize,
-    /// `independent`, `up`, `down` or `both`, as `wheelrail sweep --follow` [up].
+    /// `independent`, `up`, `down` or `both`, as `wheelrail sweep --follow` (default: up).
     pub direction: Option<String>,
-    /// Continuation blocks, as `wheelrail sweep --blocks` [8].
+    /// Continuation blocks, as `wheelrail sweep --blocks` (default: 8).
     pub blocks: Option<usize>,
-    /// Section coordinate streamed for the strip [v1].
+    /// Section coordinate streamed for the strip (default: v1).
     pub ordinate: Option<String>,
 }
 

@@ -348,11 +348,10 @@ fn binary_frame_decodes_to_the_json_values() {
     }
     assert!(header["views"]["poincare"]["count"].as_u64().unwrap() > 0);
     assert!(
-        header["views"]["spectrum"]["peaks"]
+        !header["views"]["spectrum"]["peaks"]
             .as_array()
             .unwrap()
-            .len()
-            > 0
+            .is_empty()
     );
 }
 

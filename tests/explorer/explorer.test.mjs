@@ -276,6 +276,29 @@ test('a click on the strip loads the parameter of the pixel and that point\'s st
   assert.equal(s1.frame.params.omega, nearest);
   const chosen = s0.sweep.points.find((p) => p.dir === s1.click.dir && p.index === s1.click.index);
   assert.deepEqual(s1.frame.initial, chosen.final_state, 'the run started from the stored end state');
+  await page.waitForFunction((g) => window.__explorer.orbitGen === g, s1.shown, { timeout: TIMEOUT });
   await shot(page, '5-clicked');
+  noProblems(page);
+});
+
+test('the view of docs/img/explorer.png: a sweep up and down at the default periods, a click at ω = 1.15', { timeout: TIMEOUT }, async (t) => {
+  const page = await open(t);
+  await page.fill('#sw-from', '1.0');
+  await page.fill('#sw-to', '1.3');
+  await page.fill('#sw-points', '61');
+  await page.selectOption('#sw-dir', 'both');
+  await page.click('#sw-start');
+  await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished === 122, null, { timeout: TIMEOUT });
+  const s0 = await state(page);
+  const { x0, x1, left, top, width } = s0.strip;
+  const target = s0.sweep.points.find((p) => p.dir === 'down' && Math.abs(p.value - 1.15) < 1e-9 && p.ys.length);
+  assert.ok(target);
+  const px = Math.round(((target.value - x0) / (x1 - x0)) * width);
+  const py = await page.evaluate((y) => window.__explorer.stripY(y), target.ys[0]);
+  await page.mouse.click(left + px, top + py);
+  const s1 = await nextFrame(page, s0.shown);
+  assert.equal(s1.frame.params.omega, target.value);
+  await page.waitForFunction((g) => window.__explorer.orbitGen === g, s1.shown, { timeout: TIMEOUT });
+  await shot(page, 'explorer-docs');
   noProblems(page);
 });

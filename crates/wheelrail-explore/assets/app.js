@@ -277,10 +277,27 @@ function plotSize(el, aspect) {
   return { width: w, height: Math.round(w * aspect) };
 }
 
-// Tick labels with as many decimals as the tick spacing needs (deep zooms show distinct
-// labels, not 1.583 five times).
+// Decimals that write the tick spacing exactly (0.25 needs 2, 0.1 needs 1).
+function decimals(incr) {
+  let d = Math.max(0, -Math.floor(Math.log10(incr) + 1e-9));
+  while (d < 15 && Math.abs(incr * 10 ** d - Math.round(incr * 10 ** d)) > 1e-6) d++;
+  return d;
+}
+
+// A reference subtracted from an axis's ticks when the window is narrow against its
+// position (a deep zoom): the axis label then reads "phase − 1.5825626" and the ticks the
+// offsets, instead of ten digits that overlap.
+function axisRef(lo, hi) {
+  const mid = (lo + hi) / 2;
+  if (!(hi > lo) || (hi - lo) >= 1e-3 * Math.abs(mid)) return 0;
+  const digits = Math.ceil(-Math.log10(hi - lo)) + 1;
+  return +mid.toFixed(Math.min(15, Math.max(0, digits)));
+}
+
 function ticks(u, vals, axis, space, incr) {
-  const d = Math.max(0, Math.min(15, Math.ceil(-Math.log10(incr) - 1e-9)));
+  const ref = (u._ref && u._ref[axis]) || 0;
+  if (ref) return vals.map((v) => (v == null ? '' : (v - ref).toExponential(1)));
+  const d = decimals(incr);
   return vals.map((v) => (v == null ? '' : Math.abs(v) >= 1e5 ? v.toExponential(3) : v.toFixed(d)));
 }
 
@@ -311,7 +328,13 @@ function zoomTo(id, u) {
   schedule();
 }
 
-function setAxes(u, xlabel, ylabel) { u.axes[0].label = xlabel; u.axes[1].label = ylabel; }
+function setAxes(u, xlabel, ylabel) {
+  const w = u._win;
+  u._ref = [axisRef(w[0], w[1]), axisRef(w[2], w[3])];
+  const name = (label, ref) => (ref ? `${label} − ${ref}` : label);
+  u.axes[0].label = name(xlabel, u._ref[0]);
+  u.axes[1].label = name(ylabel, u._ref[1]);
+}
 
 function makePlots() {
   plots.poincare = scatterPlot('poincare', 'phase', 'x1′', (u) => drawCloud(u, 'poincare'), true);
@@ -537,7 +560,8 @@ function stripEvents(u) {
   });
   u.over.addEventListener('mouseup', (e) => {
     const moved = down && Math.hypot(e.offsetX - down.x, e.offsetY - down.y) > 3;
-    if (!drag && !moved) clickStrip(u, e.offsetX, e.offsetY);
+    // A press without movement is a click, even on the cursor line.
+    if (!moved) clickStrip(u, e.offsetX, e.offsetY);
     drag = false; down = null;
   });
 }

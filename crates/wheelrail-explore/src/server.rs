@@ -193,6 +193,7 @@ impl Explorer {
                 self.state.active.fetch_sub(1, Ordering::SeqCst);
                 let _ = stream.set_write_timeout(Some(READ_TIMEOUT));
                 let _ = Response::error(503, "too many connections", None).write_to(&mut stream);
+                let _ = stream.shutdown(Shutdown::Write);
                 continue;
             }
             let state = Arc::clone(&self.state);

@@ -382,3 +382,51 @@ fn orbit_panel_uses_the_one_rule() {
     }
     assert!(v["lambda1"].as_f64().is_some() && v["lambda1_bound"].as_f64().is_some());
 }
+
+#[test]
+fn connections_beyond_the_cap_get_503() {
+    let s = server();
+    // MAX_CONNECTIONS idle connections hold every slot (each waits for its request).
+    let idle: Vec<TcpStream> = (0..wheelrail_explore::server::MAX_CONNECTIONS)
+        .map(|_| TcpStream::connect(s.addr).unwrap())
+        .collect();
+    // The next connection is accepted after them and answered 503 at once, before it
+    // sends anything (so no unread request makes the close a reset).
+    let mut c = TcpStream::connect(s.addr).unwrap();
+    c.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+    let mut out = Vec::new();
+    c.read_to_end(&mut out).unwrap();
+    assert!(
+        out.starts_with(b"HTTP/1.1 503 "),
+        "{}",
+        String::from_utf8_lossy(&out)
+    );
+    drop(idle);
+    let mut status = 0;
+    for _ in 0..100 {
+        status = request("GET", "/api/config", &auth(), "").0;
+        if status == 200 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert_eq!(
+        status, 200,
+        "the slots come back when the connections close"
+    );
+}
+
+#[test]
+fn idle_exit_stops_the_server() {
+    let explorer = Explorer::bind(Options {
+        base: RunSpec::default(),
+        preset: "paper".into(),
+        model_args: vec![],
+        port: 0,
+        idle_exit: Some(Duration::from_millis(300)),
+    })
+    .unwrap();
+    let done = std::thread::spawn(move || explorer.serve());
+    // serve() returns by itself once idle; join would hang forever if it did not.
+    done.join().unwrap().unwrap();
+}

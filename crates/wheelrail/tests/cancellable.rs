@@ -33,7 +33,9 @@ fn uncancelled_runs_equal_simulate_bit_for_bit() {
         last_periods: 3,
         dt: s.default_sample_dt(),
     };
-    let out = simulate_cancellable(&s, Some(r), &|| false).unwrap().unwrap();
+    let out = simulate_cancellable(&s, Some(r), &|| false)
+        .unwrap()
+        .unwrap();
     assert_eq!(out, simulate_with_trajectory(&s, r).unwrap());
 }
 

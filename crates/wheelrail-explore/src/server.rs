@@ -372,7 +372,7 @@ fn error(e: ApiError) -> Response {
 const MAX_COUNTERS: usize = 1024;
 
 /// The generation counter of a page's view.
-fn counter(state: &State, page: &str, view: &'static str) -> Arc<AtomicU64> {
+fn counter_of(state: &State, page: &str, view: &'static str) -> Arc<AtomicU64> {
     let mut table = state.generations.lock().unwrap_or_else(|e| e.into_inner());
     if table.len() >= MAX_COUNTERS {
         table.clear();
@@ -390,7 +390,7 @@ fn canceller<'a>(
     view: &'static str,
     generation: u64,
 ) -> (impl Fn() -> bool + 'a, Arc<AtomicU64>, Instant) {
-    let counter = counter(state, page, view);
+    let counter = counter_of(state, page, view);
     counter.fetch_max(generation, Ordering::SeqCst);
     let deadline = Instant::now() + MAX_REQUEST_TIME;
     let newest = Arc::clone(&counter);
@@ -436,6 +436,9 @@ fn run(state: &State, body: &[u8]) -> Response {
     };
     let started = Instant::now();
     let (cancel, counter, deadline) = canceller(state, &req.page, "run", req.generation);
+    // The orbit panel belongs to the run before: a new run makes it stale too, so that its
+    // Lyapunov and Newton work stops and leaves the cores to this run.
+    counter_of(state, &req.page, "orbit").fetch_max(req.generation, Ordering::SeqCst);
     let data = match api::compute_run(&spec, &cancel) {
         Ok(Some(d)) => d,
         Ok(None) => return cancelled(state, &counter, req.generation, deadline),

@@ -187,6 +187,8 @@ function schedule() {
 async function request(push) {
   const gen = ++ex.gen;
   if (controller) controller.abort();
+  // The orbit panel of the run before is stale as well (the server stops it).
+  if (orbitController) orbitController.abort();
   controller = new AbortController();
   ex.busy = true; ex.requests++;
   setStatus('computing…', 'busy');

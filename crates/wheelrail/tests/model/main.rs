@@ -3,6 +3,7 @@
 //! linked against the whole library.)
 
 mod basins;
+mod cancellable;
 mod common;
 mod feasibility;
 mod impacts;

@@ -2,7 +2,7 @@
 //! attractors identified from the runs (and refined by shooting), in parallel, resumable and
 //! shardable like `map`.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::journal::Journal;
 use crate::output::{prepare_dir, write_atomic, write_json};
 use crate::sweep::{progress_bar, worker_pool};
@@ -15,6 +15,7 @@ use wheelrail::analysis::basins::{
 };
 use wheelrail::analysis::map2d::{Axis, LyapunovPlan, LyapunovWhen};
 use wheelrail::analysis::shard::Shard;
+use wheelrail::options::OptionsGiven;
 use wheelrail::stability::stability_map_options;
 use wheelrail_plot::heatmap::{
     CATEGORY_PALETTE, Category, FAILED_COLOR, HeatMap, NOT_SETTLED_COLOR, Overlay,
@@ -81,7 +82,18 @@ pub struct BasinsArgs {
 
 /// The grid's specification from the options, and the preset name.
 pub fn spec_of(args: &BasinsArgs) -> Result<(BasinSpec, String)> {
-    let resolved = resolve(&args.model, &args.run)?;
+    let along = args
+        .along
+        .as_deref()
+        .map(Axis::parse)
+        .transpose()
+        .context("--along")?;
+    let given = OptionsGiven {
+        swept: along.as_ref().map(|a| a.param),
+        along: along.as_ref().map(|a| (a.from, a.to, a.points)),
+        ..OptionsGiven::default()
+    };
+    let resolved = resolve_with(&args.model, &args.run, given)?;
     let x = StateAxis::parse(&args.x, &STATE_NAMES).context("--x")?;
     let y = StateAxis::parse(&args.y, &STATE_NAMES).context("--y")?;
     let when = match args.lyapunov.as_deref() {

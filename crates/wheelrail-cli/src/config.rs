@@ -13,8 +13,10 @@
 use crate::output::warn;
 use anyhow::{Context, Result, anyhow, bail};
 use serde::Deserialize;
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 use wheelrail::model::{self, PhysicalInputs, SpeedMapping};
+use wheelrail::options::{self, OptionsGiven, SectionKind};
 use wheelrail::run::{RunSpec, SettleOptions};
 use wheelrail::section::{PlaneDirection, SectionSpec};
 use wheelrail::{ContactLaw, Method, Param, Tolerances, WheelRailParams};
@@ -246,6 +248,37 @@ pub struct ConfigFile {
     /// The recorded run a `run.json` file gives back (not a TOML key).
     #[serde(skip)]
     recorded: Option<RunSpec>,
+    /// The command options a `run.json` recorded (not a TOML key).
+    #[serde(skip)]
+    recorded_options: Option<RecordedOptions>,
+    /// Whether the recorded run's parameters came from a `[physical]` table.
+    #[serde(skip)]
+    recorded_from_physical: bool,
+}
+
+/// The options of `simulate` that its run.json records (`options`), so that a run fed
+/// back with `--config run.json` keeps them.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedOptions {
+    /// `--plot`.
+    #[serde(default)]
+    pub plot: bool,
+    /// `--poincare-x`.
+    pub poincare_x: Option<String>,
+    /// `--poincare-y`.
+    pub poincare_y: Option<String>,
+    /// `--lyapunov`.
+    #[serde(default)]
+    pub lyapunov: bool,
+    /// `--lyapunov-d0`.
+    pub lyapunov_d0: Option<f64>,
+    /// `--lyapunov-spectrum`.
+    #[serde(default)]
+    pub lyapunov_spectrum: bool,
+    /// `--zero-one`.
+    #[serde(default)]
+    pub zero_one: bool,
 }
 
 /// The part of a `run.json` that the configuration loader reads back.
@@ -253,6 +286,66 @@ pub struct ConfigFile {
 struct RunRecord {
     spec: RunSpec,
     preset: Option<String>,
+    #[serde(default)]
+    from_physical_inputs: bool,
+    options: Option<RecordedOptions>,
+}
+
+/// The top-level keys of the run.json of `simulate`: any other key is refused (a typo, or
+/// a record of another program).
+pub const RECORD_KEYS: [&str; 27] = [
+    "tool",
+    "version",
+    "command",
+    "preset",
+    "from_physical_inputs",
+    "spec",
+    "forcing_period",
+    "record_start",
+    "transient_used",
+    "stats",
+    "impacts_recorded",
+    "section_points",
+    "contact_fraction",
+    "periodicity",
+    "q",
+    "final_time",
+    "final_state",
+    "final_mode",
+    "elapsed_s",
+    "sample_dt",
+    "spectrum",
+    "lyapunov",
+    "lyapunov_spectrum",
+    "zero_one",
+    "motion_class",
+    "options",
+    "files",
+];
+
+/// Parses `major.minor.patch` (a pre-release or build suffix ignored).
+fn version_triple(text: &str) -> Option<(u64, u64, u64)> {
+    let core = text.split(['-', '+']).next()?;
+    let mut parts = core.split('.').map(|p| p.parse::<u64>().ok());
+    let triple = (parts.next()??, parts.next()??, parts.next()??);
+    parts.next().is_none().then_some(triple)
+}
+
+/// The rule for the version of a record read back: this program reads records of its own
+/// version and older ones; a newer one may hold keys or meanings it does not know, so it is
+/// refused, as is a version that is not `major.minor.patch`.
+pub fn check_record_version(version: &str) -> Result<()> {
+    let ours = env!("CARGO_PKG_VERSION");
+    let (Some(theirs), Some(mine)) = (version_triple(version), version_triple(ours)) else {
+        bail!("its version `{version}` is not of the form major.minor.patch");
+    };
+    if theirs > mine {
+        bail!(
+            "it was written by wheelrail {version}, newer than this program ({ours}); read \
+             it with that version"
+        );
+    }
+    Ok(())
 }
 
 impl ConfigFile {
@@ -293,6 +386,30 @@ impl ConfigFile {
                 "it records a `{command}` run; only the run.json of `simulate` can be read back"
             )));
         }
+        if let Some(map) = value.as_object() {
+            let unknown: Vec<&str> = map
+                .keys()
+                .map(String::as_str)
+                .filter(|k| !RECORD_KEYS.contains(k))
+                .collect();
+            if !unknown.is_empty() {
+                bail!(invalid(&format!(
+                    "unknown key{} {}; a run.json of `simulate` has: {}",
+                    if unknown.len() > 1 { "s" } else { "" },
+                    unknown
+                        .iter()
+                        .map(|k| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    RECORD_KEYS.join(", ")
+                )));
+            }
+        }
+        match &value["version"] {
+            Value::String(v) => check_record_version(v).map_err(|e| invalid(&e))?,
+            Value::Null => bail!(invalid(&"it has no `version`")),
+            other => bail!(invalid(&format!("its `version` is {other}, not a string"))),
+        }
         // JSON has no infinity: serde writes h_max = ∞ (no step-size limit) as null.
         let h_max = value.pointer_mut("/spec/solver/h_max");
         let unlimited = h_max.as_ref().is_some_and(|v| v.is_null());
@@ -308,6 +425,8 @@ impl ConfigFile {
             preset: record.preset,
             dt: record.spec.sample_dt,
             recorded: Some(record.spec),
+            recorded_options: record.options,
+            recorded_from_physical: record.from_physical_inputs,
             ..ConfigFile::default()
         })
     }
@@ -315,6 +434,11 @@ impl ConfigFile {
     /// The time-series step, if set.
     pub fn dt(&self) -> Option<f64> {
         self.dt
+    }
+
+    /// The command options recorded in a `run.json`, if the file is one.
+    pub fn recorded_options(&self) -> Option<&RecordedOptions> {
+        self.recorded_options.as_ref()
     }
 
     /// Warns about keys that the other keys make irrelevant.
@@ -398,7 +522,7 @@ fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailPara
         (Some(spec), None) => spec.params,
         _ => model::preset(&preset)?,
     };
-    let mut from_physical = false;
+    let mut from_physical = file.recorded_from_physical && model.preset.is_none();
     if let Some(phys) = &file.physical {
         let d = phys.derive()?;
         let (omega, tau) = (params.omega, params.tau);
@@ -407,40 +531,20 @@ fn resolve_params(model: &ModelArgs, file: &ConfigFile) -> Result<(WheelRailPara
         params.tau = tau;
         from_physical = true;
     }
-    let mut restitution_set = false;
     if let Some(table) = &file.params {
         for (p, v) in table.entries() {
             if let Some(v) = v {
                 params.set(p, v)?;
-                restitution_set |= p == Param::Restitution;
             }
         }
     }
     for s in &model.set {
         let (p, v) = parse_assignment(s)?;
         params.set(p, v)?;
-        restitution_set |= p == Param::Restitution;
-    }
-    let contact = model.contact.as_deref().or(file.contact.as_deref());
-    if restitution_set && contact != Some("rigid") {
-        warn(
-            "`restitution` applies only to the rigid contact law (`--contact rigid`); the \
-             contact law is not rigid, so it has no effect",
-        );
     }
     let speed = model.speed.or(file.speed);
     let speed_map = model.speed_map.clone().or_else(|| file.speed_map.clone());
-    if speed.is_none() && speed_map.is_some() {
-        warn("`--speed-map` applies only with `--speed`; it is ignored");
-    }
     if let Some(v) = speed {
-        if model
-            .set
-            .iter()
-            .any(|s| s.trim_start().starts_with("omega"))
-        {
-            bail!("give either `--speed` or `--set omega=…`, not both");
-        }
         let map = SpeedMapping::parse(speed_map.as_deref().unwrap_or("empirical"))?;
         let phys = file.physical.unwrap_or_default();
         params.omega = map.omega_from_speed(v, phys.m1, phys.k1)?;
@@ -462,20 +566,6 @@ fn resolve_section(
         .as_deref()
         .or(file.section.as_deref())
         .unwrap_or(base.name());
-    let options = [
-        ("--plane-normal", run.plane_normal.is_some(), "plane"),
-        ("--plane-offset", run.plane_offset.is_some(), "plane"),
-        ("--plane-direction", run.plane_direction.is_some(), "plane"),
-        ("--strobe-phase", run.strobe_phase.is_some(), "strobe"),
-    ];
-    for (option, given, needs) in options {
-        if given && kind != needs {
-            bail!(
-                "`{option}` applies only to `--section {needs}`, but the section is `{kind}`: \
-                 drop it, or add `--section {needs}`"
-            );
-        }
-    }
     Ok(match kind {
         "impact" => SectionSpec::Impact,
         "strobe" => {
@@ -534,10 +624,92 @@ fn resolve_section(
 /// in the file replaces the value of the starting specification (the defaults, or the
 /// recorded run of a `run.json`).
 pub fn resolve(model: &ModelArgs, run: &RunArgs) -> Result<Resolved> {
+    resolve_with(model, run, OptionsGiven::default())
+}
+
+/// The section kind named by the options (or recorded), if it is a known one.
+fn section_kind(run: &RunArgs, file: &ConfigFile) -> Option<SectionKind> {
+    let recorded = file.recorded.as_ref().map(|r| r.section.name());
+    match run
+        .section
+        .as_deref()
+        .or(file.section.as_deref())
+        .or(recorded)
+        .unwrap_or("impact")
+    {
+        "impact" => Some(SectionKind::Impact),
+        "strobe" => Some(SectionKind::Strobe),
+        "plane" => Some(SectionKind::Plane),
+        _ => None,
+    }
+}
+
+/// The parameters set one by one: the `[params]` table and `--set` (unparsable ones are
+/// left to the resolution, which names them).
+fn set_params(model: &ModelArgs, file: &ConfigFile) -> Vec<Param> {
+    let mut set: Vec<Param> = file
+        .params
+        .as_ref()
+        .map(|t| {
+            t.entries()
+                .into_iter()
+                .filter_map(|(p, v)| v.map(|_| p))
+                .collect()
+        })
+        .unwrap_or_default();
+    set.extend(
+        model
+            .set
+            .iter()
+            .filter_map(|s| parse_assignment(s).ok().map(|(p, _)| p)),
+    );
+    set
+}
+
+/// Judges the combination of options by the library's one rule
+/// ([`wheelrail::options::check`]), with what the model and run options give added to
+/// `extra` (the command's own options); prints the warnings.
+pub fn check_options(
+    model: &ModelArgs,
+    run: &RunArgs,
+    file: &ConfigFile,
+    mut extra: OptionsGiven,
+) -> Result<()> {
+    extra.section = section_kind(run, file);
+    extra.strobe_phase = run.strobe_phase.is_some();
+    extra.plane_normal = run.plane_normal.is_some();
+    extra.plane_offset = run.plane_offset.is_some();
+    extra.plane_direction = run.plane_direction.is_some();
+    let law = model.contact.as_deref().or(file.contact.as_deref());
+    extra.contact = match law {
+        Some(name) => ContactLaw::parse(name).ok(),
+        None => file.recorded.as_ref().map(|r| r.contact),
+    };
+    extra.set.extend(set_params(model, file));
+    extra.speed = model.speed.or(file.speed).is_some();
+    extra.speed_map = model.speed_map.is_some() || file.speed_map.is_some();
+    if extra.record.is_none() {
+        extra.record = Some(
+            run.record
+                .or(file.record)
+                .or(file.recorded.as_ref().map(|r| r.record_periods))
+                .unwrap_or(RunSpec::default().record_periods),
+        );
+    }
+    for w in options::check(&extra)? {
+        warn(w);
+    }
+    Ok(())
+}
+
+/// [`resolve`], with the command's own options in `extra` judged together with the model
+/// and run options by [`check_options`].
+pub fn resolve_with(model: &ModelArgs, run: &RunArgs, extra: OptionsGiven) -> Result<Resolved> {
     let file = match &model.config {
         Some(path) => ConfigFile::read(path)?,
         None => ConfigFile::default(),
     };
+    check_options(model, run, &file, extra)?;
     let mut spec = file.recorded.unwrap_or_default();
     let (params, preset, from_physical) = resolve_params(model, &file)?;
     spec.params = params;

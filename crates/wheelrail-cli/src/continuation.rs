@@ -2,7 +2,7 @@
 //! with its bifurcation points located, optional branch switching at period doublings and
 //! two-parameter curves of the located points.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::orbit::{OrbitArgs, describe_multiplier, start_orbit};
 use crate::output::{prepare_dir, write_atomic, write_json, write_row};
 use anyhow::{Context, Result, bail};
@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::model::WheelRail;
+use wheelrail::options::OptionsGiven;
 use wheelrail::stability::{
     Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchSpec, ContinuationOptions,
     CurveKind, CurveSpec, Direction, continue_bifurcation, continue_orbit,
@@ -231,7 +232,12 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
 /// Runs the command.
 pub fn run(args: &ContinueArgs) -> Result<()> {
     let param = Param::parse(&args.param)?;
-    let mut resolved = resolve(&args.model, &args.run)?;
+    let given = OptionsGiven {
+        swept: Some(param),
+        second: args.second.as_deref().map(Param::parse).transpose()?,
+        ..OptionsGiven::default()
+    };
+    let mut resolved = resolve_with(&args.model, &args.run, given)?;
     resolved.spec.params.set(param, args.from)?;
     let opts = args.options()?;
     let map = args.orbit.map_options()?;

@@ -1,6 +1,6 @@
 //! `wheelrail irregularity`: a weld-joint profile (Eq 1) as CSV.
 
-use crate::output::{prepare_dir, write_csv};
+use crate::output::{prepare_dir, write_csv_or_stdout};
 use anyhow::{Result, bail};
 use std::path::PathBuf;
 use wheelrail::model::{JointProfile, JointShape};
@@ -32,7 +32,7 @@ pub struct IrregularityArgs {
     /// Vehicle speed in km/h: adds the time column t_s at which the wheel passes each point.
     #[arg(long, value_name = "KMH")]
     pub speed: Option<f64>,
-    /// Output CSV file.
+    /// Output CSV file, or `-` for standard output.
     #[arg(long, default_value = "out/irregularity.csv")]
     pub out: PathBuf,
 }
@@ -60,8 +60,12 @@ pub fn run(args: &IrregularityArgs) -> Result<()> {
     if let Some(v) = args.speed {
         wheelrail::error::check_positive("speed", v)?;
     }
+    let to_stdout = args.out.as_os_str() == "-";
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         prepare_dir(dir)?;
+    }
+    if !to_stdout {
+        crate::output::check_replaceable(&args.out)?;
     }
     let n = args.points;
     let rows = (0..n).map(|i| {
@@ -77,7 +81,10 @@ pub fn run(args: &IrregularityArgs) -> Result<()> {
     } else {
         "s_m,elevation_mm"
     };
-    write_csv(&args.out, header, rows)?;
+    write_csv_or_stdout(&args.out, header, rows)?;
+    if to_stdout {
+        return Ok(());
+    }
     println!(
         "wrote {} ({} points, {} joint, δ1 = {} mm, δ2 = {} mm, λ = {} m, L = {} m)",
         args.out.display(),

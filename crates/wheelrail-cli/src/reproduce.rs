@@ -3,7 +3,7 @@
 //! run. This module only parses the options, journals the sweeps (so `--resume` works),
 //! and draws.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::figures::{
     CaseData, Column, Style, UpDownDiagram, branch_q, case_panel, column_of_three, plot_branches,
     up_down_bifurcation, write_hysteresis, zoom_window,
@@ -19,6 +19,7 @@ use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::analysis::sweep::{PointResult, SweepSpec};
 use wheelrail::model::{PhysicalInputs, SpeedMapping};
+use wheelrail::options::OptionsGiven;
 use wheelrail::study::gather::{CaseRun, planned_runs};
 use wheelrail::study::{
     ModelSetup, Rules, StudyError, StudyHooks, StudyOptions, StudyOutcome, StudySettings, run_study,
@@ -78,7 +79,11 @@ fn model_setup(args: &ReproduceArgs) -> Result<ModelSetup> {
         atol: args.atol,
         ..RunArgs::default()
     };
-    let spec = resolve(&model, &run)?.spec;
+    let given = OptionsGiven {
+        study: true,
+        ..OptionsGiven::default()
+    };
+    let spec = resolve_with(&model, &run, given)?.spec;
     Ok(ModelSetup {
         params: spec.params,
         contact: spec.contact,

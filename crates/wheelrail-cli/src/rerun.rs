@@ -21,30 +21,31 @@ pub struct RerunArgs {
     /// Output folder [default: `rerun` beside the run.json].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Compare the new files with the recorded ones, byte for byte (and the results in
-    /// run.json), and fail when any differs.
+    /// Compare the new files with the recorded ones, byte for byte, and every field of
+    /// run.json but the timing, and fail when any differs.
     #[arg(long)]
     pub check: bool,
 }
 
-/// The fields of run.json that are results of the computation (not timings).
-const RESULT_FIELDS: [&str; 15] = [
-    "spec",
-    "forcing_period",
-    "record_start",
-    "stats",
-    "impacts_recorded",
-    "section_points",
-    "contact_fraction",
-    "periodicity",
-    "final_time",
-    "final_state",
-    "spectrum",
-    "lyapunov",
-    "lyapunov_spectrum",
-    "zero_one",
-    "motion_class",
-];
+/// The fields of run.json that are not results of the computation: the wall-clock time.
+/// Every other field, present in either record, is compared.
+const TIMING_FIELDS: [&str; 1] = ["elapsed_s"];
+
+/// The top-level fields of run.json that differ between two records (a field missing from
+/// one of them differs), in the order of the recorded file, then the new one, timings left
+/// out.
+pub fn differing_fields(recorded: &Value, new: &Value) -> Vec<String> {
+    let empty = serde_json::Map::new();
+    let old = recorded.as_object().unwrap_or(&empty);
+    let new = new.as_object().unwrap_or(&empty);
+    let mut keys: Vec<&String> = old.keys().collect();
+    keys.extend(new.keys().filter(|k| !old.contains_key(*k)));
+    keys.into_iter()
+        .filter(|k| !TIMING_FIELDS.contains(&k.as_str()))
+        .filter(|k| old.get(*k) != new.get(*k))
+        .map(|k| k.to_string())
+        .collect()
+}
 
 fn read_json(path: &Path) -> Result<Value> {
     let text = std::fs::read_to_string(path)
@@ -127,11 +128,8 @@ pub fn run(args: &RerunArgs) -> Result<()> {
         }
     }
     let new_record = read_json(&out.join("run.json"))?;
-    for key in RESULT_FIELDS {
-        if record[key] != new_record[key] {
-            differ.push(format!("run.json `{key}`"));
-        }
-    }
+    let fields = differing_fields(&record, &new_record);
+    differ.extend(fields.iter().map(|key| format!("run.json `{key}`")));
     if !differ.is_empty() {
         bail!(
             "the rerun in `{}` differs from the recorded run in: {}",
@@ -140,8 +138,10 @@ pub fn run(args: &RerunArgs) -> Result<()> {
         );
     }
     println!(
-        "rerun identical to the record, bit for bit: {} and the results in run.json",
-        same.join(", ")
+        "rerun identical to the record, bit for bit: {} and every field of run.json but the \
+         timing ({})",
+        same.join(", "),
+        TIMING_FIELDS.join(", ")
     );
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `wheelrail simulate`: one trajectory, its sections, time series and summary.
 
-use crate::config::{ModelArgs, Resolved, RunArgs, resolve};
-use crate::output::{prepare_dir, warn, write_csv, write_json};
+use crate::config::{ModelArgs, Resolved, RunArgs, resolve_with};
+use crate::output::{prepare_dir, write_csv, write_json};
 use anyhow::{Context, Result, bail};
 use serde_json::json;
 use std::path::PathBuf;
@@ -11,6 +11,7 @@ use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
 use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
+use wheelrail::options::OptionsGiven;
 use wheelrail::run::MAX_SAMPLES;
 use wheelrail::run::{RunOutput, simulate};
 use wheelrail::section::SectionPoint;
@@ -144,9 +145,88 @@ fn section_rows(points: &[SectionPoint<4>]) -> impl Iterator<Item = [f64; 6]> + 
     points.iter().map(SectionPoint::row)
 }
 
+/// The options of `args` with those a run record (`--config run.json`) recorded and the
+/// command line did not give, and the names of the options so kept. A flag recorded on
+/// stays on; a recorded value is used unless the command line gives one (for the Poincaré
+/// axes: unless it gives another than the default).
+pub fn keep_recorded(
+    args: &SimulateArgs,
+    recorded: &crate::config::RecordedOptions,
+) -> (SimulateArgs, Vec<&'static str>) {
+    let mut a = args.clone();
+    let mut kept = Vec::new();
+    for (on, given, name) in [
+        (recorded.plot, &mut a.plot, "--plot"),
+        (recorded.lyapunov, &mut a.lyapunov, "--lyapunov"),
+        (
+            recorded.lyapunov_spectrum,
+            &mut a.lyapunov_spectrum,
+            "--lyapunov-spectrum",
+        ),
+        (recorded.zero_one, &mut a.zero_one, "--zero-one"),
+    ] {
+        if on && !*given {
+            *given = true;
+            kept.push(name);
+        }
+    }
+    if a.lyapunov_d0.is_none() && recorded.lyapunov_d0.is_some() {
+        a.lyapunov_d0 = recorded.lyapunov_d0;
+        kept.push("--lyapunov-d0");
+    }
+    for (value, default, slot, name) in [
+        (
+            &recorded.poincare_x,
+            "phase",
+            &mut a.poincare_x,
+            "--poincare-x",
+        ),
+        (
+            &recorded.poincare_y,
+            "v1",
+            &mut a.poincare_y,
+            "--poincare-y",
+        ),
+    ] {
+        if let Some(v) = value.as_ref().filter(|v| v.as_str() != default) {
+            if slot == default {
+                *slot = v.clone();
+                kept.push(name);
+            }
+        }
+    }
+    (a, kept)
+}
+
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let mut resolved = resolve(&args.model, &args.run)?;
+    let recorded = match &args.model.config {
+        Some(path) if path.extension().is_some_and(|e| e == "json") => {
+            crate::config::ConfigFile::read(path)?
+                .recorded_options()
+                .cloned()
+        }
+        _ => None,
+    };
+    let merged;
+    let args = match &recorded {
+        Some(recorded) => {
+            let (with_recorded, kept) = keep_recorded(args, recorded);
+            if !kept.is_empty() {
+                eprintln!("note: the run record keeps its options {}", kept.join(", "));
+            }
+            merged = with_recorded;
+            &merged
+        }
+        None => args,
+    };
+    let given = OptionsGiven {
+        zero_one: args.zero_one,
+        lyapunov: Some(args.lyapunov),
+        lyapunov_d0: args.lyapunov_d0,
+        ..OptionsGiven::default()
+    };
+    let mut resolved = resolve_with(&args.model, &args.run, given)?;
     let given_dt = args.dt.or(resolved.file.dt());
     let dt = given_dt.unwrap_or(resolved.spec.default_sample_dt());
     let samples = resolved.spec.sample_count(dt);
@@ -161,9 +241,6 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     resolved.spec.sample_dt = Some(dt);
     resolved.spec.validate()?;
-    if args.lyapunov_d0.is_some() && !args.lyapunov {
-        warn("`--lyapunov-d0` applies only with `--lyapunov`; it is ignored");
-    }
     let px = crate::sweep::ordinate_index(&args.poincare_x)?;
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;

@@ -5,7 +5,7 @@
 //! atomically. `--resume` reads the journal, checks that it was made with the same
 //! specification, and computes only the missing points.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::journal::Journal;
 use crate::output::{prepare_dir, warn, write_atomic, write_json, write_row};
 use anyhow::{Result, anyhow, bail};
@@ -19,6 +19,7 @@ use wheelrail::analysis::settling::{NEAR_MISS_FACTOR, SettlingEvidence};
 use wheelrail::analysis::shard::Shard;
 use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, run_sweep_shard};
 use wheelrail::error::format_number as num;
+use wheelrail::options::OptionsGiven;
 
 /// Options of `wheelrail sweep`.
 #[derive(Debug, Clone, clap::Args)]
@@ -46,8 +47,9 @@ pub struct SweepArgs {
     pub follow: Option<String>,
     /// Continuation blocks run in parallel, each started from the initial state; 1 gives a
     /// pure continuation. The result depends on this number, never on --threads.
-    #[arg(long, default_value_t = 8, value_parser = crate::config::parse_whole::<usize>)]
-    pub blocks: usize,
+    /// [default: 8]; at most --points.
+    #[arg(long, value_parser = crate::config::parse_whole::<usize>)]
+    pub blocks: Option<usize>,
     /// Section coordinate shown on the diagram: v1 (impact velocity x1', the default), x1,
     /// x2, v2, phase or t.
     #[arg(long, default_value = "v1")]
@@ -110,9 +112,17 @@ pub struct Plan {
 
 /// Builds the sweep specification(s) from the options.
 pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
-    let resolved = resolve(&args.model, &args.run)?;
     let param = Param::parse(&args.param)?;
     let points = args.points;
+    let given = OptionsGiven {
+        swept: Some(param),
+        zero_one: args.zero_one,
+        points: Some(points),
+        blocks: args.blocks,
+        ..OptionsGiven::default()
+    };
+    let resolved = resolve_with(&args.model, &args.run, given)?;
+    let blocks = args.blocks.unwrap_or(DEFAULT_BLOCKS);
     ordinate_index(&args.ordinate)?;
     let (lo, hi) = (args.from.min(args.to), args.from.max(args.to));
     let make = |from: f64, to: f64, mode: SweepMode| SweepSpec {
@@ -122,7 +132,7 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
         to,
         points,
         mode,
-        blocks: args.blocks,
+        blocks,
         analyses: wheelrail::analysis::sweep::PointAnalyses {
             lyapunov_spectrum: args.lyapunov_spectrum,
             zero_one: args.zero_one,
@@ -410,6 +420,9 @@ pub fn run_record(
     })
 }
 
+/// Continuation blocks of a sweep when `--blocks` is not given.
+pub const DEFAULT_BLOCKS: usize = 8;
+
 /// The most worker threads (each has its own stack).
 const MAX_THREADS: usize = 1024;
 
@@ -489,7 +502,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             .as_deref()
             .map_or("independent runs".to_string(), |f| format!(
                 "continuation {f}, {} blocks",
-                args.blocks
+                args.blocks.unwrap_or(DEFAULT_BLOCKS)
             )),
         threads,
         args.out.display()

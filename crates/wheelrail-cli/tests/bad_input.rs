@@ -283,7 +283,7 @@ fn options_of_another_section_are_refused_or_warned() {
         a.extend(args);
         let err = fails(&a);
         assert!(
-            err.contains(&format!("`{option}` applies only")),
+            err.contains(&format!("(`{option}`) applies only")),
             "{a:?}: {err}"
         );
     }
@@ -324,8 +324,8 @@ fn options_of_another_section_are_refused_or_warned() {
     ]);
     for needle in [
         "`restitution` applies only",
-        "`--lyapunov-d0` applies only",
-        "`--speed-map` applies only",
+        "(`--lyapunov-d0`) applies only",
+        "(`--speed-map`) applies only",
     ] {
         assert!(err.contains(needle), "`{needle}` not in {err}");
     }

@@ -39,6 +39,7 @@ pub mod analysis;
 pub mod error;
 pub mod integrate;
 pub mod model;
+pub mod options;
 pub mod reference;
 pub mod run;
 pub mod section;

@@ -67,6 +67,9 @@ fn correlation(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
+/// The fewest samples the test accepts: with fewer, its correlation K is noise.
+pub const MIN_SAMPLES: usize = 100;
+
 /// The 0-1 test on the series `phi`.
 ///
 /// ```
@@ -78,7 +81,7 @@ fn correlation(x: &[f64], y: &[f64]) -> f64 {
 /// ```
 pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOne, ParamError> {
     let len = phi.len();
-    if len < 100 {
+    if len < MIN_SAMPLES {
         return Err(ParamError::new(
             "samples",
             len as f64,

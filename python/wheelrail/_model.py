@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Dict, Mapping, Optional
+
+import numpy as np
 
 from . import _wheelrail as _native
 
@@ -182,6 +185,9 @@ class Model:
             params = dict(params, omega=omega_from_speed(speed, speed_map))
         values.update(params)
         self._init(values, contact, preset)
+        # The library's rule for combinations (`restitution` with a law other than rigid).
+        for message in _native.check_options({"set": list(params), "contact": contact}):
+            warnings.warn(message, stacklevel=2)
 
     def _init(self, values: Mapping[str, float], contact: str, preset: str) -> None:
         if contact not in contact_laws():
@@ -193,12 +199,14 @@ class Model:
         for name, value in values.items():
             if name not in checked:
                 _native.check_param(name, 0.0)  # raises the library's unknown-name error
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
+            # A string or a bool is not coerced: `Model(omega="1.1")` is a mistake.
+            if isinstance(value, (bool, np.bool_)) or not isinstance(
+                value, (int, float, np.integer, np.floating)
+            ):
                 raise ValueError(
-                    f"parameter `{name}` must be a number, got {value!r}"
-                ) from None
+                    f"parameter `{name}` must be a number (int or float), got {value!r}"
+                )
+            value = float(value)
             _native.check_param(name, value)
             checked[name] = value
         object.__setattr__(self, "_params", checked)

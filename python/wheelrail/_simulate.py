@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any, Dict, Optional, Sequence, Union
 
@@ -49,6 +50,14 @@ RUN_DEFAULTS: Dict[str, Any] = dict(_native.run_defaults())
 #: The integration methods, in the library's order.
 METHODS: tuple = tuple(_native.method_names())
 _D = RUN_DEFAULTS
+
+
+def check_options(**given: Any) -> None:
+    """Judges a combination of options by the library's one rule
+    (``wheelrail::options::check``, the CLI's): raises ``ValueError`` with its message, or
+    emits its warnings. A key left out, or ``None``, is an option not given."""
+    for message in _native.check_options(given):
+        warnings.warn(message, stacklevel=3)
 
 
 def _model(model: ModelLike) -> Model:
@@ -256,8 +265,8 @@ def run_spec(
     section: str,
     strobe_phase: Optional[float],
     plane_normal: Optional[Sequence[float]],
-    plane_offset: float,
-    plane_direction: str,
+    plane_offset: Optional[float],
+    plane_direction: Optional[str],
     periodicity_tol: float,
     n_max: int,
     dt: Optional[float],
@@ -279,8 +288,12 @@ def run_spec(
     for name, value in (("transient", transient), ("record", record), ("max_steps", max_steps),
                         ("interior_samples", interior_samples), ("n_max", n_max),
                         ("settle_min", settle_min), ("settle_window", settle_window)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-            raise ValueError(f"invalid value {value!r} for `{name}`: must be an integer >= 0")
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            hint = (" (a float such as 1e8 is not one: write 10**8)"
+                    if isinstance(value, float) else "")
+            raise ValueError(f"invalid value {value!r} for `{name}`: must be an int{hint}")
+        if value < 0:
+            raise ValueError(f"invalid value {value!r} for `{name}`: must be >= 0")
     return {
         "params": model.params,
         "contact": model.contact,
@@ -295,7 +308,7 @@ def run_spec(
         "section": section,
         "strobe_phase": None if strobe_phase is None else float(strobe_phase),
         "plane_normal": normal,
-        "plane_offset": float(plane_offset),
+        "plane_offset": None if plane_offset is None else float(plane_offset),
         "plane_direction": plane_direction,
         "periodicity_tol": float(periodicity_tol),
         "n_max": int(n_max),
@@ -320,8 +333,8 @@ def simulate(
     section: str = _D["section"],
     strobe_phase: Optional[float] = None,
     plane_normal: Optional[Sequence[float]] = None,
-    plane_offset: float = 0.0,
-    plane_direction: str = "rising",
+    plane_offset: Optional[float] = None,
+    plane_direction: Optional[str] = None,
     periodicity_tol: float = _D["periodicity_tol"],
     n_max: int = _D["n_max"],
     dt: Optional[float] = None,
@@ -329,7 +342,7 @@ def simulate(
     settle_min: int = _D["settle_min"],
     settle_window: int = _D["settle_window"],
     lyapunov: bool = False,
-    lyapunov_d0: float = 1e-6,
+    lyapunov_d0: Optional[float] = None,
 ) -> Simulation:
     """Integrates one trajectory of ``model`` (a :class:`Model`, a preset name, or the
     ``paper`` preset when ``None``) and analyses it, exactly as ``wheelrail simulate`` does
@@ -374,6 +387,12 @@ def simulate(
     ValueError: invalid value 0 for `rtol`: must lie in [1e-15, 1): below 1e-15 the error estimate is rounding noise
     """
     m = _model(model)
+    check_options(section=section, strobe_phase=strobe_phase, plane_normal=plane_normal,
+                  plane_offset=plane_offset, plane_direction=plane_direction,
+                  contact=m.contact, record=record, lyapunov=bool(lyapunov),
+                  lyapunov_d0=lyapunov_d0)
+    if lyapunov_d0 is None:
+        lyapunov_d0 = 1e-6
     options = dict(
         transient=transient,
         record=record,

@@ -13,7 +13,7 @@ import numpy as np
 from . import _wheelrail as _native
 from ._model import PARAMETERS, Model
 from ._simulate import RUN_DEFAULTS as _D
-from ._simulate import ModelLike, _model, run_spec
+from ._simulate import ModelLike, _model, check_options, run_spec
 from ._table import Table
 
 __all__ = [
@@ -788,6 +788,8 @@ def continuation(
     sec = None
     if second is not None:
         _param(second)
+    check_options(swept=param, second=second)
+    if second is not None:
         a, b = second_range  # type: ignore[misc]
         sec = (second, float(a), float(b))
     spec = _spec(m, transient, record, initial, rtol, atol, method, max_steps,

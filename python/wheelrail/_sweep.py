@@ -9,7 +9,7 @@ import numpy as np
 from . import _wheelrail as _native
 from ._model import PARAMETERS
 from ._simulate import RUN_DEFAULTS as _D
-from ._simulate import SECTION_COLUMNS, ModelLike, Motion, _model, run_spec
+from ._simulate import SECTION_COLUMNS, ModelLike, Motion, _model, check_options, run_spec
 from ._table import Table
 
 __all__ = ["sweep", "Sweep", "SweepPair", "POINT_COLUMNS", "SUMMARY_COLUMNS"]
@@ -183,7 +183,7 @@ def sweep(
     model: ModelLike = None,
     *,
     follow: Optional[str] = None,
-    blocks: int = 8,
+    blocks: Optional[int] = None,
     threads: Optional[int] = None,
     ordinate: str = "v1",
     transient: int = _D["transient"],
@@ -197,8 +197,8 @@ def sweep(
     section: str = _D["section"],
     strobe_phase: Optional[float] = None,
     plane_normal: Optional[Sequence[float]] = None,
-    plane_offset: float = 0.0,
-    plane_direction: str = "rising",
+    plane_offset: Optional[float] = None,
+    plane_direction: Optional[str] = None,
     periodicity_tol: float = _D["periodicity_tol"],
     n_max: int = _D["n_max"],
     settle: bool = _D["settle"],
@@ -242,6 +242,11 @@ def sweep(
         raise ValueError(
             f"unknown ordinate `{ordinate}`; known: v1, x1, x2, v2, phase, t"
         )
+    check_options(section=section, strobe_phase=strobe_phase, plane_normal=plane_normal,
+                  plane_offset=plane_offset, plane_direction=plane_direction,
+                  contact=m.contact, swept=param, points=points, blocks=blocks)
+    if blocks is None:
+        blocks = 8
     for name, value in (("points", points), ("blocks", blocks)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
             raise ValueError(f"invalid value {value!r} for `{name}`: must be an integer")

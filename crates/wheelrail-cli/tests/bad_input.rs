@@ -436,3 +436,198 @@ fn a_mostly_aperiodic_sweep_hints_at_a_short_transient() {
     assert!(out.contains("3 periodic"), "{out}");
     assert!(!err.contains("may be too short"), "{err}");
 }
+
+/// Issue 19: one table of refused combinations of options (shared with the Python tests,
+/// `python/tests/test_options.py`), each refused by the library's one rule with the same
+/// message in every front end. Before the rule, sweep took `--set omega` with
+/// `--param omega`, `--blocks 10 --points 5`, `--zero-one --record 99`; continue took
+/// `--second` equal to `--param`; basins took `--along omega:1.1:1.1:3`; reproduce took
+/// `--set omega`; simulate took `--lyapunov-d0 10`.
+#[test]
+fn refused_combinations_give_the_rules_message() {
+    let table: serde_json::Value =
+        serde_json::from_str(include_str!("data/refused_combinations.json")).unwrap();
+    let dir = temp_dir("combinations");
+    let rows = table["rows"].as_array().unwrap();
+    assert!(rows.len() >= 12, "{} rows", rows.len());
+    for row in rows {
+        let args: Vec<String> = row["cli"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_str().unwrap().replace("{tmp}", path(&dir)))
+            .collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let err = fails(&args);
+        let message = row["message"].as_str().unwrap();
+        assert_eq!(
+            err.trim_end(),
+            format!("error: {message}"),
+            "{}: {args:?}",
+            row["rule"]
+        );
+    }
+    // Nothing was written for the refused runs.
+    assert!(!dir.join("reproduce").exists() && !dir.join("basins").exists());
+}
+
+/// Issue 19: an output path that is a symbolic link or a FIFO is refused, not replaced by
+/// the rename of the atomic write (which turned `--out /dev/stdout` into a CSV file), and
+/// `--out -` writes the one file of `irregularity` to standard output.
+#[cfg(unix)]
+#[test]
+fn outputs_never_replace_a_link_or_a_fifo() {
+    let dir = temp_dir("special-out");
+    let target = dir.join("target.csv");
+    std::fs::write(&target, "kept\n").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let fifo = dir.join("fifo.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    for (p, what) in [(&link, "a symbolic link"), (&fifo, "a FIFO")] {
+        let err = fails(&["irregularity", "--out", path(p)]);
+        assert!(
+            err.contains(&format!("cannot write `{}`: it is {what}", p.display())),
+            "{err}"
+        );
+    }
+    let meta = std::fs::symlink_metadata(&link).unwrap();
+    assert!(meta.file_type().is_symlink(), "the link was replaced");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "kept\n");
+    // A folder's output file that is a link is refused the same way.
+    let sim = dir.join("sim");
+    std::fs::create_dir_all(&sim).unwrap();
+    std::os::unix::fs::symlink(&target, sim.join("impacts.csv")).unwrap();
+    let err = fails(&[
+        "simulate",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        path(&sim),
+    ]);
+    assert!(err.contains("impacts.csv`: it is a symbolic link"), "{err}");
+    // `-` is standard output.
+    let (out, _) = succeeds(&["irregularity", "--out", "-", "--points", "3"]);
+    assert_eq!(out.lines().next(), Some("s_m,elevation_mm"));
+    assert_eq!(out.lines().count(), 4, "{out}");
+    assert!(!Path::new("-").exists());
+}
+
+fn short_run(dir: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "simulate",
+        "--transient",
+        "20",
+        "--record",
+        "4",
+        "--out",
+        path(dir),
+    ];
+    args.extend(extra);
+    succeeds(&args);
+}
+
+/// Issue 19: `rerun --check` compares every field of run.json but the timing; before, an
+/// edited `q` (not in its list of result fields) passed as identical.
+#[test]
+fn rerun_check_compares_every_recorded_result() {
+    let dir = temp_dir("rerun-every-field");
+    let first = dir.join("first");
+    short_run(&first, &[]);
+    let record = first.join("run.json");
+    // Unedited, the check passes (the timing differs and is not compared).
+    let (out, _) = succeeds(&[
+        "rerun",
+        path(&record),
+        "--out",
+        path(&dir.join("again")),
+        "--check",
+    ]);
+    assert!(
+        out.contains("every field of run.json but the timing"),
+        "{out}"
+    );
+    for (key, value) in [
+        ("q", serde_json::json!("7/7")),
+        ("final_mode", serde_json::json!("free-edited")),
+        ("impacts_recorded", serde_json::json!(12345)),
+    ] {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+        let original = v[key].clone();
+        v[key] = value;
+        std::fs::write(&record, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        let err = fails(&[
+            "rerun",
+            path(&record),
+            "--out",
+            path(&dir.join(format!("edited-{key}"))),
+            "--check",
+        ]);
+        assert!(err.contains(&format!("run.json `{key}`")), "{key}: {err}");
+        v[key] = original;
+        std::fs::write(&record, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    }
+}
+
+/// Issue 19: a run.json fed back with `--config` keeps the recorded options (the guide's
+/// "same run, recorded longer" dropped `--lyapunov`), and says which it kept.
+#[test]
+fn a_run_record_fed_back_keeps_its_options() {
+    let dir = temp_dir("record-options");
+    let first = dir.join("first");
+    short_run(&first, &["--lyapunov", "--lyapunov-d0", "1e-7"]);
+    let longer = dir.join("longer");
+    let out = wheelrail(&[
+        "simulate",
+        "--config",
+        path(&first.join("run.json")),
+        "--record",
+        "6",
+        "--out",
+        path(&longer),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the run record keeps its options --lyapunov, --lyapunov-d0"),
+        "{}",
+        stderr(&out)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(longer.join("run.json")).unwrap()).unwrap();
+    assert_eq!(v["options"]["lyapunov"], true);
+    assert_eq!(v["lyapunov"]["d0"], 1e-7);
+    assert_eq!(v["spec"]["record_periods"], 6);
+}
+
+/// Issue 19: a run.json with an unknown key, or written by a newer version, is refused
+/// (both were read silently).
+#[test]
+fn a_run_record_with_an_unknown_key_or_a_newer_version_is_refused() {
+    let dir = temp_dir("record-keys");
+    let first = dir.join("first");
+    short_run(&first, &[]);
+    let text = std::fs::read_to_string(first.join("run.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for (edit, needle) in [
+        (("recrod", serde_json::json!(5)), "unknown key `recrod`"),
+        (
+            ("version", serde_json::json!("9.0.0")),
+            "written by wheelrail 9.0.0, newer than this program",
+        ),
+        (
+            ("version", serde_json::json!("one")),
+            "version `one` is not of the form major.minor.patch",
+        ),
+    ] {
+        let mut e = v.clone();
+        e[edit.0] = edit.1;
+        let p = dir.join(format!("edited-{}.json", edit.0));
+        std::fs::write(&p, serde_json::to_string(&e).unwrap()).unwrap();
+        let err = fails(&["simulate", "--config", path(&p), "--out", path(&dir)]);
+        assert!(err.contains(needle), "{needle}: {err}");
+    }
+}

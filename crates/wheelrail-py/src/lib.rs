@@ -8,6 +8,7 @@ mod analysis;
 mod convert;
 mod distributed;
 mod model;
+mod options;
 mod run;
 mod stability;
 mod study;
@@ -34,6 +35,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::speed_mappings, m)?)?;
     m.add_function(wrap_pyfunction!(model::omega_from_speed, m)?)?;
     m.add_function(wrap_pyfunction!(model::speed_from_omega, m)?)?;
+    m.add_function(wrap_pyfunction!(options::check_options, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(run::method_names, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate_raw, m)?)?;

@@ -83,7 +83,8 @@ pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
                     "section=\"plane\" needs plane_normal=(a, b, c, d), the weights of x1, v1, x2, v2",
                 )
             })?;
-            let dir_name: String = item(d, "plane_direction")?;
+            let dir_name: String =
+                item::<Option<String>>(d, "plane_direction")?.unwrap_or_else(|| "rising".into());
             let direction = PlaneDirection::parse(&dir_name).ok_or_else(|| {
                 PyValueError::new_err(format!(
                     "unknown plane direction `{dir_name}`; known: rising, falling, both"
@@ -91,7 +92,7 @@ pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
             })?;
             SectionSpec::Plane {
                 normal,
-                offset: item(d, "plane_offset")?,
+                offset: item::<Option<f64>>(d, "plane_offset")?.unwrap_or(0.0),
                 direction,
             }
         }

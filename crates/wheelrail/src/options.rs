@@ -198,9 +198,10 @@ pub enum OptionError {
     },
     /// A Lyapunov separation outside its range.
     #[error(
-        "invalid value {0} for `lyapunov_d0` (`--lyapunov-d0`): must lie in \
+        "invalid value {d0} for `lyapunov_d0` (`--lyapunov-d0`): must lie in \
          [{LYAPUNOV_D0_MIN:e}, {LYAPUNOV_D0_MAX:e}]: above, the companion orbit leaves the \
-         linear neighbourhood of the orbit; below, its separation is integration error"
+         linear neighbourhood of the orbit; below, its separation is integration error",
+        d0 = crate::error::format_number(*.0)
     )]
     LyapunovD0(f64),
 }
@@ -319,5 +320,115 @@ pub fn check(given: &OptionsGiven) -> Result<Vec<OptionWarning>, OptionError> {
 impl fmt::Display for SectionKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(f: impl FnOnce(&mut OptionsGiven)) -> OptionsGiven {
+        let mut g = OptionsGiven::default();
+        f(&mut g);
+        g
+    }
+
+    /// Every rule, on either side of its threshold: the refused case names the rule, the
+    /// case just inside passes.
+    #[test]
+    fn every_rule_refuses_just_outside_and_passes_just_inside() {
+        let cases: Vec<(OptionsGiven, OptionsGiven)> = vec![
+            (
+                with(|g| (g.section, g.plane_offset) = (Some(SectionKind::Impact), true)),
+                with(|g| (g.section, g.plane_offset) = (Some(SectionKind::Plane), true)),
+            ),
+            (
+                with(|g| (g.section, g.strobe_phase) = (Some(SectionKind::Plane), true)),
+                with(|g| (g.section, g.strobe_phase) = (Some(SectionKind::Strobe), true)),
+            ),
+            (
+                with(|g| (g.set, g.swept) = (vec![Param::Omega], Some(Param::Omega))),
+                with(|g| (g.set, g.swept) = (vec![Param::Tau], Some(Param::Omega))),
+            ),
+            (
+                with(|g| (g.set, g.study) = (vec![Param::Omega], true)),
+                with(|g| (g.set, g.study) = (vec![Param::MuK22], true)),
+            ),
+            (
+                with(|g| (g.set, g.speed) = (vec![Param::Omega], true)),
+                with(|g| (g.set, g.speed) = (vec![Param::Tau], true)),
+            ),
+            (
+                with(|g| (g.second, g.swept) = (Some(Param::Omega), Some(Param::Omega))),
+                with(|g| (g.second, g.swept) = (Some(Param::MuK22), Some(Param::Omega))),
+            ),
+            (
+                with(|g| (g.zero_one, g.record) = (true, Some(ZERO_ONE_MIN_RECORD - 1))),
+                with(|g| (g.zero_one, g.record) = (true, Some(ZERO_ONE_MIN_RECORD))),
+            ),
+            (
+                with(|g| (g.blocks, g.points) = (Some(6), Some(5))),
+                with(|g| (g.blocks, g.points) = (Some(5), Some(5))),
+            ),
+            (
+                with(|g| g.along = Some((1.1, 1.1, 2))),
+                with(|g| g.along = Some((1.1, 1.1, 1))),
+            ),
+            (
+                with(|g| g.lyapunov_d0 = Some(LYAPUNOV_D0_MAX * (1.0 + 1e-15))),
+                with(|g| g.lyapunov_d0 = Some(LYAPUNOV_D0_MAX)),
+            ),
+            (
+                with(|g| g.lyapunov_d0 = Some(LYAPUNOV_D0_MIN * (1.0 - 1e-15))),
+                with(|g| g.lyapunov_d0 = Some(LYAPUNOV_D0_MIN)),
+            ),
+            (
+                with(|g| g.lyapunov_d0 = Some(f64::NAN)),
+                with(|g| g.lyapunov_d0 = Some(1e-6)),
+            ),
+        ];
+        for (refused, passed) in cases {
+            assert!(check(&refused).is_err(), "{refused:?} passed");
+            assert!(check(&passed).is_ok(), "{passed:?}: {:?}", check(&passed));
+        }
+        // The 0-1 rule applies only when the test is asked for.
+        assert!(check(&with(|g| g.record = Some(1))).is_ok());
+    }
+
+    #[test]
+    fn warnings_come_only_with_their_cause() {
+        let w = |g: OptionsGiven| check(&g).unwrap();
+        assert_eq!(
+            w(with(|g| g.set = vec![Param::Restitution])),
+            [OptionWarning::RestitutionUnused(ContactLaw::OneSided)]
+        );
+        assert_eq!(
+            w(with(|g| g.swept = Some(Param::Restitution))),
+            [OptionWarning::RestitutionUnused(ContactLaw::OneSided)]
+        );
+        assert!(
+            w(with(
+                |g| (g.set, g.contact) = (vec![Param::Restitution], Some(ContactLaw::Rigid))
+            ))
+            .is_empty()
+        );
+        assert_eq!(
+            w(with(
+                |g| (g.lyapunov, g.lyapunov_d0) = (Some(false), Some(1e-7))
+            )),
+            [OptionWarning::LyapunovD0Unused]
+        );
+        assert!(
+            w(with(
+                |g| (g.lyapunov, g.lyapunov_d0) = (Some(true), Some(1e-7))
+            ))
+            .is_empty()
+        );
+        assert_eq!(
+            w(with(|g| g.speed_map = true)),
+            [OptionWarning::SpeedMapUnused]
+        );
+        assert!(w(with(|g| (g.speed_map, g.speed) = (true, true))).is_empty());
+        assert!(w(OptionsGiven::default()).is_empty());
     }
 }

@@ -119,7 +119,7 @@ pub struct RunArgs {
     /// Absolute tolerance [default: 1e-12].
     #[arg(long, allow_hyphen_values = true)]
     pub atol: Option<f64>,
-    /// Integration method: dp5 (default), dop853, rk4.
+    /// Integration method (the help text is the library's list and default: `method_help`).
     #[arg(long, value_name = "NAME")]
     pub method: Option<String>,
     /// Poincaré section: impact (default; x1 = b with x1' > 0), strobe, plane.

@@ -77,18 +77,70 @@ fn is_numeric(arg: &clap::Arg) -> bool {
     .contains(&id)
 }
 
+/// The parser of whole numbers in plain or scientific notation ([`config::parse_whole`])
+/// for an option whose values are unsigned integers, so that every count accepts `1e8`.
+fn whole_parser(arg: &clap::Arg) -> Option<clap::builder::ValueParser> {
+    use clap::builder::ValueParser;
+    let id = arg.get_value_parser().type_id();
+    let of = |parser: ValueParser| parser.type_id();
+    if id == of(clap::value_parser!(u64).into()) {
+        Some(ValueParser::new(config::parse_whole::<u64>))
+    } else if id == of(clap::value_parser!(usize).into()) {
+        Some(ValueParser::new(config::parse_whole::<usize>))
+    } else if id == of(clap::value_parser!(u32).into()) {
+        Some(ValueParser::new(config::parse_whole::<u32>))
+    } else {
+        None
+    }
+}
+
+/// The help of an integration-method option, from the library's list and default, so that
+/// it cannot go stale: "Integration method: dp5, dop853, … [default: dop853]".
+pub fn method_help(what: &str, default: wheelrail::Method) -> String {
+    let names: Vec<&str> = wheelrail::Method::ALL.iter().map(|m| m.name()).collect();
+    format!("{what}: {} [default: {}]", names.join(", "), default.name())
+}
+
 /// The command line, with one rule for negative numbers on every command: every numeric
 /// option takes a value starting with `-` (`--delta1 -1`, `--rtol -1e-3`), so that the
-/// option's own rule judges it, rather than the parser taking it for an unknown flag.
+/// option's own rule judges it, rather than the parser taking it for an unknown flag. Every
+/// count takes scientific notation; the method options' help comes from the library.
 fn command() -> clap::Command {
+    let map_default = wheelrail::stability::stability_map_options().solver.method;
     Cli::command().mut_subcommands(|sub| {
-        sub.mut_args(|arg| {
+        let sub = sub.mut_args(|arg| {
+            let arg = match whole_parser(&arg) {
+                Some(parser) => arg.value_parser(parser),
+                None => arg,
+            };
             if arg.get_long().is_some() && is_numeric(&arg) {
                 arg.allow_hyphen_values(true)
             } else {
                 arg
             }
-        })
+        });
+        let has = |id: &str| sub.get_arguments().any(|a| a.get_id() == id);
+        let (method, map_method) = (has("method"), has("map_method"));
+        let sub = if method {
+            sub.mut_arg("method", |a| {
+                a.help(method_help(
+                    "Integration method",
+                    wheelrail::Method::default(),
+                ))
+            })
+        } else {
+            sub
+        };
+        if map_method {
+            sub.mut_arg("map_method", |a| {
+                a.help(method_help(
+                    "Integration method of the Poincaré map",
+                    map_default,
+                ))
+            })
+        } else {
+            sub
+        }
     })
 }
 
@@ -178,6 +230,83 @@ mod tests {
             }
         }
         assert!(checked > 30, "only {checked} numeric options found");
+    }
+
+    /// Issue 19: every command's `--method` help lists the library's methods and its
+    /// default (it said "dp5 (default), dop853, rk4"; reproduce said `[default: dp5]`).
+    #[test]
+    fn method_help_comes_from_the_library() {
+        let names: Vec<&str> = wheelrail::Method::ALL.iter().map(|m| m.name()).collect();
+        let default = format!("[default: {}]", wheelrail::Method::default().name());
+        let mut seen = Vec::new();
+        for sub in command().get_subcommands() {
+            for arg in sub.get_arguments() {
+                if arg.get_id() != "method" && arg.get_id() != "map_method" {
+                    continue;
+                }
+                let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+                for n in &names {
+                    assert!(
+                        help.contains(n),
+                        "{} --{}: {help}",
+                        sub.get_name(),
+                        arg.get_id()
+                    );
+                }
+                if arg.get_id() == "method" {
+                    assert!(help.ends_with(&default), "{}: {help}", sub.get_name());
+                }
+                seen.push(sub.get_name().to_string());
+            }
+        }
+        for name in [
+            "simulate",
+            "sweep",
+            "map",
+            "basins",
+            "orbit",
+            "continue",
+            "reproduce",
+        ] {
+            assert!(
+                seen.iter().any(|s| s == name),
+                "{name} has no method option: {seen:?}"
+            );
+        }
+    }
+
+    /// Issue 19: every count of every command accepts scientific notation (`orbit --period
+    /// 1e9` said "invalid digit found in string").
+    #[test]
+    fn every_count_takes_scientific_notation() {
+        let mut checked = 0;
+        for sub in command().get_subcommands() {
+            for arg in sub.get_arguments() {
+                let Some(long) = arg.get_long() else { continue };
+                let id = arg.get_value_parser().type_id();
+                let ints = [
+                    clap::builder::ValueParser::from(clap::value_parser!(u64)).type_id(),
+                    clap::builder::ValueParser::from(clap::value_parser!(usize)).type_id(),
+                    clap::builder::ValueParser::from(clap::value_parser!(u32)).type_id(),
+                ];
+                if !ints.contains(&id) {
+                    continue;
+                }
+                let flag = format!("--{long}");
+                if let Err(e) =
+                    command().try_get_matches_from(["wheelrail", sub.get_name(), &flag, "2e1"])
+                {
+                    assert_ne!(
+                        e.kind(),
+                        clap::error::ErrorKind::ValueValidation,
+                        "{} {flag} 2e1: {e}",
+                        sub.get_name()
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 20, "only {checked} counts found");
     }
 
     #[test]

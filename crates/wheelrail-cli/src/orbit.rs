@@ -14,6 +14,9 @@ use wheelrail::stability::{
 };
 use wheelrail::{Method, Tolerances};
 
+/// The longest orbit period (in forcing periods) `--period` accepts.
+pub const MAX_PERIOD: usize = 10_000;
+
 /// How orbits are computed: the integrator of the map, Newton's tolerance, the start.
 #[derive(Debug, Clone, clap::Args)]
 pub struct OrbitArgs {
@@ -44,8 +47,10 @@ impl OrbitArgs {
     pub fn map_options(&self) -> Result<MapOptions> {
         let mut map = stability_map_options();
         if let Some(name) = &self.map_method {
-            map.solver.method = Method::parse(name)
-                .with_context(|| format!("unknown map method `{name}`; known: dp5, dop853, rk4"))?;
+            map.solver.method = Method::parse(name).with_context(|| {
+                let known: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!("unknown map method `{name}`; known: {}", known.join(", "))
+            })?;
         }
         if let Some(rtol) = self.map_rtol {
             map.solver.tol = Tolerances::new(rtol, rtol * 1e-3)?;
@@ -86,6 +91,13 @@ pub fn start_orbit(
 ) -> Result<(PeriodicOrbit<4, wheelrail::ContactMode>, Option<String>)> {
     let (newton, map) = (args.newton()?, args.map_options()?);
     let spec = &resolved.spec;
+    if let Some(n) = args.period.filter(|n| *n > MAX_PERIOD) {
+        bail!(
+            "invalid value {n} for `period`: must be at most {MAX_PERIOD}: shooting integrates \
+             the tangent dynamics over the whole period, whose monodromy matrix (products of \
+             {n} one-period factors) over- or underflows long before"
+        );
+    }
     if let Some(text) = &args.start_state {
         let state = parse_four("start-state", text)?;
         let sys = WheelRail::new(spec.params, spec.contact)?;

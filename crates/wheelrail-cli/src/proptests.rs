@@ -285,7 +285,14 @@ fn random_valid_sweeps_never_panic() {
                     _ => x * 0.9,
                 };
                 let mut args = vec!["sweep".to_string()];
-                args.extend(params);
+                // The swept parameter is not also `--set` (the one rule refuses it).
+                let mut given = params.into_iter();
+                while let Some(flag) = given.next() {
+                    let value = given.next().unwrap_or_default();
+                    if !(flag == "--set" && value.starts_with(&format!("{param}="))) {
+                        args.extend([flag, value]);
+                    }
+                }
                 args.extend(options);
                 args.extend(
                     [

@@ -48,7 +48,7 @@ pub struct ReproduceArgs {
     /// Worker threads [default: all cores].
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Integration method [default: dp5].
+    /// Integration method (the help text is the library's list and default: `method_help`).
     #[arg(long, value_name = "NAME")]
     pub method: Option<String>,
     /// Relative tolerance [default: 1e-9].

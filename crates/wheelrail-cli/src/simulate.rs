@@ -241,6 +241,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     resolved.spec.sample_dt = Some(dt);
     resolved.spec.validate()?;
+    wheelrail::run::budget::check_step_budget(&resolved.spec)?;
     let px = crate::sweep::ordinate_index(&args.poincare_x)?;
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;

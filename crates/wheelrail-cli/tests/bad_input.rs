@@ -631,3 +631,49 @@ fn a_run_record_with_an_unknown_key_or_a_newer_version_is_refused() {
         assert!(err.contains(needle), "{needle}: {err}");
     }
 }
+
+/// Issue 19: messages that named the wrong thing now name the option to change, and late
+/// failures are refused before the run. One row per case: the arguments and what the
+/// message must contain.
+#[test]
+fn messages_name_the_option_to_change() {
+    let dir = temp_dir("names");
+    let cases: [(&[&str], &str); 6] = [
+        // Said "invalid value 1 for `forcing`".
+        (
+            &["simulate", "--set", "mu_k22=1e308"],
+            "invalid value 1e308 for `mu_k22`",
+        ),
+        // Said "invalid value 51 for `samples`" after the run.
+        (
+            &["simulate", "--zero-one", "--record", "50"],
+            "`zero_one` (`--zero-one`) needs `record` >= 100",
+        ),
+        // Said "invalid digit found in string"; then ran into the step budget.
+        (
+            &["orbit", "--period", "1e9"],
+            "invalid value 1000000000 for `period`",
+        ),
+        // Blamed `transient`.
+        (
+            &["simulate", "--max-steps", "10"],
+            "invalid value 10 for `max_steps`",
+        ),
+        // Failed on the step budget after about 50 s.
+        (
+            &["simulate", "--transient", "1e7"],
+            "invalid value 10000000 for `transient`: the first 10 forcing periods took more than",
+        ),
+        (
+            &["simulate", "--record", "4e6", "--dt", "100"],
+            "invalid value 4000000 for `record`: the first 10 forcing periods",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut a = args.to_vec();
+        a.extend(["--out", path(&dir)]);
+        let err = fails(&a);
+        assert!(err.contains(needle), "{a:?}: {err}");
+        assert!(!err.contains("integration failed"), "{a:?} ran: {err}");
+    }
+}

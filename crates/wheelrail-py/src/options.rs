@@ -11,7 +11,10 @@ use wheelrail::options::{OptionsGiven, SectionKind, check};
 use wheelrail::{ContactLaw, Param};
 
 /// A value of `given`, or `None` when the key is absent or `None`.
-fn get<'py, T: FromPyObjectOwned<'py>>(given: &Bound<'py, PyDict>, key: &str) -> PyResult<Option<T>> {
+fn get<'py, T: FromPyObjectOwned<'py>>(
+    given: &Bound<'py, PyDict>,
+    key: &str,
+) -> PyResult<Option<T>> {
     if given_key(given, key)? {
         item(given, key).map(Some)
     } else {

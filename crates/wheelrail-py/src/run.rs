@@ -159,6 +159,9 @@ pub fn simulate_raw<'py>(
         .unwrap_or(spec.params.forcing_period() / 64.0);
     spec.sample_dt = Some(dt);
     spec.validate().map_err(param_error)?;
+    // As `wheelrail simulate`: a run far over its step budget is refused at once.
+    py.detach(|| wheelrail::run::budget::check_step_budget(&spec))
+        .map_err(param_error)?;
     let sim = py.detach(|| {
         no_panic(|| {
             let started = Instant::now();

@@ -9,6 +9,7 @@ use crate::model::{CONTACT_SURFACE, ContactLaw, ContactMode, WheelRail, WheelRai
 use crate::section::{Recorder, SectionPoint, SectionSpec, TrajectorySample, plane_of};
 use serde::{Deserialize, Serialize};
 
+pub mod budget;
 mod settle;
 
 pub use settle::{
@@ -219,6 +220,19 @@ impl RunSpec {
         self.total_periods() * p.forcing_period() * rho / STABILITY_RADIUS_BOUND
     }
 
+    /// The option to blame for a run too long for its step budget: `max_steps` when it was
+    /// lowered below the default (the length is then not the surprise), else the longer of
+    /// `transient` and `record`.
+    pub fn blame_length(&self) -> (&'static str, f64) {
+        if self.solver.max_steps < SolverOptions::default().max_steps {
+            ("max_steps", self.solver.max_steps as f64)
+        } else if self.record_periods >= self.transient_periods {
+            ("record", self.record_periods as f64)
+        } else {
+            ("transient", self.transient_periods as f64)
+        }
+    }
+
     /// Refuses, before any step, a run that cannot be carried out: a state that would
     /// overflow double precision, a forcing period too short for the solver's time
     /// resolution, or a run that needs more steps than `solver.max_steps` allows. Each error
@@ -246,6 +260,19 @@ impl RunSpec {
         } else {
             ("initial state", y0)
         };
+        if value > scale_limit && value <= 1.0 {
+            // A motion of the paper's scale overflows only through a huge cubic stiffness.
+            let most = f64::MAX / (OVERFLOW_MARGIN * value.max(1.0)).powi(3);
+            return Err(ParamError::new(
+                "mu_k22",
+                p.mu_k22,
+                format!(
+                    "the cubic spring force μk22·x2³ overflows double precision for a motion \
+                     of order {value} ({OVERFLOW_MARGIN:e} times it allowed for resonance); \
+                     it must be at most {most:.3e}"
+                ),
+            ));
+        }
         if value > scale_limit {
             return Err(ParamError::new(
                 name,
@@ -259,7 +286,8 @@ impl RunSpec {
         }
         let period = p.forcing_period();
         let t_end = self.total_periods() * period;
-        let blame_length = || {
+        let blame_length = || self.blame_length();
+        let longer = || {
             if self.record_periods >= self.transient_periods {
                 ("record", self.record_periods as f64)
             } else {
@@ -272,7 +300,7 @@ impl RunSpec {
             let (name, value) = if period < MIN_PERIOD_RESOLUTION * resolution(period) {
                 ("omega", p.omega)
             } else {
-                blame_length()
+                longer()
             };
             return Err(ParamError::new(
                 name,

@@ -60,6 +60,13 @@ def check_options(**given: Any) -> None:
         warnings.warn(message, stacklevel=3)
 
 
+def _count_or_none(value: Any) -> Optional[int]:
+    """``value`` if it is an int (a bad count is named by :func:`run_spec`), else ``None``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        return None
+    return int(value)
+
+
 def _model(model: ModelLike) -> Model:
     if model is None:
         return Model()
@@ -389,7 +396,7 @@ def simulate(
     m = _model(model)
     check_options(section=section, strobe_phase=strobe_phase, plane_normal=plane_normal,
                   plane_offset=plane_offset, plane_direction=plane_direction,
-                  contact=m.contact, record=record, lyapunov=bool(lyapunov),
+                  contact=m.contact, record=_count_or_none(record), lyapunov=bool(lyapunov),
                   lyapunov_d0=lyapunov_d0)
     if lyapunov_d0 is None:
         lyapunov_d0 = 1e-6

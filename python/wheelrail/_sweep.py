@@ -242,14 +242,15 @@ def sweep(
         raise ValueError(
             f"unknown ordinate `{ordinate}`; known: v1, x1, x2, v2, phase, t"
         )
-    check_options(section=section, strobe_phase=strobe_phase, plane_normal=plane_normal,
-                  plane_offset=plane_offset, plane_direction=plane_direction,
-                  contact=m.contact, swept=param, points=points, blocks=blocks)
-    if blocks is None:
-        blocks = 8
-    for name, value in (("points", points), ("blocks", blocks)):
+    for name, value in (("points", points), ("blocks", 8 if blocks is None else blocks)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
             raise ValueError(f"invalid value {value!r} for `{name}`: must be an integer")
+    check_options(section=section, strobe_phase=strobe_phase, plane_normal=plane_normal,
+                  plane_offset=plane_offset, plane_direction=plane_direction,
+                  contact=m.contact, swept=param, points=max(int(points), 0),
+                  blocks=None if blocks is None else max(int(blocks), 0))
+    if blocks is None:
+        blocks = 8
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer))):
         raise ValueError(f"invalid value {threads!r} for `threads`: must be an integer")
     options = dict(

@@ -10,6 +10,7 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::Param;
+use wheelrail::error::format_number as num;
 use wheelrail::model::WheelRail;
 use wheelrail::options::OptionsGiven;
 use wheelrail::stability::{
@@ -229,6 +230,19 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
     )
 }
 
+/// Why a branch or a curve ended, in words (not the Rust value).
+pub fn describe_end(end: &wheelrail::stability::BranchEnd) -> String {
+    use wheelrail::stability::BranchEnd;
+    match end {
+        BranchEnd::Bound { value } => format!("at the end of the range, {}", num(*value)),
+        BranchEnd::MaxPoints => "at the most points allowed (--max-points)".to_string(),
+        BranchEnd::StepTooSmall { param, error } => format!(
+            "the corrector failed at {} even at the smallest step ({error})",
+            num(*param)
+        ),
+    }
+}
+
 /// Runs the command.
 pub fn run(args: &ContinueArgs) -> Result<()> {
     let param = Param::parse(&args.param)?;
@@ -257,6 +271,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         .transpose()?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
+    let activity = crate::progress::activity("wheelrail continue");
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
     let sys = WheelRail::new(resolved.spec.params, resolved.spec.contact)?;
     let spec = BranchSpec {
@@ -342,6 +357,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
             "elapsed_s": elapsed,
         }),
     )?;
+    activity.finish_and_clear();
     if args.plot {
         let w = plot_branch_diagram(
             &args.out.join("branch"),
@@ -371,10 +387,10 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
     );
     for (n, b) in &branches {
         println!(
-            "  branch {n} (period {}): {} points, ends: {:?}",
+            "  branch {n} (period {}): {} points, ends: {}",
             b.periods,
             b.points.len(),
-            b.end
+            describe_end(&b.end)
         );
         for x in &b.bifurcations {
             println!("    {}", describe(x, name));
@@ -397,7 +413,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
                 a.second,
                 b.first,
                 b.second,
-                c.end
+                describe_end(&c.end)
             );
         }
     }

@@ -12,6 +12,7 @@ mod orbit;
 mod output;
 mod params;
 mod plot;
+mod progress;
 mod report;
 mod reproduce;
 mod rerun;

@@ -149,7 +149,9 @@ pub fn run(args: &OrbitCommand) -> Result<()> {
     let resolved = resolve(&args.model, &args.run)?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
+    let activity = crate::progress::activity("wheelrail orbit");
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
+    activity.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let image = &orbit.image;
     let det = orbit.floquet.determinant;

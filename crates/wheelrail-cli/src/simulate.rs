@@ -246,6 +246,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let py = crate::sweep::ordinate_index(&args.poincare_y)?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
+    let activity = crate::progress::activity("wheelrail simulate");
     // Figures draw the phase planes from the resolved trajectory of the last periods.
     let out = if args.plot {
         wheelrail::run::simulate_with_trajectory(
@@ -312,6 +313,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         None
     };
+    activity.finish_and_clear();
     print_summary(args, &resolved, &out, elapsed, spectra.as_ref());
     if let Some(l) = &lyap {
         println!(

@@ -453,6 +453,8 @@ pub fn progress_bar(total: usize, unit: &str) -> ProgressBar {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
+    let command = std::env::args().nth(1).unwrap_or_default();
+    crate::progress::heartbeat(&progress, &format!("wheelrail {command}"), unit);
     progress
 }
 

@@ -677,3 +677,94 @@ fn messages_name_the_option_to_change() {
         assert!(!err.contains("integration failed"), "{a:?} ran: {err}");
     }
 }
+
+/// Issue 19: with standard error not a terminal (a log), long runs print a heartbeat line
+/// every `WHEELRAIL_HEARTBEAT_S` seconds (5 by default) on every command that runs long:
+/// simulate, orbit and continue printed nothing, sweep, map and reproduce only drew a bar
+/// on a terminal. The interval is shortened here so that short runs show it.
+#[test]
+fn long_runs_print_a_heartbeat_off_a_terminal() {
+    let dir = temp_dir("heartbeat");
+    let out = |name: &str| dir.join(name).display().to_string();
+    let runs: [(Vec<String>, &str); 4] = [
+        (
+            ["simulate", "--transient", "2000", "--out"]
+                .map(String::from)
+                .into_iter()
+                .chain([out("sim")])
+                .collect(),
+            "wheelrail simulate: running for",
+        ),
+        (
+            ["orbit", "--transient", "2000"].map(String::from).to_vec(),
+            "wheelrail orbit: running for",
+        ),
+        (
+            [
+                "continue", "--param", "omega", "--from", "1.14", "--to", "1.16", "--out",
+            ]
+            .map(String::from)
+            .into_iter()
+            .chain([out("cont")])
+            .collect(),
+            "wheelrail continue: running for",
+        ),
+        (
+            [
+                "sweep",
+                "--param",
+                "omega",
+                "--from",
+                "1",
+                "--to",
+                "1.1",
+                "--points",
+                "4",
+                "--threads",
+                "1",
+                "--out",
+            ]
+            .map(String::from)
+            .into_iter()
+            .chain([out("sweep")])
+            .collect(),
+            " of 4 points)",
+        ),
+    ];
+    for (args, needle) in runs {
+        let o = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+            .args(&args)
+            .env("WHEELRAIL_HEARTBEAT_S", "0.01")
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert!(o.status.success(), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: no heartbeat in {err}");
+        // The heartbeat goes to stderr only: stdout keeps the results.
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("running for"));
+    }
+}
+
+/// Issue 19: terminal output names why a branch ended in words, not as a Rust value
+/// (`ends: Bound { value: 1.08 }`).
+#[test]
+fn continue_says_why_a_branch_ended_in_words() {
+    let dir = temp_dir("branch-end");
+    let (out, _) = succeeds(&[
+        "continue",
+        "--param",
+        "omega",
+        "--from",
+        "1.14",
+        "--to",
+        "1.16",
+        "--out",
+        path(&dir),
+    ]);
+    assert!(out.contains("ends: at the end of the range, 1.16"), "{out}");
+    assert!(
+        !out.contains("Bound {") && !out.contains("{ value"),
+        "{out}"
+    );
+}

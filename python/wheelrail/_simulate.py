@@ -61,8 +61,8 @@ def check_options(**given: Any) -> None:
 
 
 def _count_or_none(value: Any) -> Optional[int]:
-    """``value`` if it is an int (a bad count is named by :func:`run_spec`), else ``None``."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    """``value`` if it is an int >= 0, else ``None`` (:func:`run_spec` names the rule)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
         return None
     return int(value)
 

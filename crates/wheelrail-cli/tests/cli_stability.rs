@@ -303,9 +303,9 @@ fn simulate_reports_the_spectrum_the_zero_one_test_and_the_class() {
     assert_eq!(r["motion_class"]["class"], "chaotic");
     let k = r["zero_one"]["result"]["k"].as_f64().unwrap();
     assert!(k > 0.5, "K = {k}");
-    // Too short a record for the 0-1 test is a clear error.
+    // Too short a record for the 0-1 test is a clear error, before the run (issue 19).
     let e = fails(&["simulate", "--record", "20", "--zero-one", "--out", d]);
-    assert!(e.contains("at least 100 samples"), "{e}");
+    assert!(e.contains("needs `record` >= 100 forcing periods"), "{e}");
 }
 
 #[test]

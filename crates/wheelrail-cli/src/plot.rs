@@ -86,7 +86,20 @@ impl Table {
         let mut numbers = Vec::new();
         for (i, l) in lines.enumerate() {
             if !l.trim().is_empty() {
-                rows.push(l.split(',').map(|s| s.trim().to_string()).collect());
+                let row: Vec<String> = l.split(',').map(|s| s.trim().to_string()).collect();
+                // A row of another width is a cut or garbled file, even where the columns
+                // drawn are present: refuse it rather than draw the rest.
+                if row.len() != header.len() {
+                    bail!(
+                        "`{}` line {}: {} fields, but the header has {} ({})",
+                        path.display(),
+                        i + 2,
+                        row.len(),
+                        header.len(),
+                        header.join(",")
+                    );
+                }
+                rows.push(row);
                 numbers.push(i + 2);
             }
         }

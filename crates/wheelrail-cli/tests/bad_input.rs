@@ -768,3 +768,22 @@ fn continue_says_why_a_branch_ended_in_words() {
         "{out}"
     );
 }
+
+/// Issue 19: a CSV row with fewer (or more) fields than its header is refused by `plot`,
+/// naming the line; it was drawn from the fields it had.
+#[test]
+fn plot_refuses_a_row_of_another_width() {
+    let dir = temp_dir("plot-width");
+    let csv = dir.join("section.csv");
+    std::fs::write(
+        &csv,
+        "t,phase,x1,v1,x2,v2,contact\n0,1,0.1,0.2,0.3,0.4,0\n1,1.1,0.1,0.2,0.3,0.4\n",
+    )
+    .unwrap();
+    let err = fails(&["plot", "poincare", "--input", path(&csv), "--out", path(&dir.join("p"))]);
+    assert!(
+        err.contains("line 3: 6 fields, but the header has 7"),
+        "{err}"
+    );
+    assert!(!dir.join("p.png").exists());
+}

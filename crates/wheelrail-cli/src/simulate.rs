@@ -188,11 +188,11 @@ pub fn keep_recorded(
             "--poincare-y",
         ),
     ] {
-        if let Some(v) = value.as_ref().filter(|v| v.as_str() != default) {
-            if slot == default {
-                *slot = v.clone();
-                kept.push(name);
-            }
+        if let Some(v) = value.as_ref().filter(|v| v.as_str() != default)
+            && slot == default
+        {
+            *slot = v.clone();
+            kept.push(name);
         }
     }
     (a, kept)

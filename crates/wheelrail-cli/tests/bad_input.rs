@@ -780,7 +780,14 @@ fn plot_refuses_a_row_of_another_width() {
         "t,phase,x1,v1,x2,v2,contact\n0,1,0.1,0.2,0.3,0.4,0\n1,1.1,0.1,0.2,0.3,0.4\n",
     )
     .unwrap();
-    let err = fails(&["plot", "poincare", "--input", path(&csv), "--out", path(&dir.join("p"))]);
+    let err = fails(&[
+        "plot",
+        "poincare",
+        "--input",
+        path(&csv),
+        "--out",
+        path(&dir.join("p")),
+    ]);
     assert!(
         err.contains("line 3: 6 fields, but the header has 7"),
         "{err}"

@@ -275,25 +275,26 @@ pub fn check(given: &OptionsGiven) -> Result<Vec<OptionWarning>, OptionError> {
     if given.speed && given.set.contains(&Param::Omega) {
         return Err(OptionError::SpeedAndOmega);
     }
-    if let (Some(second), Some(swept)) = (given.second, given.swept) {
-        if second == swept {
-            return Err(OptionError::SecondIsSwept(second));
-        }
+    if let (Some(second), Some(swept)) = (given.second, given.swept)
+        && second == swept
+    {
+        return Err(OptionError::SecondIsSwept(second));
     }
-    if given.zero_one {
-        if let Some(record) = given.record.filter(|r| *r < ZERO_ONE_MIN_RECORD) {
-            return Err(OptionError::ZeroOneRecord(record));
-        }
+    if given.zero_one
+        && let Some(record) = given.record.filter(|r| *r < ZERO_ONE_MIN_RECORD)
+    {
+        return Err(OptionError::ZeroOneRecord(record));
     }
-    if let (Some(blocks), Some(points)) = (given.blocks, given.points) {
-        if blocks > points {
-            return Err(OptionError::BlocksPoints { blocks, points });
-        }
+    if let (Some(blocks), Some(points)) = (given.blocks, given.points)
+        && blocks > points
+    {
+        return Err(OptionError::BlocksPoints { blocks, points });
     }
-    if let Some((from, to, points)) = given.along {
-        if points > 1 && from == to {
-            return Err(OptionError::AlongEmpty { from, to, points });
-        }
+    if let Some((from, to, points)) = given.along
+        && points > 1
+        && from == to
+    {
+        return Err(OptionError::AlongEmpty { from, to, points });
     }
     if let Some(d0) = given.lyapunov_d0 {
         // NaN fails both comparisons, so it is refused too.

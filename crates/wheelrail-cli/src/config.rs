@@ -646,7 +646,7 @@ fn section_kind(run: &RunArgs, file: &ConfigFile) -> Option<SectionKind> {
 
 /// The parameters set one by one: the `[params]` table and `--set` (unparsable ones are
 /// left to the resolution, which names them).
-fn set_params(model: &ModelArgs, file: &ConfigFile) -> Vec<Param> {
+pub fn set_params(model: &ModelArgs, file: &ConfigFile) -> Vec<Param> {
     let mut set: Vec<Param> = file
         .params
         .as_ref()

@@ -5,7 +5,7 @@
 //! and run.json are assembled at the end. With `--shard I/N` only the shard's chunks are
 //! run, into `DIR/shard-I-of-N`, and `wheelrail merge DIR` writes the map.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::journal::Journal;
 use crate::output::{prepare_dir, warn, write_atomic, write_json};
 use crate::sweep::{progress_bar, worker_pool};
@@ -19,6 +19,7 @@ use wheelrail::analysis::map2d::{
     point_label, run_map,
 };
 use wheelrail::analysis::shard::Shard;
+use wheelrail::options::OptionsGiven;
 use wheelrail_plot::heatmap::{
     CATEGORY_PALETTE, CHAOTIC_COLOR, Category, FAILED_COLOR, HeatMap, NOT_SETTLED_COLOR, Overlay,
     QUASI_PERIODIC_COLOR, UNCLASSIFIED_COLOR, heat_map,
@@ -82,9 +83,19 @@ pub struct MapArgs {
 
 /// The map's specification from the options, and the preset name.
 pub fn spec_of(args: &MapArgs) -> Result<(MapSpec, String)> {
-    let resolved = resolve(&args.model, &args.run)?;
     let x = Axis::parse(&args.x).context("--x")?;
     let y = Axis::parse(&args.y).context("--y")?;
+    let given = OptionsGiven {
+        swept: Some(x.param),
+        ..OptionsGiven::default()
+    };
+    let resolved = resolve_with(&args.model, &args.run, given)?;
+    // The second axis under the same rule (its warnings were given with the first).
+    wheelrail::options::check(&OptionsGiven {
+        set: crate::config::set_params(&args.model, &resolved.file),
+        swept: Some(y.param),
+        ..OptionsGiven::default()
+    })?;
     let follow = match args.follow.as_deref() {
         None | Some("independent") => MapFollow::Independent,
         Some("rows") => MapFollow::Rows,

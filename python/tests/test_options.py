@@ -59,3 +59,8 @@ def test_a_float_count_names_the_rule_it_breaks():
         wr.simulate(record=1e8)
     with pytest.raises(ValueError, match=r"invalid value -1 for `record`: must be >= 0"):
         wr.simulate(record=-1)
+
+
+def test_sweeping_restitution_without_the_rigid_law_warns():
+    with pytest.warns(UserWarning, match=r"^`restitution` applies only to the rigid contact law"):
+        wr.sweep("restitution", 0.5, 0.6, 2, transient=1, record=1)

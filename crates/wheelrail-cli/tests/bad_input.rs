@@ -794,3 +794,32 @@ fn plot_refuses_a_row_of_another_width() {
     );
     assert!(!dir.join("p.png").exists());
 }
+
+/// Issue 19: sweeping `restitution` with the one-sided law warns, as `simulate --set
+/// restitution=…` does (sweep said nothing).
+#[test]
+fn sweeping_restitution_without_the_rigid_law_warns() {
+    let dir = temp_dir("sweep-restitution");
+    let (_, err) = succeeds(&[
+        "sweep",
+        "--param",
+        "restitution",
+        "--from",
+        "0.5",
+        "--to",
+        "0.6",
+        "--points",
+        "2",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        path(&dir),
+    ]);
+    assert!(
+        err.contains("warning: `restitution` applies only to the rigid contact law")
+            && err.contains("the contact law is `one-sided`"),
+        "{err}"
+    );
+}

@@ -2,7 +2,7 @@
 //! with its bifurcation points located, optional branch switching at period doublings and
 //! two-parameter curves of the located points.
 
-use crate::config::{ModelArgs, RunArgs, resolve};
+use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::orbit::{OrbitArgs, describe_multiplier, start_orbit};
 use crate::output::{prepare_dir, write_atomic, write_json, write_row};
 use anyhow::{Context, Result, bail};
@@ -10,7 +10,9 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::Param;
+use wheelrail::error::format_number as num;
 use wheelrail::model::WheelRail;
+use wheelrail::options::OptionsGiven;
 use wheelrail::stability::{
     Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchSpec, ContinuationOptions,
     CurveKind, CurveSpec, Direction, continue_bifurcation, continue_orbit,
@@ -228,10 +230,28 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
     )
 }
 
+/// Why a branch or a curve ended, in words (not the Rust value).
+pub fn describe_end(end: &wheelrail::stability::BranchEnd) -> String {
+    use wheelrail::stability::BranchEnd;
+    match end {
+        BranchEnd::Bound { value } => format!("at the end of the range, {}", num(*value)),
+        BranchEnd::MaxPoints => "at the most points allowed (--max-points)".to_string(),
+        BranchEnd::StepTooSmall { param, error } => format!(
+            "the corrector failed at {} even at the smallest step ({error})",
+            num(*param)
+        ),
+    }
+}
+
 /// Runs the command.
 pub fn run(args: &ContinueArgs) -> Result<()> {
     let param = Param::parse(&args.param)?;
-    let mut resolved = resolve(&args.model, &args.run)?;
+    let given = OptionsGiven {
+        swept: Some(param),
+        second: args.second.as_deref().map(Param::parse).transpose()?,
+        ..OptionsGiven::default()
+    };
+    let mut resolved = resolve_with(&args.model, &args.run, given)?;
     resolved.spec.params.set(param, args.from)?;
     let opts = args.options()?;
     let map = args.orbit.map_options()?;
@@ -251,6 +271,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         .transpose()?;
     prepare_dir(&args.out)?;
     let started = Instant::now();
+    let activity = crate::progress::activity("wheelrail continue");
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
     let sys = WheelRail::new(resolved.spec.params, resolved.spec.contact)?;
     let spec = BranchSpec {
@@ -336,6 +357,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
             "elapsed_s": elapsed,
         }),
     )?;
+    activity.finish_and_clear();
     if args.plot {
         let w = plot_branch_diagram(
             &args.out.join("branch"),
@@ -365,10 +387,10 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
     );
     for (n, b) in &branches {
         println!(
-            "  branch {n} (period {}): {} points, ends: {:?}",
+            "  branch {n} (period {}): {} points, ends: {}",
             b.periods,
             b.points.len(),
-            b.end
+            describe_end(&b.end)
         );
         for x in &b.bifurcations {
             println!("    {}", describe(x, name));
@@ -391,7 +413,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
                 a.second,
                 b.first,
                 b.second,
-                c.end
+                describe_end(&c.end)
             );
         }
     }

@@ -83,7 +83,8 @@ pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
                     "section=\"plane\" needs plane_normal=(a, b, c, d), the weights of x1, v1, x2, v2",
                 )
             })?;
-            let dir_name: String = item(d, "plane_direction")?;
+            let dir_name: String =
+                item::<Option<String>>(d, "plane_direction")?.unwrap_or_else(|| "rising".into());
             let direction = PlaneDirection::parse(&dir_name).ok_or_else(|| {
                 PyValueError::new_err(format!(
                     "unknown plane direction `{dir_name}`; known: rising, falling, both"
@@ -91,7 +92,7 @@ pub fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<RunSpec> {
             })?;
             SectionSpec::Plane {
                 normal,
-                offset: item(d, "plane_offset")?,
+                offset: item::<Option<f64>>(d, "plane_offset")?.unwrap_or(0.0),
                 direction,
             }
         }
@@ -158,6 +159,9 @@ pub fn simulate_raw<'py>(
         .unwrap_or(spec.params.forcing_period() / 64.0);
     spec.sample_dt = Some(dt);
     spec.validate().map_err(param_error)?;
+    // As `wheelrail simulate`: a run far over its step budget is refused at once.
+    py.detach(|| wheelrail::run::budget::check_step_budget(&spec))
+        .map_err(param_error)?;
     let sim = py.detach(|| {
         no_panic(|| {
             let started = Instant::now();

@@ -42,6 +42,7 @@
 
 pub mod analysis;
 pub mod model;
+pub mod options;
 pub mod run;
 pub mod stability;
 mod tangent_dims;

@@ -283,7 +283,7 @@ fn options_of_another_section_are_refused_or_warned() {
         a.extend(args);
         let err = fails(&a);
         assert!(
-            err.contains(&format!("`{option}` applies only")),
+            err.contains(&format!("(`{option}`) applies only")),
             "{a:?}: {err}"
         );
     }
@@ -324,8 +324,8 @@ fn options_of_another_section_are_refused_or_warned() {
     ]);
     for needle in [
         "`restitution` applies only",
-        "`--lyapunov-d0` applies only",
-        "`--speed-map` applies only",
+        "(`--lyapunov-d0`) applies only",
+        "(`--speed-map`) applies only",
     ] {
         assert!(err.contains(needle), "`{needle}` not in {err}");
     }
@@ -435,4 +435,391 @@ fn a_mostly_aperiodic_sweep_hints_at_a_short_transient() {
     let (out, err) = succeeds(&args);
     assert!(out.contains("3 periodic"), "{out}");
     assert!(!err.contains("may be too short"), "{err}");
+}
+
+/// Issue 19: one table of refused combinations of options (shared with the Python tests,
+/// `python/tests/test_options.py`), each refused by the library's one rule with the same
+/// message in every front end. Before the rule, sweep took `--set omega` with
+/// `--param omega`, `--blocks 10 --points 5`, `--zero-one --record 99`; continue took
+/// `--second` equal to `--param`; basins took `--along omega:1.1:1.1:3`; reproduce took
+/// `--set omega`; simulate took `--lyapunov-d0 10`.
+#[test]
+fn refused_combinations_give_the_rules_message() {
+    let table: serde_json::Value =
+        serde_json::from_str(include_str!("data/refused_combinations.json")).unwrap();
+    let dir = temp_dir("combinations");
+    let rows = table["rows"].as_array().unwrap();
+    assert!(rows.len() >= 12, "{} rows", rows.len());
+    for row in rows {
+        let args: Vec<String> = row["cli"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_str().unwrap().replace("{tmp}", path(&dir)))
+            .collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let err = fails(&args);
+        let message = row["message"].as_str().unwrap();
+        assert_eq!(
+            err.trim_end(),
+            format!("error: {message}"),
+            "{}: {args:?}",
+            row["rule"]
+        );
+    }
+    // Nothing was written for the refused runs.
+    assert!(!dir.join("reproduce").exists() && !dir.join("basins").exists());
+}
+
+/// Issue 19: an output path that is a symbolic link or a FIFO is refused, not replaced by
+/// the rename of the atomic write (which turned `--out /dev/stdout` into a CSV file), and
+/// `--out -` writes the one file of `irregularity` to standard output.
+#[cfg(unix)]
+#[test]
+fn outputs_never_replace_a_link_or_a_fifo() {
+    let dir = temp_dir("special-out");
+    let target = dir.join("target.csv");
+    std::fs::write(&target, "kept\n").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let fifo = dir.join("fifo.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    for (p, what) in [(&link, "a symbolic link"), (&fifo, "a FIFO")] {
+        let err = fails(&["irregularity", "--out", path(p)]);
+        assert!(
+            err.contains(&format!("cannot write `{}`: it is {what}", p.display())),
+            "{err}"
+        );
+    }
+    let meta = std::fs::symlink_metadata(&link).unwrap();
+    assert!(meta.file_type().is_symlink(), "the link was replaced");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "kept\n");
+    // A folder's output file that is a link is refused the same way.
+    let sim = dir.join("sim");
+    std::fs::create_dir_all(&sim).unwrap();
+    std::os::unix::fs::symlink(&target, sim.join("impacts.csv")).unwrap();
+    let err = fails(&[
+        "simulate",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        path(&sim),
+    ]);
+    assert!(err.contains("impacts.csv`: it is a symbolic link"), "{err}");
+    // `-` is standard output.
+    let (out, _) = succeeds(&["irregularity", "--out", "-", "--points", "3"]);
+    assert_eq!(out.lines().next(), Some("s_m,elevation_mm"));
+    assert_eq!(out.lines().count(), 4, "{out}");
+    assert!(!Path::new("-").exists());
+}
+
+fn short_run(dir: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "simulate",
+        "--transient",
+        "20",
+        "--record",
+        "4",
+        "--out",
+        path(dir),
+    ];
+    args.extend(extra);
+    succeeds(&args);
+}
+
+/// Issue 19: `rerun --check` compares every field of run.json but the timing; before, an
+/// edited `q` (not in its list of result fields) passed as identical.
+#[test]
+fn rerun_check_compares_every_recorded_result() {
+    let dir = temp_dir("rerun-every-field");
+    let first = dir.join("first");
+    short_run(&first, &[]);
+    let record = first.join("run.json");
+    // Unedited, the check passes (the timing differs and is not compared).
+    let (out, _) = succeeds(&[
+        "rerun",
+        path(&record),
+        "--out",
+        path(&dir.join("again")),
+        "--check",
+    ]);
+    assert!(
+        out.contains("every field of run.json but the timing"),
+        "{out}"
+    );
+    for (key, value) in [
+        ("q", serde_json::json!("7/7")),
+        ("final_mode", serde_json::json!("free-edited")),
+        ("impacts_recorded", serde_json::json!(12345)),
+    ] {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+        let original = v[key].clone();
+        v[key] = value;
+        std::fs::write(&record, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        let err = fails(&[
+            "rerun",
+            path(&record),
+            "--out",
+            path(&dir.join(format!("edited-{key}"))),
+            "--check",
+        ]);
+        assert!(err.contains(&format!("run.json `{key}`")), "{key}: {err}");
+        v[key] = original;
+        std::fs::write(&record, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    }
+}
+
+/// Issue 19: a run.json fed back with `--config` keeps the recorded options (the guide's
+/// "same run, recorded longer" dropped `--lyapunov`), and says which it kept.
+#[test]
+fn a_run_record_fed_back_keeps_its_options() {
+    let dir = temp_dir("record-options");
+    let first = dir.join("first");
+    short_run(&first, &["--lyapunov", "--lyapunov-d0", "1e-7"]);
+    let longer = dir.join("longer");
+    let out = wheelrail(&[
+        "simulate",
+        "--config",
+        path(&first.join("run.json")),
+        "--record",
+        "6",
+        "--out",
+        path(&longer),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the run record keeps its options --lyapunov, --lyapunov-d0"),
+        "{}",
+        stderr(&out)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(longer.join("run.json")).unwrap()).unwrap();
+    assert_eq!(v["options"]["lyapunov"], true);
+    assert_eq!(v["lyapunov"]["d0"], 1e-7);
+    assert_eq!(v["spec"]["record_periods"], 6);
+}
+
+/// Issue 19: a run.json with an unknown key, or written by a newer version, is refused
+/// (both were read silently).
+#[test]
+fn a_run_record_with_an_unknown_key_or_a_newer_version_is_refused() {
+    let dir = temp_dir("record-keys");
+    let first = dir.join("first");
+    short_run(&first, &[]);
+    let text = std::fs::read_to_string(first.join("run.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for (edit, needle) in [
+        (("recrod", serde_json::json!(5)), "unknown key `recrod`"),
+        (
+            ("version", serde_json::json!("9.0.0")),
+            "written by wheelrail 9.0.0, newer than this program",
+        ),
+        (
+            ("version", serde_json::json!("one")),
+            "version `one` is not of the form major.minor.patch",
+        ),
+    ] {
+        let mut e = v.clone();
+        e[edit.0] = edit.1;
+        let p = dir.join(format!("edited-{}.json", edit.0));
+        std::fs::write(&p, serde_json::to_string(&e).unwrap()).unwrap();
+        let err = fails(&["simulate", "--config", path(&p), "--out", path(&dir)]);
+        assert!(err.contains(needle), "{needle}: {err}");
+    }
+}
+
+/// Issue 19: messages that named the wrong thing now name the option to change, and late
+/// failures are refused before the run. One row per case: the arguments and what the
+/// message must contain.
+#[test]
+fn messages_name_the_option_to_change() {
+    let dir = temp_dir("names");
+    let cases: [(&[&str], &str); 6] = [
+        // Said "invalid value 1 for `forcing`".
+        (
+            &["simulate", "--set", "mu_k22=1e308"],
+            "invalid value 1e308 for `mu_k22`",
+        ),
+        // Said "invalid value 51 for `samples`" after the run.
+        (
+            &["simulate", "--zero-one", "--record", "50"],
+            "`zero_one` (`--zero-one`) needs `record` >= 100",
+        ),
+        // Said "invalid digit found in string"; then ran into the step budget.
+        (
+            &["orbit", "--period", "1e9"],
+            "invalid value 1000000000 for `period`",
+        ),
+        // Blamed `transient`.
+        (
+            &["simulate", "--max-steps", "10"],
+            "invalid value 10 for `max_steps`",
+        ),
+        // Failed on the step budget after about 50 s.
+        (
+            &["simulate", "--transient", "1e7"],
+            "invalid value 10000000 for `transient`: the first 10 forcing periods took more than",
+        ),
+        (
+            &["simulate", "--record", "4e6", "--dt", "100"],
+            "invalid value 4000000 for `record`: the first 10 forcing periods",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut a = args.to_vec();
+        a.extend(["--out", path(&dir)]);
+        let err = fails(&a);
+        assert!(err.contains(needle), "{a:?}: {err}");
+        assert!(!err.contains("integration failed"), "{a:?} ran: {err}");
+    }
+}
+
+/// Issue 19: with standard error not a terminal (a log), long runs print a heartbeat line
+/// every `WHEELRAIL_HEARTBEAT_S` seconds (5 by default) on every command that runs long:
+/// simulate, orbit and continue printed nothing, sweep, map and reproduce only drew a bar
+/// on a terminal. The interval is shortened here so that short runs show it.
+#[test]
+fn long_runs_print_a_heartbeat_off_a_terminal() {
+    let dir = temp_dir("heartbeat");
+    let out = |name: &str| dir.join(name).display().to_string();
+    let runs: [(Vec<String>, &str); 4] = [
+        (
+            ["simulate", "--transient", "2000", "--out"]
+                .map(String::from)
+                .into_iter()
+                .chain([out("sim")])
+                .collect(),
+            "wheelrail simulate: running for",
+        ),
+        (
+            ["orbit", "--transient", "2000"].map(String::from).to_vec(),
+            "wheelrail orbit: running for",
+        ),
+        (
+            [
+                "continue", "--param", "omega", "--from", "1.14", "--to", "1.16", "--out",
+            ]
+            .map(String::from)
+            .into_iter()
+            .chain([out("cont")])
+            .collect(),
+            "wheelrail continue: running for",
+        ),
+        (
+            [
+                "sweep",
+                "--param",
+                "omega",
+                "--from",
+                "1",
+                "--to",
+                "1.1",
+                "--points",
+                "4",
+                "--threads",
+                "1",
+                "--out",
+            ]
+            .map(String::from)
+            .into_iter()
+            .chain([out("sweep")])
+            .collect(),
+            " of 4 points)",
+        ),
+    ];
+    for (args, needle) in runs {
+        let o = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+            .args(&args)
+            .env("WHEELRAIL_HEARTBEAT_S", "0.01")
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert!(o.status.success(), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: no heartbeat in {err}");
+        // The heartbeat goes to stderr only: stdout keeps the results.
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("running for"));
+    }
+}
+
+/// Issue 19: terminal output names why a branch ended in words, not as a Rust value
+/// (`ends: Bound { value: 1.08 }`).
+#[test]
+fn continue_says_why_a_branch_ended_in_words() {
+    let dir = temp_dir("branch-end");
+    let (out, _) = succeeds(&[
+        "continue",
+        "--param",
+        "omega",
+        "--from",
+        "1.14",
+        "--to",
+        "1.16",
+        "--out",
+        path(&dir),
+    ]);
+    assert!(out.contains("ends: at the end of the range, 1.16"), "{out}");
+    assert!(
+        !out.contains("Bound {") && !out.contains("{ value"),
+        "{out}"
+    );
+}
+
+/// Issue 19: a CSV row with fewer (or more) fields than its header is refused by `plot`,
+/// naming the line; it was drawn from the fields it had.
+#[test]
+fn plot_refuses_a_row_of_another_width() {
+    let dir = temp_dir("plot-width");
+    let csv = dir.join("section.csv");
+    std::fs::write(
+        &csv,
+        "t,phase,x1,v1,x2,v2,contact\n0,1,0.1,0.2,0.3,0.4,0\n1,1.1,0.1,0.2,0.3,0.4\n",
+    )
+    .unwrap();
+    let err = fails(&[
+        "plot",
+        "poincare",
+        "--input",
+        path(&csv),
+        "--out",
+        path(&dir.join("p")),
+    ]);
+    assert!(
+        err.contains("line 3: 6 fields, but the header has 7"),
+        "{err}"
+    );
+    assert!(!dir.join("p.png").exists());
+}
+
+/// Issue 19: sweeping `restitution` with the one-sided law warns, as `simulate --set
+/// restitution=…` does (sweep said nothing).
+#[test]
+fn sweeping_restitution_without_the_rigid_law_warns() {
+    let dir = temp_dir("sweep-restitution");
+    let (_, err) = succeeds(&[
+        "sweep",
+        "--param",
+        "restitution",
+        "--from",
+        "0.5",
+        "--to",
+        "0.6",
+        "--points",
+        "2",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        path(&dir),
+    ]);
+    assert!(
+        err.contains("warning: `restitution` applies only to the rigid contact law")
+            && err.contains("the contact law is `one-sided`"),
+        "{err}"
+    );
 }

@@ -3,6 +3,8 @@
 
 pub mod basins;
 pub mod classify;
+pub mod convergence;
+pub mod gate_run;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod map2d;

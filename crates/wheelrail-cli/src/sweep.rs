@@ -73,6 +73,17 @@ pub struct SweepArgs {
     /// column zero_one_k of summary.csv.
     #[arg(long = "zero-one")]
     pub zero_one: bool,
+    /// Put every point through the convergence gate (docs/stability.md, "The convergence
+    /// gate"): shooting from its end, the spread of its record's halves and, for a stationary
+    /// aperiodic record, λ1 and λ2; a point that is not settled has its transient doubled
+    /// up to --gate-cap. Columns gated_label, convergence, modulus_max and gate_extensions of
+    /// summary.csv.
+    #[arg(long)]
+    pub gate: bool,
+    /// The cap on the transient of the gate's extension, in forcing periods (also its
+    /// horizon).
+    #[arg(long = "gate-cap", default_value_t = 3000, value_parser = crate::config::parse_whole::<u64>)]
+    pub gate_cap: u64,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/sweep")]
     pub out: PathBuf,
@@ -81,7 +92,7 @@ pub struct SweepArgs {
 /// Columns of sweep.csv after the first, which is named after the swept parameter.
 pub const SWEEP_COLUMNS: &str = "t,phase,x1,v1,x2,v2";
 /// Columns of summary.csv after the first, which is named after the swept parameter.
-pub const SUMMARY_COLUMNS: &str = "impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used,class,lambda1,lambda2,lambda3,lambda4,lambda1_bound,zero_one_k";
+pub const SUMMARY_COLUMNS: &str = "impacts_per_period,p,n,label,mismatch,ordinate_min,ordinate_max,start_x1,start_v1,start_x2,start_v2,transient_used,class,lambda1,lambda2,lambda3,lambda4,lambda1_bound,zero_one_k,gated_label,convergence,modulus_max,gate_extensions";
 
 /// Version of the point journal's format: 2 since a failed point keeps its typed error.
 /// A journal of another version is refused by `--resume` as a different specification.
@@ -126,6 +137,12 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
         analyses: wheelrail::analysis::sweep::PointAnalyses {
             lyapunov_spectrum: args.lyapunov_spectrum,
             zero_one: args.zero_one,
+            convergence_gate: args
+                .gate
+                .then_some(wheelrail::analysis::gate_run::GateOptions {
+                    cap: args.gate_cap,
+                    ..Default::default()
+                }),
         },
     };
     let out = &args.out;
@@ -289,6 +306,15 @@ fn stability_columns(d: &wheelrail::analysis::sweep::PointData) -> String {
         st.and_then(|s| s.zero_one)
             .map_or(String::new(), |k| k.to_string()),
     );
+    match &d.gate {
+        Some(g) => {
+            cells.push(g.verdict.label());
+            cells.push(g.verdict.state().to_string());
+            cells.push(g.verdict.modulus().map_or(String::new(), |m| m.to_string()));
+            cells.push(g.extensions.to_string());
+        }
+        None => cells.extend([String::new(), String::new(), String::new(), String::new()]),
+    }
     cells.join(",")
 }
 
@@ -355,7 +381,7 @@ pub fn write_results(
                 }
                 Err(_) => writeln!(
                     w,
-                    "{},,0,0,failed,,,,{},{},{},{},,failed,,,,,,",
+                    "{},,0,0,failed,,,,{},{},{},{},,failed,,,,,,,failed,,,",
                     r.value, s[0], s[1], s[2], s[3]
                 )?,
             }
@@ -402,6 +428,7 @@ pub fn run_record(
         "points_failed": c.failed,
         "points_reused": reused,
         "settling": evidence,
+        "gate": wheelrail::analysis::sweep::gate_counts(results),
         "looks_unsettled": evidence.looks_unsettled(),
         "transient_periods_used": results.iter().filter_map(|r| r.outcome.as_ref().ok().map(|d| d.transient_used)).sum::<u64>(),
         "failures": results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| json!({"value": r.value, "error": e}))).collect::<Vec<_>>(),
@@ -583,6 +610,18 @@ pub fn write_outputs(
         );
         for (a, b, q) in regimes(results) {
             println!("  {a:>12.6} … {b:<12.6} {q}");
+        }
+        if let Some(g) = wheelrail::analysis::sweep::gate_counts(results) {
+            println!(
+                "  convergence gate: {} confirmed, {} converging (relabelled near misses), {} \
+                 approaching, {} unconfirmed, {} aperiodic not settled, {} stationary",
+                g.confirmed,
+                g.converging,
+                g.approaching,
+                g.unconfirmed,
+                g.not_settled,
+                g.stationary
+            );
         }
         let evidence = settling(results);
         if evidence.looks_unsettled() {

@@ -101,3 +101,45 @@ fn a_genuine_2_2_stays_2_2_confirmed() {
     assert!(modulus < 1.0);
     assert_eq!(g.extensions, 0);
 }
+
+#[test]
+fn a_gated_sweep_carries_the_label_that_stands_and_old_journals_still_load() {
+    use wheelrail::Param;
+    use wheelrail::analysis::sweep::{PointResult, SweepMode, SweepSpec, gate_counts, run_sweep};
+    let mut base = sweep_point(1.1238, on_the_1_1_orbit());
+    base.transient_periods = 300;
+    let spec = SweepSpec {
+        base,
+        param: Param::Omega,
+        from: 1.1238,
+        to: 1.1232,
+        points: 4,
+        mode: SweepMode::Follow,
+        blocks: 1,
+        analyses: wheelrail::analysis::sweep::PointAnalyses {
+            convergence_gate: Some(GateOptions::default()),
+            ..Default::default()
+        },
+    };
+    let points = run_sweep(&spec, &[], &|_| {});
+    for p in &points {
+        let d = p.outcome.as_ref().unwrap();
+        assert_eq!(
+            d.gated_class(),
+            Some(MotionClass::Periodic { p: 1, n: 1 }),
+            "{}",
+            p.value
+        );
+    }
+    // The record labels were 5/5 or aperiodic: every point is a relabelled near miss.
+    let counts = gate_counts(&points).unwrap();
+    assert_eq!((counts.points, counts.converging), (4, 4));
+    // A journal line written before the gate existed has no `gate` field.
+    let mut json = serde_json::to_value(&points[0]).unwrap();
+    json["outcome"]["Ok"]
+        .as_object_mut()
+        .unwrap()
+        .remove("gate");
+    let old: PointResult = serde_json::from_value(json).unwrap();
+    assert_eq!(old.outcome.unwrap().gate, None);
+}

@@ -29,7 +29,9 @@
 //! 2. **Unconfirmed.** A periodic record label p/n that rule 1 does not decide does not
 //!    stand: it is **not settled**, with the reason (no orbit found, the orbit is unstable,
 //!    or the record does not approach it).
-//! 3. **Stationary or not.** An aperiodic record needs a stationary spread: the standard
+//! 3. **Stationary or not.** An aperiodic record beside a stable orbit that it does not
+//!    approach (a chaotic transient can end on it) is **not settled** until the transient
+//!    reaches the cap; from there on, and without such an orbit, it needs a stationary spread: the standard
 //!    deviations s₁, s₂ of each coordinate over the two halves of the record (h points each,
 //!    at least [`MIN_HALF_POINTS`]) must agree within
 //!    max(3 · sqrt((s₁² + s₂²) / (2(h − 1))), tol): the standard error of a sample standard
@@ -180,6 +182,9 @@ pub struct GateEvidence {
     pub exponents: Option<[ExponentEvidence; 2]>,
     /// The horizon H of rule 1, in forcing periods (the cap of the extension).
     pub horizon: u64,
+    /// Whether the record's transient has reached the cap (rule 3).
+    #[serde(default)]
+    pub at_cap: bool,
 }
 
 /// Why a periodic record label did not stand.
@@ -254,6 +259,16 @@ pub enum GateVerdict {
         /// Why.
         why: Unconfirmed,
     },
+    /// An aperiodic record beside a stable orbit it does not approach, before the cap
+    /// (rule 3).
+    BesideStable {
+        /// Impacts per period of the orbit.
+        p: usize,
+        /// Its minimal period.
+        n: usize,
+        /// |μ|max.
+        modulus: f64,
+    },
     /// An aperiodic record whose spread drifts between its halves (rule 3).
     Drifting,
     /// An aperiodic record with fewer than [`MIN_HALF_POINTS`] points per half (rule 3).
@@ -284,20 +299,22 @@ impl GateVerdict {
             GateVerdict::Stationary => MotionClass::Unclassified,
             GateVerdict::Unconfirmed { .. }
             | GateVerdict::Approaching { .. }
+            | GateVerdict::BesideStable { .. }
             | GateVerdict::Drifting
             | GateVerdict::TooShort
             | GateVerdict::Contracting => MotionClass::NotSettled,
         }
     }
 
-    /// The convergence state: `confirmed`, `converging`, `approaching`, `unconfirmed`,
-    /// `drifting`,
+    /// The convergence state: `confirmed`, `converging`, `approaching`,
+    /// `beside a stable orbit`, `unconfirmed`, `drifting`,
     /// `too short`, `contracting` or `stationary` (for chaos and tori as well).
     pub fn state(&self) -> &'static str {
         match self {
             GateVerdict::Confirmed { .. } => "confirmed",
             GateVerdict::Converging { .. } => "converging",
             GateVerdict::Approaching { .. } => "approaching",
+            GateVerdict::BesideStable { .. } => "beside a stable orbit",
             GateVerdict::Unconfirmed { .. } => "unconfirmed",
             GateVerdict::Drifting => "drifting",
             GateVerdict::TooShort => "too short",
@@ -329,7 +346,8 @@ impl GateVerdict {
         match *self {
             GateVerdict::Confirmed { modulus, .. }
             | GateVerdict::Converging { modulus, .. }
-            | GateVerdict::Approaching { modulus, .. } => Some(modulus),
+            | GateVerdict::Approaching { modulus, .. }
+            | GateVerdict::BesideStable { modulus, .. } => Some(modulus),
             GateVerdict::Unconfirmed {
                 why: Unconfirmed::Unstable { modulus },
                 ..
@@ -370,6 +388,9 @@ impl GateVerdict {
                      {bound:.2e})"
                 );
             }
+            GateVerdict::BesideStable { p, n, .. } => {
+                s = format!("not settled, beside a stable {p}/{n} it does not approach");
+            }
             _ => {}
         }
         if let Some(m) = self.modulus() {
@@ -397,7 +418,7 @@ impl GateVerdict {
 /// let orbit = OrbitCheck { p: 1, n: 1, modulus: 0.998, distance_start: 3e-6, distance_end: 2e-6, separation: 112 };
 /// let spread = SpreadCheck { first: [1e-6; 4], second: [1e-6; 4], half_points: 75 };
 /// let e = GateEvidence { periodicity, orbit: Some(orbit), shooting_error: None, spread,
-///     exponents: None, horizon: 3000 };
+///     exponents: None, horizon: 3000, at_cap: false };
 /// assert_eq!(gate(&e).describe(), "1/1, converging, |μ|max = 0.998");
 /// ```
 pub fn gate(e: &GateEvidence) -> GateVerdict {
@@ -447,6 +468,16 @@ pub fn gate(e: &GateEvidence) -> GateVerdict {
         return GateVerdict::Unconfirmed { p, n, why };
     }
     // Rule 3.
+    if let Some(o) = e.orbit
+        && o.stable()
+        && !e.at_cap
+    {
+        return GateVerdict::BesideStable {
+            p: o.p,
+            n: o.n,
+            modulus: o.modulus,
+        };
+    }
     if e.spread.half_points < MIN_HALF_POINTS {
         return GateVerdict::TooShort;
     }
@@ -486,7 +517,8 @@ pub struct GateCounts {
     pub unconfirmed: usize,
     /// Records approaching a stable orbit from beyond the bound.
     pub approaching: usize,
-    /// Aperiodic records that are not settled (drifting, too short, contracting).
+    /// Aperiodic records that are not settled (beside a stable orbit, drifting, too short,
+    /// contracting).
     pub not_settled: usize,
     /// Stationary aperiodic records (chaos, tori, unclassified).
     pub stationary: usize,
@@ -511,9 +543,10 @@ impl GateCounts {
                 GateVerdict::Converging { .. } => c.converging += 1,
                 GateVerdict::Unconfirmed { .. } => c.unconfirmed += 1,
                 GateVerdict::Approaching { .. } => c.approaching += 1,
-                GateVerdict::Drifting | GateVerdict::TooShort | GateVerdict::Contracting => {
-                    c.not_settled += 1
-                }
+                GateVerdict::BesideStable { .. }
+                | GateVerdict::Drifting
+                | GateVerdict::TooShort
+                | GateVerdict::Contracting => c.not_settled += 1,
                 GateVerdict::Chaotic
                 | GateVerdict::Torus2
                 | GateVerdict::TorusUnresolved
@@ -577,6 +610,7 @@ mod tests {
             spread: steady(),
             exponents: None,
             horizon: H,
+            at_cap: false,
         }
     }
 
@@ -700,11 +734,16 @@ mod tests {
                 ..
             }
         ));
-        // An aperiodic record that does not approach the orbit goes on to the spread test.
-        assert_eq!(
-            gate(&evidence(record(0, 0), Some(not_shown))),
-            GateVerdict::Stationary
-        );
+        // An aperiodic record that does not approach a stable orbit waits for the cap, then
+        // goes on to the spread test.
+        let mut e = evidence(record(0, 0), Some(not_shown));
+        assert!(matches!(
+            gate(&e),
+            GateVerdict::BesideStable { p: 1, n: 1, .. }
+        ));
+        assert!(!gate(&e).settled());
+        e.at_cap = true;
+        assert_eq!(gate(&e), GateVerdict::Stationary);
         // Within the tolerance the decay is not asked for (a record at the round-off floor).
         let at_floor = orbit(1, 1, 0.5, 1e-12, TOL * DOWN);
         let above_floor = orbit(1, 1, 0.5, 1e-12, TOL * UP);

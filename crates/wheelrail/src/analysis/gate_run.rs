@@ -82,7 +82,8 @@ pub struct GatedRun {
 
 /// The gate's evidence and verdict on `out`, the run of `spec`, without extension: the
 /// record's periodicity, shooting, its spread, and (when `opts.exponents` and the record is
-/// stationary and aperiodic) λ1 and λ2.
+/// stationary and aperiodic) λ1 and λ2. `spec.transient_periods` is taken as the transient
+/// before the record (for the cap).
 pub fn gate_evidence(
     spec: &RunSpec,
     out: &RunOutput,
@@ -95,21 +96,34 @@ pub fn gate_evidence(
     };
     let strobe: Vec<[f64; 4]> = out.strobe.iter().map(|p| p.state).collect();
     let start = strobe.last().copied().unwrap_or(out.final_state);
+    // A periodic record is shot at every divisor of its n, lowest first: a false 5/5 next to
+    // a 1/1 focus is a fixed point of P⁵ too, and the minimal period that shooting at n = 5
+    // reports rests on a return test that an ill-conditioned P⁵ − I can fail.
     let tries: Vec<usize> = match out.periodicity.label {
-        MotionLabel::Periodic => vec![out.periodicity.n],
+        MotionLabel::Periodic => {
+            let n = out.periodicity.n;
+            (1..=n).filter(|d| n.is_multiple_of(*d)).collect()
+        }
         MotionLabel::Aperiodic => (1..=opts.aperiodic_periods).collect(),
     };
     let map = stability_map_options();
+    let tol = out.periodicity.tol_abs;
+    // The orbit the gate decides on: the first that is stable and approached by the record,
+    // else the last stable one, else the last found (the record's own n comes last).
+    let rank = |o: &OrbitCheck| match (o.stable(), o.approached(tol)) {
+        (true, true) => 2,
+        (true, false) => 1,
+        _ => 0,
+    };
     let mut orbit: Option<OrbitCheck> = None;
     let mut shooting_error = None;
     for n in tries {
         match orbit_check(&sys, start, phase, n, &strobe, &map) {
             Ok(o) => {
-                let stable = o.stable();
-                if orbit.is_none_or(|found| !found.stable()) {
+                if orbit.is_none_or(|found| rank(&o) >= rank(&found)) {
                     orbit = Some(o);
                 }
-                if stable {
+                if rank(&o) == 2 {
                     break;
                 }
             }
@@ -128,6 +142,7 @@ pub fn gate_evidence(
         spread: SpreadCheck::of(&strobe),
         exponents: None,
         horizon: opts.cap,
+        at_cap: spec.transient_periods >= opts.cap,
     };
     let mut verdict = gate(&evidence);
     if opts.exponents && verdict == GateVerdict::Stationary {

@@ -16,6 +16,8 @@
 
 use crate::analysis::Periodicity;
 use crate::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use crate::analysis::convergence::{GateCounts, GateEvidence, GateVerdict};
+use crate::analysis::gate_run::{GateOptions, gate_evidence, gate_run};
 use crate::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use crate::analysis::shard::Shard;
 use crate::error::{IntegrationError, ParamError, check_finite};
@@ -74,6 +76,12 @@ pub struct PointAnalyses {
     /// ([`crate::analysis::run_summary::zero_one_of_run`]; needs at least 100 recorded
     /// periods).
     pub zero_one: bool,
+    /// The convergence gate ([`crate::analysis::convergence`]) with these options: the
+    /// point's label stands only as the gate says, and a point that is not settled has its
+    /// transient extended (its data are then those of the last record). Off when `None`
+    /// (and in journals written before it existed).
+    #[serde(default)]
+    pub convergence_gate: Option<GateOptions>,
 }
 
 /// What the optional analyses of a point found.
@@ -114,6 +122,35 @@ pub struct PointData {
     /// The optional analyses, when any was asked for.
     #[serde(default)]
     pub stability: Option<PointStability>,
+    /// The convergence gate's verdict, when it was asked for (absent in older journals).
+    #[serde(default)]
+    pub gate: Option<PointGate>,
+}
+
+/// What the convergence gate found at a point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointGate {
+    /// The verdict: the label that stands and its convergence state.
+    pub verdict: GateVerdict,
+    /// The evidence it was read from (of the last record).
+    pub evidence: GateEvidence,
+    /// Extensions of the transient (each doubling it).
+    pub extensions: usize,
+    /// Why the gate could not finish (an integration failure during an extension or the
+    /// exponents); the point's data and the verdict are then those of its first record.
+    #[serde(default)]
+    pub error: Option<String>,
+}
+
+impl PointData {
+    /// The label that stands for the point: the gate's when it ran, else the one rule of
+    /// [`crate::analysis::classify()`] on the record.
+    pub fn gated_class(&self) -> Option<MotionClass> {
+        match &self.gate {
+            Some(g) => Some(g.verdict.class()),
+            None => self.class,
+        }
+    }
 }
 
 /// A section point as stored in sweep results: t, phase and the state.
@@ -299,11 +336,46 @@ impl SweepSpec {
         Some(result)
     }
 
+    /// The gate of a finished point, when asked for: the output it leaves (extended or
+    /// not), its verdict, and the transient used in all.
+    fn gate_of(&self, spec: &RunSpec, out: RunOutput) -> (RunOutput, Option<PointGate>, u64) {
+        let Some(opts) = self.analyses.convergence_gate else {
+            let used = out.transient_used;
+            return (out, None, used);
+        };
+        // The record as it was, in case an extension fails.
+        let kept = out.clone();
+        match gate_run(spec, out, &opts) {
+            Ok(g) => (
+                g.output,
+                Some(PointGate {
+                    verdict: g.verdict,
+                    evidence: g.evidence,
+                    extensions: g.extensions,
+                    error: None,
+                }),
+                g.transient,
+            ),
+            Err(e) => {
+                let used = kept.transient_used;
+                let first = gate_evidence(spec, &kept, &opts);
+                let gate = first.ok().map(|(evidence, verdict)| PointGate {
+                    verdict,
+                    evidence,
+                    extensions: 0,
+                    error: Some(e.to_string()),
+                });
+                (kept, gate, used)
+            }
+        }
+    }
+
     /// Runs one point.
     pub fn run_point(&self, index: usize, start: [f64; 4]) -> PointResult {
         let value = self.values()[index];
         let spec = self.point_spec(value, start);
         let outcome = simulate(&spec).map(|out| {
+            let (out, gate, transient_used) = self.gate_of(&spec, out);
             let stability = self.stability_of(&spec, &out);
             let evidence = stability.as_ref().and_then(|s| s.lambda1);
             PointData {
@@ -312,9 +384,10 @@ impl SweepSpec {
                 final_state: out.final_state,
                 stats: out.stats,
                 contact_fraction: out.contact_fraction,
-                transient_used: out.transient_used,
+                transient_used,
                 class: Some(classify(&out.periodicity, evidence.as_ref())),
                 stability,
+                gate,
             }
         });
         PointResult {
@@ -547,4 +620,19 @@ pub fn regimes(points: &[PointResult]) -> Vec<Regime> {
         }
     }
     out
+}
+
+/// The near-miss counts of a sweep's gated points ([`GateCounts`]); `None` when no point
+/// went through the gate.
+///
+/// ```
+/// use wheelrail::analysis::sweep::gate_counts;
+/// assert_eq!(gate_counts(&[]), None);
+/// ```
+pub fn gate_counts(points: &[PointResult]) -> Option<GateCounts> {
+    let verdicts: Vec<&GateVerdict> = points
+        .iter()
+        .filter_map(|r| r.outcome.as_ref().ok()?.gate.as_ref().map(|g| &g.verdict))
+        .collect();
+    (!verdicts.is_empty()).then(|| GateCounts::of(verdicts))
 }

@@ -123,6 +123,7 @@ fn sweep(param: Param, from: f64, step: f64, states: &[S], spans: &[f64]) -> Swe
                     },
                     section_span: [0.0, 0.0, spans.get(i).copied().unwrap_or(0.01), 0.0],
                     section_points: 50,
+                    gate: None,
                 }),
             },
         })
@@ -157,6 +158,7 @@ fn sweep(param: Param, from: f64, step: f64, states: &[S], spans: &[f64]) -> Swe
         start: StartSource::Rest,
         points,
         probes,
+        gate: None,
     }
 }
 

@@ -3,6 +3,7 @@
 //! by continuation. Every failure is kept as its typed error.
 
 use crate::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use crate::analysis::convergence::{GateCounts, GateVerdict};
 use crate::analysis::spectrum::SpectralClass;
 use crate::analysis::{MotionLabel, Periodicity};
 use crate::error::IntegrationError;
@@ -108,6 +109,21 @@ pub struct PointSummary {
     pub section_span: [f64; 4],
     /// Number of section points.
     pub section_points: usize,
+    /// The convergence gate's verdict, when the sweep ran it
+    /// ([`crate::analysis::convergence`]); the label that stands.
+    #[serde(default)]
+    pub gate: Option<GateVerdict>,
+}
+
+impl PointSummary {
+    /// The label that stands: the gate's ([`GateVerdict::label`]) when it ran, else the
+    /// periodicity test's q.
+    pub fn q(&self) -> String {
+        match &self.gate {
+            Some(g) => g.label(),
+            None => self.periodicity.q(),
+        }
+    }
 }
 
 /// One point of a sweep.
@@ -149,6 +165,10 @@ pub struct SweepEvidence {
     pub points: Vec<SweepPointEvidence>,
     /// The probes of its aperiodic bands.
     pub probes: Vec<ProbeEvidence>,
+    /// The convergence gate's counts over the points (the near misses it relabelled), when
+    /// the sweep ran it.
+    #[serde(default)]
+    pub gate: Option<GateCounts>,
 }
 
 /// A bifurcation point located by continuation of a periodic orbit, with the Floquet
@@ -241,27 +261,63 @@ impl Band {
     }
 }
 
-/// The label of a point for grouping into bands: `Some(Ok((p, n)))` periodic,
-/// `Some(Err(()))` aperiodic, `None` failed.
-fn point_label(p: &SweepPointEvidence) -> Option<Result<(usize, usize), ()>> {
+/// The label of a point for grouping into bands: `Some(Ok(class))` for the class the
+/// convergence gate lets stand (or, without the gate, periodic p/n), `Some(Err(()))` for an
+/// aperiodic record without the gate, `None` failed.
+fn point_label(p: &SweepPointEvidence) -> Option<Result<MotionClass, ()>> {
     match &p.outcome {
-        Ok(s) if s.periodicity.label == MotionLabel::Periodic => {
-            Some(Ok((s.periodicity.p, s.periodicity.n)))
-        }
-        Ok(_) => Some(Err(())),
+        Ok(s) => match &s.gate {
+            Some(g) => Some(Ok(g.class())),
+            None if s.periodicity.label == MotionLabel::Periodic => {
+                Some(Ok(classify(&s.periodicity, None)))
+            }
+            None => Some(Err(())),
+        },
         Err(_) => None,
     }
 }
 
-/// The bands of a sweep, in sweep order. An aperiodic band takes the class of the probe at
-/// one of its points (the rule of the study places it at the middle point).
+/// The convergence gate over a band's points: their counts and the largest |μ|max of the
+/// orbits the gate found; `None` when the sweep did not run the gate.
+///
+/// ```
+/// use wheelrail::study::evidence::{band_gate, Band, SweepEvidence, StartSource};
+/// use wheelrail::study::Direction;
+/// let empty = SweepEvidence { name: "s".into(), param: wheelrail::Param::Omega,
+///     direction: Direction::Decreasing, step: 0.01, ordinate: 1, start: StartSource::Rest,
+///     points: vec![], probes: vec![], gate: None };
+/// let band = Band { first: 0, last: 0, from: 1.0, to: 1.0, class: Ok(wheelrail::analysis::MotionClass::Chaotic), probe: None };
+/// assert_eq!(band_gate(&empty, &band), None);
+/// ```
+pub fn band_gate(sweep: &SweepEvidence, band: &Band) -> Option<(GateCounts, Option<f64>)> {
+    let verdicts: Vec<&GateVerdict> = sweep
+        .points
+        .get(band.first..=band.last)?
+        .iter()
+        .filter_map(|p| p.outcome.as_ref().ok()?.gate.as_ref())
+        .collect();
+    if verdicts.is_empty() {
+        return None;
+    }
+    let modulus = verdicts
+        .iter()
+        .filter_map(|v| v.modulus())
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    Some((GateCounts::of(verdicts), modulus))
+}
+
+/// The bands of a sweep, in sweep order: maximal runs of points with the same label that
+/// stands (the convergence gate's class when the sweep ran it). A band the gate leaves
+/// unclassified (aperiodic and stationary, no exponents), or an aperiodic band without the
+/// gate, takes the class of the probe at one of its points (the rule of the study places it
+/// at the middle point).
 ///
 /// ```
 /// use wheelrail::study::evidence::{bands, SweepEvidence, StartSource};
 /// use wheelrail::study::Direction;
 /// let empty = SweepEvidence { name: "s".into(), param: wheelrail::Param::Omega,
 ///     direction: Direction::Decreasing, step: 0.01, ordinate: 1, start: StartSource::Rest,
-///     points: vec![], probes: vec![] };
+///     points: vec![], probes: vec![], gate: None };
 /// assert!(bands(&empty).is_empty());
 /// ```
 pub fn bands(sweep: &SweepEvidence) -> Vec<Band> {
@@ -278,12 +334,13 @@ pub fn bands(sweep: &SweepEvidence) -> Vec<Band> {
                 .probes
                 .iter()
                 .position(|pr| (first..=last).contains(&pr.point));
-            let class = match &sweep.points[first].outcome {
-                Err(e) => Err(e.clone()),
-                Ok(s) if s.periodicity.label == MotionLabel::Periodic => {
-                    Ok(classify(&s.periodicity, None))
-                }
-                Ok(_) => match probe {
+            let class = match (
+                &sweep.points[first].outcome,
+                point_label(&sweep.points[first]),
+            ) {
+                (Err(e), _) => Err(e.clone()),
+                (_, Some(Ok(c))) if c != MotionClass::Unclassified => Ok(c),
+                _ => match probe {
                     Some(k) => sweep.probes[k].case.class(),
                     None => Ok(MotionClass::Unclassified),
                 },

@@ -14,9 +14,12 @@
 //! 6. Each claim's evidence, and its judgement.
 
 use crate::analysis::MotionLabel;
+use crate::analysis::gate_run::GateOptions;
 use crate::analysis::lyapunov::LyapunovOptions;
 use crate::analysis::state_spectra::{StateSpectra, state_spectra};
-use crate::analysis::sweep::{PointResult, SweepMode, SweepSpec, regimes, run_sweep};
+use crate::analysis::sweep::{
+    PointAnalyses, PointResult, SweepMode, SweepSpec, regimes, run_sweep,
+};
 use crate::error::{IntegrationError, ParamError, Tolerances};
 use crate::integrate::{Method, SolverOptions};
 use crate::model::{ContactLaw, Param, WheelRailParams};
@@ -645,11 +648,13 @@ fn sweep_evidence(
                         periodicity: d.periodicity,
                         section_span: span_of(&states),
                         section_points: states.len(),
+                        gate: d.gate.as_ref().map(|g| g.verdict),
                     }
                 }),
             })
             .collect(),
         probes: Vec::new(),
+        gate: crate::analysis::sweep::gate_counts(points),
     }
 }
 
@@ -659,6 +664,22 @@ fn nearest_start(points: &[PointResult], value: f64) -> Option<([f64; 4], f64)> 
         .iter()
         .filter_map(|r| r.outcome.as_ref().ok().map(|d| (d.final_state, r.value)))
         .min_by(|a, b| (a.1 - value).abs().total_cmp(&(b.1 - value).abs()))
+}
+
+/// The cap of the convergence gate's extension over a sweep's transient: 10 × 300 = 3000
+/// periods in the full study, the record length at which the false labels of a 300-period
+/// transient resolve (issue 15).
+pub const GATE_CAP_FACTOR: u64 = 10;
+
+/// The convergence gate of the study's sweeps: cap [`GATE_CAP_FACTOR`] × the transient,
+/// shooting n = 1, 2 from aperiodic records, and no exponents: a stationary aperiodic band
+/// takes the class of its probe, which runs longer than a sweep point's record.
+pub fn study_gate(base: &RunSpec) -> GateOptions {
+    GateOptions {
+        cap: GATE_CAP_FACTOR * base.transient_periods.max(1),
+        exponents: false,
+        ..GateOptions::default()
+    }
 }
 
 /// An up sweep from rest, then a down sweep from the up sweep's last successful point.
@@ -684,7 +705,10 @@ fn up_down(
         points,
         mode: SweepMode::Follow,
         blocks: 1,
-        analyses: Default::default(),
+        analyses: PointAnalyses {
+            convergence_gate: Some(study_gate(&base)),
+            ..Default::default()
+        },
     };
     let up_spec = make(*base, lo, hi);
     up_spec.validate()?;

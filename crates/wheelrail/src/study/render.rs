@@ -9,7 +9,7 @@ use crate::model::speed::empirical_fit;
 use crate::model::{ContactLaw, Param};
 use crate::study::claims::{BifurcationKind, ClaimKind, ClaimedState};
 use crate::study::evidence::{CaseEvidence, StartSource, SweepEvidence, SweepPointEvidence, bands};
-use crate::study::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport};
+use crate::study::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport, study_gate};
 use crate::study::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
 use std::fmt::Write as _;
 
@@ -465,14 +465,16 @@ fn method_lines(r: &StudyReport, out: &mut String) {
             EVIDENCE_BLOCKS
         ),
     );
+    gate_method_line(r, out);
     line(
         out,
         format!(
             "- **Sweeps and bands**: continuations, each point started from the final state of \
              the one before ({} transient and {} recorded periods per point); Fig 9 runs up from \
              rest at ω = 1.08, then down from the up sweep's last point; the μk22 sweeps the same \
-             way from 100. A *band* is a run of consecutive points with the same q (or all \
-             aperiodic, or all failed); an aperiodic band takes the class of a *probe* at its \
+             way from 100. A *band* is a run of consecutive points with the same label that \
+             stands after the convergence gate (below), or all failed; an aperiodic band the \
+             gate leaves unclassified takes the class of a *probe* at its \
              middle point ({} + {} periods from that point's final state, λ1 over {} periods). \
              Cases at the paper's values run {} + {} periods from the nearest successful sweep \
              point, λ1 over {} periods.",
@@ -652,7 +654,7 @@ fn finding_with_gap(c: &JudgedClaim) -> String {
 
 fn point_q(p: &SweepPointEvidence) -> String {
     match &p.outcome {
-        Ok(s) => s.periodicity.q(),
+        Ok(s) => s.q(),
         Err(_) => "failed".into(),
     }
 }
@@ -867,6 +869,85 @@ fn hysteresis(up: &SweepEvidence, down: &SweepEvidence) -> String {
     }
 }
 
+/// The convergence gate's rule, stated once (the rule of
+/// [`crate::analysis::convergence`], with this run's numbers).
+fn gate_method_line(r: &StudyReport, out: &mut String) {
+    let s = &r.options.settings;
+    let mut base = r.options.model.run_spec();
+    base.transient_periods = s.sweep_transient;
+    let g = study_gate(&base);
+    line(
+        out,
+        format!(
+            "- **Convergence gate** (the one rule of `wheelrail::analysis::convergence`, applied \
+             to every sweep point): shooting (Newton on the stroboscopic map, DOP853 at rtol \
+             1e-11) from the record's last stroboscopic point, at every divisor of a periodic \
+             record's n and at n = 1…{} for an aperiodic one. A label p/n stands (*confirmed*) \
+             only when the orbit found has minimal period n, is stable (|μ|max < 1) and the \
+             record approaches it: its last quarter's largest distance d₁ to the orbit is at \
+             most half the decay |μ|max^(k/n) the multipliers predict over the k periods from \
+             its first quarter (d₀), or already within the periodicity tolerance tol. A record \
+             that approaches a stable orbit of another q within d₁ ≤ tol·|μ|max^(−H/n) (H = {} \
+             periods, the cap: the distance then falls below tol within H periods) takes that \
+             orbit's label, *converging*. Otherwise a periodic label does not stand \
+             (*unconfirmed*), a record approaching from further is *approaching*, and an \
+             aperiodic record beside a stable orbit it does not approach waits for the cap; \
+             these are *not settled*, and the point's transient is doubled (up to H) and \
+             gated again. From there an aperiodic record needs a stationary spread: the \
+             standard deviations of each coordinate of the stroboscopic points over its two \
+             halves (h ≥ {} points each) agree within max(3·sqrt((s₁² + s₂²)/(2(h − 1))), \
+             tol), else it is *not settled*; a stationary one takes the class of its band's \
+             probe.",
+            g.aperiodic_periods,
+            g.cap,
+            crate::analysis::convergence::MIN_HALF_POINTS,
+        ),
+    );
+}
+
+/// The convergence text of a band: the gate's counts over its points and the largest
+/// |μ|max, empty without the gate.
+fn band_gate_text(s: &SweepEvidence, b: &crate::study::evidence::Band) -> String {
+    let Some((c, modulus)) = crate::study::evidence::band_gate(s, b) else {
+        return String::new();
+    };
+    let mut parts = Vec::new();
+    for (k, name) in [
+        (c.confirmed, "confirmed"),
+        (c.converging, "converging"),
+        (c.approaching, "approaching"),
+        (c.unconfirmed, "unconfirmed"),
+        (c.not_settled, "not settled"),
+        (c.stationary, "stationary"),
+    ] {
+        if k > 0 {
+            parts.push(format!("{k} {name}"));
+        }
+    }
+    let mut t = parts.join(", ");
+    if let Some(m) = modulus {
+        let _ = write!(t, "; \\|μ\\|max ≤ {m:.4}");
+    }
+    t
+}
+
+/// The sweep's near-miss counts: how many record labels the gate changed.
+fn gate_counts_text(s: &SweepEvidence) -> Option<String> {
+    let c = s.gate?;
+    Some(format!(
+        "Convergence gate over {} points: {} confirmed, {} converging (record labels of an \
+         unconverged transient, relabelled), {} approaching, {} unconfirmed, {} aperiodic not \
+         settled, {} stationary.",
+        c.points,
+        c.confirmed,
+        c.converging,
+        c.approaching,
+        c.unconfirmed,
+        c.not_settled,
+        c.stationary
+    ))
+}
+
 fn sweeps(r: &StudyReport, out: &mut String) {
     line(out, "## Both directions of each sweep");
     line(out, "");
@@ -889,8 +970,12 @@ fn sweeps(r: &StudyReport, out: &mut String) {
             format!("### {} ({}, step {})", s.name, s.param.name(), num(s.step)),
         );
         line(out, "");
-        line(out, "| from | to | class |");
-        line(out, "|---|---|---|");
+        if let Some(t) = gate_counts_text(s) {
+            line(out, t);
+            line(out, "");
+        }
+        line(out, "| from | to | class | convergence |");
+        line(out, "|---|---|---|---|");
         for b in bands(s) {
             let probe = b.probe.map_or(String::new(), |k| {
                 let p = &s.probes[k].case;
@@ -902,10 +987,11 @@ fn sweeps(r: &StudyReport, out: &mut String) {
             line(
                 out,
                 format!(
-                    "| {} | {} | {}{probe} |",
+                    "| {} | {} | {}{probe} | {} |",
                     num(b.from),
                     num(b.to),
-                    class_text(&b.class)
+                    class_text(&b.class),
+                    band_gate_text(s, &b)
                 ),
             );
         }

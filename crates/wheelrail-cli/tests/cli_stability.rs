@@ -355,6 +355,53 @@ fn sweep_writes_the_class_and_the_stability_columns() {
     }
 }
 
+/// `sweep --gate`: every point carries the label that stands and its convergence state, and
+/// run.json the gate's counts, which add up to the points.
+#[test]
+fn sweep_with_the_gate_writes_the_gated_columns_and_counts() {
+    let dir = temp_dir("sweep-gate");
+    let d = dir.to_str().unwrap();
+    ok(&[
+        "sweep",
+        "--param",
+        "omega",
+        "--from",
+        "1.15",
+        "--to",
+        "1.149",
+        "--points",
+        "2",
+        "--follow",
+        "down",
+        "--blocks",
+        "1",
+        "--transient",
+        "300",
+        "--record",
+        "150",
+        "--gate",
+        "--out",
+        d,
+    ]);
+    let summary = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for line in summary.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), header.len(), "{line}");
+        // The default DOP853 from rest reaches the stable 2/2 orbit at ω = 1.15 (it coexists
+        // with the 1/1) and carries it to 1.149.
+        assert_eq!(f[col("gated_label")], "2/2", "{line}");
+        assert_eq!(f[col("convergence")], "confirmed", "{line}");
+        let m: f64 = f[col("modulus_max")].parse().unwrap();
+        assert!(m > 0.0 && m < 1.0, "{line}");
+        assert_eq!(f[col("gate_extensions")], "0", "{line}");
+    }
+    let run = json(&dir.join("run.json"));
+    assert_eq!(run["gate"]["points"], 2);
+    assert_eq!(run["gate"]["confirmed"], 2);
+}
+
 /// `continue --plot --overlay` draws the branch over a sweep of the same parameter; a
 /// missing --plot, a sweep of another parameter and a non-state ordinate are refused.
 #[test]

@@ -36,11 +36,11 @@
 //!    at least [`MIN_HALF_POINTS`]) must agree within
 //!    max(3 · sqrt((s₁² + s₂²) / (2(h − 1))), tol): the standard error of a sample standard
 //!    deviation is s / sqrt(2(h − 1)) (normal approximation), and 3 is the same 3σ as
-//!    [`crate::analysis::classify`]'s bound; a difference below `tol` is not measurable. A
+//!    [`crate::analysis::classify()`]'s bound; a difference below `tol` is not measurable. A
 //!    spread that drifts is **not settled**, as is a record too short to test.
 //! 4. **Torus, chaos or slow convergence.** A stationary aperiodic record is classed by the
 //!    two leading Lyapunov exponents λ1, λ2 with their bounds ε1, ε2
-//!    ([`ExponentEvidence::bound`], the bound of [`crate::analysis::classify`]): λ1 > ε1
+//!    ([`ExponentEvidence::bound`], the bound of [`crate::analysis::classify()`]): λ1 > ε1
 //!    **chaotic**; λ1 < −ε1 **not settled** (contracting: a converging orbit that shooting
 //!    did not find); |λ1| <= ε1 and λ2 < −ε2 a **2-torus**; |λ1| <= ε1 and λ2 >= −ε2 a
 //!    torus whose dimension the record does not resolve (**λ2 ≈ 0**: a 3-torus, or a 2-torus
@@ -60,7 +60,7 @@ use serde::{Deserialize, Serialize};
 pub const MIN_HALF_POINTS: usize = 6;
 
 /// Standard errors within which the two halves' spreads must agree (the 3σ of
-/// [`crate::analysis::classify`]).
+/// [`crate::analysis::classify()`]).
 pub const SPREAD_SIGMAS: f64 = 3.0;
 
 /// What shooting from the record's end state found.

@@ -1,8 +1,9 @@
 //! Analyses of trajectories that hold for any system: periodicity q = p/n, spectra,
-//! Lyapunov exponents and spectra, the 0-1 test, the one labelling rule, settling, and the
+//! Lyapunov exponents and spectra, the 0-1 test, the one labelling rule, the convergence gate of a label, crises by their definition, settling, and the
 //! sharding of work into units.
 
 pub mod classify;
+pub mod convergence;
 pub mod crisis;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;

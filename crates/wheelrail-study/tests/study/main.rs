@@ -2,5 +2,6 @@
 //! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
 //! linked against the whole library.)
 
+mod gated_bands;
 mod study_judge;
 mod study_locate;

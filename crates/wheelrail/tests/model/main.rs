@@ -5,6 +5,7 @@
 mod basins;
 mod cancellable;
 mod common;
+mod convergence_gate;
 mod feasibility;
 mod impacts;
 mod lyapunov_spectrum;

@@ -3,6 +3,7 @@
 
 pub mod basins;
 pub mod classify;
+pub mod frequency;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod map2d;

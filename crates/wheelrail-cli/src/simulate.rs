@@ -7,6 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wheelrail::analysis::classify::{MotionClass, classify};
+use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
 use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use wheelrail::analysis::zero_one::ZeroOne;
@@ -33,6 +34,30 @@ pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
                 c[3].amplitude[k],
             ]
         }),
+    )
+}
+
+/// One line on the measured frequencies of x1: the record, the resolution, the `lines`
+/// strongest lines with their combinations, and the verdict.
+pub fn frequency_summary(f: &FrequencyContent, lines: usize) -> String {
+    let list: Vec<String> = f
+        .lines
+        .iter()
+        .zip(f.labels())
+        .take(lines)
+        .map(|(l, label)| match label {
+            Some(label) => format!("{:.6} = {label}", l.omega),
+            None => format!("{:.6} (?)", l.omega),
+        })
+        .collect();
+    format!(
+        "frequencies of x1 (NAFF over T = {:.1}, bin 2π/T = {:.2e}; {} lines): {}{}; {}",
+        f.duration,
+        f.d_omega,
+        f.lines.len(),
+        list.join(", "),
+        if f.lines.len() > lines { ", …" } else { "" },
+        f.verdict.describe()
     )
 }
 
@@ -183,6 +208,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     .context("integration failed")?;
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
+    let frequencies = wheelrail::analysis::state_spectra::first_frequency_content(
+        &out.samples,
+        dt,
+        Some(resolved.spec.params.omega),
+    )?;
     let lyap = if args.lyapunov {
         Some(lyapunov(
             &resolved.spec,
@@ -225,6 +255,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         dt,
         elapsed,
         spectra.as_ref(),
+        frequencies.as_ref(),
         &stability,
     )?;
     // Every file is written before the first line is printed, so that a closed pipe
@@ -234,7 +265,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         None
     };
-    print_summary(args, &resolved, &out, elapsed, spectra.as_ref());
+    print_summary(args, &resolved, &out, elapsed, frequencies.as_ref());
     if let Some(l) = &lyap {
         println!(
             "  largest Lyapunov exponent λ1 = {:.5} per unit time (first half {:.5}, second half {:.5}; d0 = {:e})",
@@ -413,6 +444,7 @@ fn write_outputs(
     dt: f64,
     elapsed: f64,
     spectra: Option<&Spectra>,
+    frequencies: Option<&FrequencyContent>,
     stability: &Stability,
 ) -> Result<()> {
     let lyap = stability.lyapunov.as_ref();
@@ -449,6 +481,16 @@ fn write_outputs(
             "normalisation": "one-sided amplitude: a sinusoid A sin(w t) gives a peak of height A at w",
             "peaks": s.peaks.iter().take(16).collect::<Vec<_>>(),
             "basis": s.basis,
+        });
+    }
+    if let Some(f) = frequencies {
+        record["frequencies"] = json!({
+            "coordinate": "x1",
+            "method": "NAFF (Hann window, Brent) on the record and its halves; integer combinations of the forcing and base frequencies; one verdict rule (wheelrail::analysis::frequency)",
+            "verdict": f.verdict,
+            "describe": f.verdict.describe(),
+            "labels": f.labels(),
+            "content": f,
         });
     }
     if let Some(l) = lyap {
@@ -512,7 +554,7 @@ fn print_summary(
     resolved: &Resolved,
     out: &RunOutput,
     elapsed: f64,
-    spectra: Option<&Spectra>,
+    frequencies: Option<&FrequencyContent>,
 ) {
     let s = &resolved.spec;
     let p = &s.params;
@@ -569,24 +611,8 @@ fn print_summary(
             s.periodicity.n_max, per.tol_abs
         ),
     }
-    if let Some(sp) = spectra {
-        let omega = resolved.spec.params.omega;
-        let bases: Vec<String> = sp
-            .basis
-            .bases
-            .iter()
-            .map(|b| format!("{:.5} (= {:.4}·ω)", b.omega, b.omega / omega))
-            .collect();
-        println!(
-            "  spectrum of x1 (Hann, resolution {:.2e}): base frequencies {}; spectral class {} (a heuristic: trust q and λ1 first)",
-            sp.coords[0].d_omega,
-            if bases.is_empty() {
-                "none".to_string()
-            } else {
-                bases.join(", ")
-            },
-            sp.basis.class.name()
-        );
+    if let Some(f) = frequencies {
+        println!("  {}", frequency_summary(f, 8));
     }
     println!(
         "  wrote {}/{{impacts.csv, section.csv, timeseries.csv, spectrum.csv, run.json}}",

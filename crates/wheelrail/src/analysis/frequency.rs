@@ -758,6 +758,29 @@ pub struct FrequencyContent {
     pub duration: f64,
 }
 
+impl FrequencyContent {
+    /// The label of each line as the verdict supports it: its combination
+    /// ([`IdentifiedLine::label`]) when the motion has a count; for a broadband motion only
+    /// the harmonics of the forcing (a base found among broadband lines names nothing);
+    /// `None` otherwise.
+    pub fn labels(&self) -> Vec<Option<String>> {
+        let broadband = matches!(self.verdict, FrequencyVerdict::Broadband { .. });
+        self.lines
+            .iter()
+            .map(|l| match &l.status {
+                LineStatus::Combination { m, .. }
+                    if broadband
+                        && !(self.bases.first().map(|b| b.source) == Some(BaseSource::Forcing)
+                            && m.iter().skip(1).all(|&v| v == 0)) =>
+                {
+                    None
+                }
+                _ => l.label(&self.bases),
+            })
+            .collect()
+    }
+}
+
 /// The best significant combination of `bases` for `nu` (σ `sigma`): (m, error, tol,
 /// false-match chance). The coefficient of the first base is obtained by rounding (any
 /// harmonic), the others are enumerated within |mᵢ| ≤ M·qᵢ.
@@ -1064,8 +1087,11 @@ pub fn frequency_content(
         min_relative_amplitude: opts.naff.min_relative_amplitude / 4.0,
         ..opts.naff
     };
-    let first = naff(&samples[..half], dt, &half_opts)?;
-    let second = naff(&samples[half..2 * half], dt, &half_opts)?;
+    let (first, second) = rayon::join(
+        || naff(&samples[..half], dt, &half_opts),
+        || naff(&samples[half..2 * half], dt, &half_opts),
+    );
+    let (first, second) = (first?, second?);
     let sigma = uncertainties(&whole, &first, &second);
     let mut measured: Vec<MeasuredLine> = whole
         .lines

@@ -3,6 +3,7 @@
 //! wheel-rail model), as `wheelrail simulate` writes them and the paper's frequency-domain
 //! diagrams show them.
 
+use crate::analysis::frequency::{FrequencyContent, FrequencyOptions, frequency_content};
 use crate::analysis::spectrum::{
     FrequencyBasis, FrequencyBasisOptions, MIN_SAMPLES, Peak, PeakOptions, Spectrum,
     SpectrumOptions, amplitude_spectrum, base_frequencies, find_peaks,
@@ -70,4 +71,32 @@ pub fn state_spectra<const N: usize>(
         peaks,
         basis,
     }))
+}
+
+/// The measured frequency content of the first coordinate of `samples` (x1 for the
+/// wheel-rail model), spaced `dt` apart, with the forcing frequency `forcing` as the first
+/// base ([`crate::analysis::frequency`], default options); `None` with fewer than
+/// [`crate::analysis::frequency::MIN_SAMPLES`] samples.
+///
+/// ```
+/// use wheelrail::analysis::frequency::FrequencyVerdict;
+/// use wheelrail::analysis::state_spectra::first_frequency_content;
+/// let dt = 0.05;
+/// let samples: Vec<(f64, [f64; 2])> = (0..8192)
+///     .map(|k| { let t = k as f64 * dt; (t, [(1.1 * t).sin() + 0.2 * (2.2 * t).cos(), 0.0]) })
+///     .collect();
+/// let c = first_frequency_content(&samples, dt, Some(1.1)).unwrap().unwrap();
+/// assert_eq!(c.verdict, FrequencyVerdict::Frequencies { count: 1 });
+/// assert!(first_frequency_content(&samples[..10], dt, Some(1.1)).unwrap().is_none());
+/// ```
+pub fn first_frequency_content<const N: usize>(
+    samples: &[(f64, [f64; N])],
+    dt: f64,
+    forcing: Option<f64>,
+) -> Result<Option<FrequencyContent>, ParamError> {
+    if samples.len() < crate::analysis::frequency::MIN_SAMPLES || N == 0 {
+        return Ok(None);
+    }
+    let x: Vec<f64> = samples.iter().map(|(_, y)| y[0]).collect();
+    frequency_content(&x, dt, forcing, &FrequencyOptions::default()).map(Some)
 }

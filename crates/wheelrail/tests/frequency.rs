@@ -442,6 +442,7 @@ fn unresolved_threshold_is_one_half_record_bin() {
         duration: TAU / d_omega,
         d_omega,
         dt: 0.1,
+        std: 0.5,
     };
     let d = 1e-3;
     let whole = naff_of(1.0, d);
@@ -454,7 +455,7 @@ fn unresolved_threshold_is_one_half_record_bin() {
     let n = (TAU / (d * 0.1)).round() as usize;
     assert_eq!(
         uncertainties(&whole, &same, &same)[0],
-        precision_floor(n, d)
+        precision_floor(n, d, 1.0)
     );
 }
 

@@ -4,6 +4,7 @@
 //! tested on both sides, so that a change flipping any verdict fails here.
 
 use wheelrail::analysis::classify::ExponentEvidence;
+use wheelrail::analysis::frequency::{BroadbandReason, FrequencyContent, FrequencyVerdict};
 use wheelrail::analysis::{MotionLabel, Periodicity};
 use wheelrail::study::evidence::{
     CaseMeasure, PointSummary, ProbeEvidence, SweepPointEvidence, probe_point,
@@ -91,6 +92,7 @@ fn measure(s: S) -> Result<CaseMeasure, IntegrationError> {
         contact_fraction: 0.01,
         spectral_class: None,
         base_frequencies: Vec::new(),
+        frequencies: None,
     })
 }
 
@@ -373,12 +375,97 @@ fn state_claim_ignores_the_grid_point_at_the_value() {
     assert_eq!(verdict(&c, &e), Verdict::NotReproduced);
 }
 
+/// A case whose x1 was measured with the frequency verdict `v`.
+fn with_frequencies(mut c: CaseEvidence, v: FrequencyVerdict) -> CaseEvidence {
+    if let Ok(m) = c.outcome.as_mut() {
+        m.frequencies = Some(FrequencyContent {
+            lines: Vec::new(),
+            bases: Vec::new(),
+            verdict: v,
+            residual_fraction: 0.0,
+            d_omega: 1e-3,
+            duration: 6283.0,
+        });
+    }
+    c
+}
+
+/// The frequency rule (Fig 11: quasi-periodic with two frequencies at 1.13775): every
+/// outcome. State reproduced and 2 measured: reproduced; 3 measured or broadband: not
+/// reproduced; no measurement: could not be judged; the state only at a shifted value:
+/// the count is an unmeasured part; the state not reproduced: not reproduced whatever the
+/// count.
+#[test]
+fn frequency_claims_are_judged_by_the_measured_count() {
+    let c = claim("5.1-fig11");
+    assert_eq!(c.frequencies, Some(2));
+    let at = |s: S, v: Option<FrequencyVerdict>| {
+        let e = case(Param::Omega, 1.13775, s);
+        Evidence {
+            case: Some(match v {
+                Some(v) => with_frequencies(e, v),
+                None => e,
+            }),
+            ..Evidence::default()
+        }
+    };
+    let count = |k| Some(FrequencyVerdict::Frequencies { count: k });
+    assert_eq!(verdict(&c, &at(S::Quasi, count(2))), Verdict::Reproduced);
+    assert_eq!(verdict(&c, &at(S::Quasi, count(3))), Verdict::NotReproduced);
+    assert_eq!(verdict(&c, &at(S::Quasi, count(1))), Verdict::NotReproduced);
+    let broadband = Some(FrequencyVerdict::Broadband {
+        reason: BroadbandReason::UnresolvedLine,
+    });
+    assert_eq!(
+        verdict(&c, &at(S::Quasi, broadband)),
+        Verdict::NotReproduced
+    );
+    assert!(matches!(
+        not_judged(&verdict(&c, &at(S::Quasi, None))),
+        NotJudged::MissingEvidence { .. }
+    ));
+    // The state not reproduced: the count does not rescue it.
+    assert_eq!(
+        verdict(&c, &at(S::Q(1, 1), count(2))),
+        Verdict::NotReproduced
+    );
+    // Shifted: 1/1 at the value, quasi-periodic on the sweep from 1.135.
+    let mut e = at(S::Q(1, 1), count(1));
+    e.sweep = Some(sweep(
+        Param::Omega,
+        1.14,
+        -0.001,
+        &cat(&[run(S::Q(1, 1), 5), run(S::Quasi, 5)]),
+        &[],
+    ));
+    match not_judged(&verdict(&c, &e)) {
+        NotJudged::Unmeasured { measured, .. } => {
+            assert!(matches!(**measured, Verdict::Shifted { .. }))
+        }
+        other => panic!("{other:?}"),
+    }
+    // A claim without a frequency count ignores the measurement.
+    let c19 = claim("5.1-fig19");
+    let e = Evidence {
+        case: Some(with_frequencies(
+            case(Param::Omega, 1.0935, S::Chaos),
+            FrequencyVerdict::Frequencies { count: 1 },
+        )),
+        ..Evidence::default()
+    };
+    assert_eq!(verdict(&c19, &e), Verdict::Reproduced);
+}
+
 /// A claim with an unmeasured part is never reproduced; the measured verdict is kept.
 #[test]
 fn unmeasured_parts_are_not_judged() {
-    let c = claim("5.1-fig14"); // quasi-periodic at 1.13415 plus an unmeasured NS
+    let c = claim("5.1-fig14"); // quasi-periodic at 1.13415, 3 frequencies, an unmeasured NS
+    let three = FrequencyVerdict::Frequencies { count: 3 };
     let e = Evidence {
-        case: Some(case(Param::Omega, 1.13415, S::Quasi)),
+        case: Some(with_frequencies(
+            case(Param::Omega, 1.13415, S::Quasi),
+            three,
+        )),
         ..Evidence::default()
     };
     match not_judged(&verdict(&c, &e)) {

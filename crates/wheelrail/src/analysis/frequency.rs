@@ -26,7 +26,8 @@
 //! σ of a line is the largest of the three pairwise differences of its frequency in the
 //! whole record and the two halves (a half-record estimate is at least 2^1.5 times less
 //! precise than the whole one, so this bounds the error of the whole from above), and not
-//! less than the rounding floor Δω·√(ε√N) of [`precision_floor`] (ε the machine epsilon). A line whose frequency moves between the halves by
+//! less than the rounding floor Δω·√(ε√N·2s/A) of [`precision_floor`] (ε the machine
+//! epsilon, s the signal's standard deviation, A the line's amplitude). A line whose frequency moves between the halves by
 //! more than one half-record bin 2Δω is a different line there: it is *unresolved*.
 //!
 //! **Identification** ([`identify`]). The lines, by decreasing amplitude, are each matched
@@ -168,6 +169,8 @@ pub struct Naff {
     pub d_omega: f64,
     /// The sample step.
     pub dt: f64,
+    /// The windowed standard deviation of the signal about its mean.
+    pub std: f64,
 }
 
 /// Checks the samples and the step.
@@ -286,12 +289,12 @@ fn brent_min(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, xtol: f64) -> f64 {
     x
 }
 
-/// The rounding floor of a NAFF frequency: |φ|² is a sum of N rounded products, so its
-/// relative error is about ε√N, and a smooth maximum of width Δω is located to
-/// Δω·√(ε√N) (Brent 1973, §5.1: a minimum is found only to the square root of the
-/// relative error of the function).
-pub fn precision_floor(n: usize, d_omega: f64) -> f64 {
-    d_omega * (f64::EPSILON * (n as f64).sqrt()).sqrt()
+/// The rounding floor of a NAFF frequency: |φ|² is a sum of N rounded products of a
+/// residual up to `ratio` (≥ 1) times larger than the line, so its relative error is about
+/// ε√N·ratio, and a smooth maximum of width Δω is located to Δω·√(ε√N·ratio) (Brent 1973,
+/// §5.1: a minimum is found only to the square root of the relative error of the function).
+pub fn precision_floor(n: usize, d_omega: f64, ratio: f64) -> f64 {
+    d_omega * (f64::EPSILON * (n as f64).sqrt() * ratio.max(1.0)).sqrt()
 }
 
 /// χ-weighted inner product.
@@ -389,7 +392,7 @@ pub fn naff(samples: &[f64], dt: f64, opts: &NaffOptions) -> Result<Naff, ParamE
                 .unwrap_or(1);
             let lo = ((k as f64 - 1.0) * d_omega).max(0.0);
             let hi = ((k as f64 + 1.0) * d_omega).min(nyquist);
-            let xtol = precision_floor(n, d_omega);
+            let xtol = precision_floor(n, d_omega, 1.0);
             let nu = brent_min(|v| -power(&residual, &w, &times, v, dt), lo, hi, xtol);
             let amp = 2.0 * power(&residual, &w, &times, nu, dt).sqrt();
             if amp < opts.min_relative_amplitude * strongest || nu.is_nan() || nu <= 0.0 {
@@ -456,6 +459,7 @@ pub fn naff(samples: &[f64], dt: f64, opts: &NaffOptions) -> Result<Naff, ParamE
         duration,
         d_omega,
         dt,
+        std: variance.sqrt(),
     })
 }
 
@@ -979,7 +983,7 @@ fn subharmonic(
 /// documentation): infinite when a half has no line within a half-record bin.
 pub fn uncertainties(whole: &Naff, first: &Naff, second: &Naff) -> Vec<f64> {
     let n = (2.0 * PI / (whole.d_omega * whole.dt)).round() as usize;
-    let floor = precision_floor(n, whole.d_omega);
+    let floor = |amplitude: f64| precision_floor(n, whole.d_omega, 2.0 * whole.std / amplitude);
     let window = first.d_omega;
     let nearest = |half: &Naff, nu: f64| {
         half.lines
@@ -997,7 +1001,7 @@ pub fn uncertainties(whole: &Naff, first: &Naff, second: &Naff) -> Vec<f64> {
                     .abs()
                     .max((a - l.omega).abs())
                     .max((b - l.omega).abs())
-                    .max(floor),
+                    .max(floor(l.amplitude)),
                 _ => f64::INFINITY,
             },
         )

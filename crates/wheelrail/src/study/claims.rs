@@ -267,6 +267,12 @@ pub struct Claim {
     /// A part of the claim this program does not measure (e.g. the number of tori); such a
     /// claim is never judged reproduced, see [`crate::study::judge`](mod@crate::study::judge).
     pub unmeasured: Option<String>,
+    /// The number of incommensurate frequencies the paper states for the motion at the
+    /// claim's value (Figs 10, 11, 13, 14, 18), judged on the measured frequency content of
+    /// the run there (see [`crate::study::judge`](mod@crate::study::judge)); `None` when it
+    /// states none.
+    #[serde(default)]
+    pub frequencies: Option<usize>,
 }
 
 /// The §5.2 and §5.3 values of ζ.
@@ -302,6 +308,7 @@ pub fn paper_claims() -> Vec<Claim> {
         kind,
         statement: statement.into(),
         unmeasured: None,
+        frequencies: None,
     };
     let mu = |section: PaperSection, id: &str, figure: &str, kind: K, statement: &str| Claim {
         id: id.into(),
@@ -321,6 +328,7 @@ pub fn paper_claims() -> Vec<Claim> {
         kind,
         statement: statement.into(),
         unmeasured: None,
+        frequencies: None,
     };
     let (s52, s53) = (PaperSection::S52, PaperSection::S53);
     vec![
@@ -346,15 +354,30 @@ pub fn paper_claims() -> Vec<Claim> {
             "Hopf bifurcation of the 1/1 motion as ω decreases through 1.13805 (printed \
              1.38105): a smooth invariant circle",
         ),
-        omega(
-            "5.1-fig11",
-            "Fig 11",
-            K::State {
-                value: 1.13775,
-                state: S::QuasiPeriodic,
-            },
-            "quasi-periodic at ω = 1.13775, two incommensurate main frequencies",
-        ),
+        Claim {
+            frequencies: Some(1),
+            ..omega(
+                "5.1-fig10",
+                "Fig 10",
+                K::State {
+                    value: 1.1382,
+                    state: p(1, 1),
+                },
+                "q = 1/1 at ω = 1.1382, the forcing frequency and its harmonics only",
+            )
+        },
+        Claim {
+            frequencies: Some(2),
+            ..omega(
+                "5.1-fig11",
+                "Fig 11",
+                K::State {
+                    value: 1.13775,
+                    state: S::QuasiPeriodic,
+                },
+                "quasi-periodic at ω = 1.13775, two incommensurate main frequencies",
+            )
+        },
         omega(
             "5.1-fig12a",
             "Fig 12(a)",
@@ -376,21 +399,21 @@ pub fn paper_claims() -> Vec<Claim> {
             },
             "q = 27/27 phase locking between Figs 11 and 13 (ω not stated)",
         ),
-        omega(
-            "5.1-fig13",
-            "Fig 13",
-            K::State {
-                value: 1.1352,
-                state: S::QuasiPeriodic,
-            },
-            "quasi-periodic at ω = 1.1352, two main frequencies with more secondary ones",
-        ),
         Claim {
-            unmeasured: Some(
-                "the Neimark-Sacker bifurcation of the torus (three incommensurate main \
-                 frequencies)"
-                    .into(),
-            ),
+            frequencies: Some(2),
+            ..omega(
+                "5.1-fig13",
+                "Fig 13",
+                K::State {
+                    value: 1.1352,
+                    state: S::QuasiPeriodic,
+                },
+                "quasi-periodic at ω = 1.1352, two main frequencies with more secondary ones",
+            )
+        },
+        Claim {
+            unmeasured: Some("the Neimark-Sacker bifurcation of the torus".into()),
+            frequencies: Some(3),
             ..omega(
                 "5.1-fig14",
                 "Fig 14",
@@ -427,7 +450,8 @@ pub fn paper_claims() -> Vec<Claim> {
              points",
         ),
         Claim {
-            unmeasured: Some("the doubling of the 9 tori and the four main frequencies".into()),
+            unmeasured: Some("the doubling of the 9 tori".into()),
+            frequencies: Some(4),
             ..omega(
                 "5.1-fig18",
                 "Fig 18",

@@ -3,6 +3,7 @@
 //! by continuation. Every failure is kept as its typed error.
 
 use crate::analysis::classify::{ExponentEvidence, MotionClass, classify};
+use crate::analysis::frequency::FrequencyContent;
 use crate::analysis::spectrum::SpectralClass;
 use crate::analysis::{MotionLabel, Periodicity};
 use crate::error::IntegrationError;
@@ -53,6 +54,10 @@ pub struct CaseMeasure {
     pub spectral_class: Option<SpectralClass>,
     /// The spectral base frequencies of x1 and whether each is flagged incommensurate.
     pub base_frequencies: Vec<(f64, bool)>,
+    /// The measured frequency content of x1 ([`crate::analysis::frequency`]), with the
+    /// forcing as the first base; `None` when the record has too few samples.
+    #[serde(default)]
+    pub frequencies: Option<FrequencyContent>,
 }
 
 impl CaseMeasure {

@@ -15,7 +15,7 @@
 
 use crate::analysis::MotionLabel;
 use crate::analysis::lyapunov::LyapunovOptions;
-use crate::analysis::state_spectra::{StateSpectra, state_spectra};
+use crate::analysis::state_spectra::{StateSpectra, first_frequency_content, state_spectra};
 use crate::analysis::sweep::{PointResult, SweepMode, SweepSpec, regimes, run_sweep};
 use crate::error::{IntegrationError, ParamError, Tolerances};
 use crate::integrate::{Method, SolverOptions};
@@ -571,7 +571,13 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
         .spec
         .sample_dt
         .and_then(|dt| state_spectra(&out.samples, dt).ok().flatten());
+    let frequencies = task.spec.sample_dt.and_then(|dt| {
+        first_frequency_content(&out.samples, dt, Some(task.spec.params.omega))
+            .ok()
+            .flatten()
+    });
     let measure = CaseMeasure {
+        frequencies,
         periodicity: out.periodicity,
         lyapunov,
         section_span: span_of(&section_states(&out.section)),

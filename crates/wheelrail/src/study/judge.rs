@@ -37,6 +37,20 @@
 //!   grows by at least [`CRISIS_SIZE_RATIO`] from the point before.
 //! - *Route*: the states occur as bands in this order along the claim's direction, among
 //!   the bands within the paper's span of the route widened by the bound.
+//!
+//! **Frequency claims** (a claim with [`Claim::frequencies`] = k, Figs 10, 11, 13, 14, 18).
+//! The number of incommensurate frequencies is measured by the one rule of
+//! [`crate::analysis::frequency`](mod@crate::analysis::frequency) on x1 of the run at the
+//! paper's value. When the state part is reproduced there, the claim stays reproduced if the
+//! measured count is k and is not reproduced otherwise (another count, or broadband); with
+//! no measured frequencies (a record too short) it could not be judged. When the state is
+//! only found at a shifted value, the count there is not measured: the frequency part is an
+//! unmeasured part. Other verdicts stand.
+//!
+//! **Claims with an unmeasured part** (one rule, after the frequency rule): when every
+//! measured part holds (reproduced or shifted), the claim could not be judged, with the
+//! measured verdict kept; when a measured part fails (not reproduced, could not be judged),
+//! that verdict is the claim's.
 
 use crate::analysis::classify::{ExponentEvidence, MotionClass};
 use crate::error::IntegrationError;
@@ -302,6 +316,10 @@ pub fn judge(claim: &Claim, evidence: &Evidence, method: &Rules) -> Judgement {
             judge_route(states, (*from, *to), evidence.sweep.as_ref(), method)
         }
     };
+    let j = match claim.frequencies {
+        Some(k) => judge_frequencies(k, evidence, j),
+        None => j,
+    };
     match (&claim.unmeasured, &j.verdict) {
         (Some(part), Verdict::Reproduced | Verdict::Shifted { .. }) => Judgement {
             verdict: Verdict::CouldNotJudge {
@@ -313,6 +331,38 @@ pub fn judge(claim: &Claim, evidence: &Evidence, method: &Rules) -> Judgement {
             finding: j.finding,
         },
         _ => j,
+    }
+}
+
+/// The frequency rule of the module documentation, applied to the verdict `j` of the
+/// claim's state part.
+fn judge_frequencies(k: usize, ev: &Evidence, j: Judgement) -> Judgement {
+    let measured = ev
+        .case
+        .as_ref()
+        .and_then(|c| c.outcome.as_ref().ok())
+        .and_then(|m| m.frequencies.as_ref());
+    let verdict = match (&j.verdict, measured) {
+        (Verdict::Reproduced, Some(f)) if f.verdict.count() == Some(k) => Verdict::Reproduced,
+        (Verdict::Reproduced, Some(_)) => Verdict::NotReproduced,
+        (Verdict::Reproduced, None) => Verdict::CouldNotJudge {
+            reason: NotJudged::MissingEvidence {
+                what: "the measured frequencies of the run at the paper's value".into(),
+            },
+        },
+        (Verdict::Shifted { .. }, _) => Verdict::CouldNotJudge {
+            reason: NotJudged::Unmeasured {
+                part: format!(
+                    "{k} frequencies at the shifted value (measured at the paper's only)"
+                ),
+                measured: Box::new(j.verdict.clone()),
+            },
+        },
+        (other, _) => other.clone(),
+    };
+    Judgement {
+        verdict,
+        finding: j.finding,
     }
 }
 

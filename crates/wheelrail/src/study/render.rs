@@ -4,6 +4,7 @@
 //! parameters actually run, the verdicts the judge computed, the mechanisms it found.
 
 use crate::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
+use crate::analysis::frequency::FrequencyContent;
 use crate::error::IntegrationError;
 use crate::model::speed::empirical_fit;
 use crate::model::{ContactLaw, Param};
@@ -606,7 +607,7 @@ fn claims_table(r: &StudyReport, out: &mut String) {
                 c.claim.id,
                 c.claim.figure,
                 c.claim.statement,
-                finding_with_gap(c),
+                finding_with_gap(c) + &frequency_claim_text(c),
                 verdict_text(&c.judgement.verdict, c.claim.param),
                 note(c)
             ),
@@ -734,12 +735,54 @@ fn paper_words(name: &str, r: &StudyReport) -> String {
         .map_or(String::new(), |c| c.claim.statement.clone())
 }
 
+/// The `n` strongest measured lines as `ν = combination` (`ν (?)` where the verdict names
+/// none), with the record's bin.
+fn frequency_lines(f: &FrequencyContent, n: usize) -> String {
+    let list: Vec<String> = f
+        .lines
+        .iter()
+        .zip(f.labels())
+        .take(n)
+        .map(|(l, label)| match label {
+            Some(label) => format!("{:.6} = {label}", l.omega),
+            None => format!("{:.6} (?)", l.omega),
+        })
+        .collect();
+    format!(
+        "{}{} (bin {:.1e})",
+        list.join(", "),
+        if f.lines.len() > n { ", …" } else { "" },
+        f.d_omega
+    )
+}
+
+/// For a claim stating a number of frequencies: what the run at the paper's value measured.
+fn frequency_claim_text(c: &JudgedClaim) -> String {
+    let Some(k) = c.claim.frequencies else {
+        return String::new();
+    };
+    let measured = c
+        .evidence
+        .case
+        .as_ref()
+        .and_then(|e| e.outcome.as_ref().ok())
+        .and_then(|m| m.frequencies.as_ref());
+    match measured {
+        Some(f) => format!(
+            "; frequencies (paper: {k}): {} — {}",
+            f.verdict.describe(),
+            frequency_lines(f, 3)
+        ),
+        None => format!("; frequencies (paper: {k}): not measured"),
+    }
+}
+
 fn cases_table(r: &StudyReport, out: &mut String) {
     line(out, "## The cases and probes");
     line(out, "");
     line(
         out,
-        "| case | parameter | the paper | start | our state | λ1 ± ε | spectral base frequencies of x1 (* incommensurate) | spectral class (heuristic, no verdict uses it) |",
+        "| case | parameter | the paper | start | our state | λ1 ± ε | measured frequencies of x1 (NAFF, strongest first; ω₀ the forcing) | frequency verdict |",
     );
     line(out, "|---|---|---|---|---|---|---|---|");
     for c in &r.cases {
@@ -750,13 +793,12 @@ fn cases_table(r: &StudyReport, out: &mut String) {
                     Some(Err(e)) => format!("failed ({})", error_text(e)),
                     None => "—".into(),
                 },
-                m.base_frequencies
-                    .iter()
-                    .map(|(w, inc)| format!("{w:.4}{}", if *inc { "*" } else { "" }))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                m.spectral_class
-                    .map_or("—".into(), |s| s.name().to_string()),
+                m.frequencies
+                    .as_ref()
+                    .map_or("—".into(), |f| frequency_lines(f, 5)),
+                m.frequencies
+                    .as_ref()
+                    .map_or("—".into(), |f| f.verdict.describe()),
             ),
             Err(_) => ("—".into(), "—".into(), "—".into()),
         };

@@ -254,8 +254,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         &out,
         dt,
         elapsed,
-        spectra.as_ref(),
-        frequencies.as_ref(),
+        (spectra.as_ref(), frequencies.as_ref()),
         &stability,
     )?;
     // Every file is written before the first line is printed, so that a closed pipe
@@ -443,8 +442,7 @@ fn write_outputs(
     out: &RunOutput,
     dt: f64,
     elapsed: f64,
-    spectra: Option<&Spectra>,
-    frequencies: Option<&FrequencyContent>,
+    (spectra, frequencies): (Option<&Spectra>, Option<&FrequencyContent>),
     stability: &Stability,
 ) -> Result<()> {
     let lyap = stability.lyapunov.as_ref();

@@ -517,3 +517,45 @@ fn bad_input_is_a_typed_error() {
     );
     let _ = PI;
 }
+
+/// The worked example of docs/numerics.md ("Frequency analysis"): the numbers it prints.
+#[test]
+fn docs_worked_example() {
+    let (dt, n) = (0.1, 20_000);
+    let (w0, w2) = (1.15, 1.15 * (5f64.sqrt() - 1.0) / 2.0);
+    let x = signal(
+        &[
+            (w0, 1.0, -PI / 2.0),
+            (w2, 0.4, 0.0),
+            (w0 - w2, 0.1, -PI / 2.0),
+        ],
+        n,
+        dt,
+        &[],
+    );
+    let c = frequency_content(&x, dt, Some(w0), &FrequencyOptions::default()).unwrap();
+    for l in &c.lines {
+        eprintln!(
+            "{:.10} A {:.6} sigma {:.1e} label {:?}",
+            l.omega,
+            l.amplitude,
+            l.sigma,
+            l.label(&c.bases)
+        );
+    }
+    eprintln!(
+        "bin {:.4e} residual {:.1e} {:?}",
+        c.d_omega, c.residual_fraction, c.verdict
+    );
+    assert_eq!(c.lines.len(), 3);
+    assert!((c.d_omega - 3.1416e-3).abs() < 1e-7);
+    let expect = [(w0, "ω₀"), (w2, "ω₂"), (w0 - w2, "ω₀ − ω₂")];
+    for (l, (w, label)) in c.lines.iter().zip(expect) {
+        // The docs: every frequency within 1e-9 of the truth, below its σ, σ below 2e-8.
+        assert!((l.omega - w).abs() < 1e-9, "{} vs {w}", l.omega);
+        assert!((l.omega - w).abs() <= l.sigma && l.sigma < 2e-8);
+        assert_eq!(l.label(&c.bases).unwrap(), label);
+    }
+    assert!(c.residual_fraction < 1e-12);
+    assert_eq!(c.verdict.describe(), "2 incommensurate frequencies");
+}

@@ -47,6 +47,23 @@ impl Default for Style {
     }
 }
 
+/// The `n` strongest measured lines below `omega_max` that the verdict names, as (ω,
+/// amplitude, combination such as `2ω₀ − ω₂`); unnamed lines (a broadband motion's) are
+/// left out. The NAFF amplitude has the spectrum's one-sided normalisation.
+pub fn combination_peaks(
+    f: &wheelrail::analysis::frequency::FrequencyContent,
+    omega_max: f64,
+    n: usize,
+) -> Vec<(f64, f64, String)> {
+    f.lines
+        .iter()
+        .zip(f.labels())
+        .filter(|(l, _)| l.omega <= omega_max)
+        .filter_map(|(l, label)| label.map(|text| (l.omega, l.amplitude, text)))
+        .take(n)
+        .collect()
+}
+
 /// Upper end of a spectrum's frequency axis: the paper's frequency-domain diagrams show the
 /// low harmonics; the axis ends half a harmonic after the sixth, so that it does not cut
 /// the last one (or at the Nyquist frequency if lower).
@@ -291,6 +308,11 @@ pub struct CaseData<'a> {
     pub spectrum: (&'a [f64], &'a [f64]),
     /// Marked peaks (ω, amplitude).
     pub peaks: &'a [(f64, f64)],
+    /// Peaks (ω, amplitude, combination) from the measured frequencies, drawn instead of
+    /// `peaks` when not empty.
+    pub labelled_peaks: &'a [(f64, f64, String)],
+    /// The frequency resolution stated in the spectrum's caption (the FFT bin 2π/T).
+    pub resolution: Option<f64>,
     /// Upper end of the frequency axis.
     pub omega_max: f64,
     /// A logarithmic amplitude axis (where sidebands matter).
@@ -346,8 +368,12 @@ pub fn case_panel(
         symbol(names[py]),
     );
     let spec = Series::new("", data.spectrum.0.to_vec(), data.spectrum.1.to_vec());
+    let caption = match data.resolution {
+        Some(r) => format!("spectrum, bin {r:.1e}"),
+        None => "spectrum of x₁".to_string(),
+    };
     let mut ax_s = Axes::new(
-        style.caption("(b)", "spectrum of x₁"),
+        style.caption("(b)", &caption),
         "angular frequency",
         "amplitude",
     )
@@ -367,10 +393,18 @@ pub fn case_panel(
         });
     }
     if !data.spectrum.0.is_empty() {
-        panels.push(Panel::Spectrum {
-            series: &spec,
-            peaks: data.peaks,
-            axes: &ax_s,
+        panels.push(if data.labelled_peaks.is_empty() {
+            Panel::Spectrum {
+                series: &spec,
+                peaks: data.peaks,
+                axes: &ax_s,
+            }
+        } else {
+            Panel::LabelledSpectrum {
+                series: &spec,
+                peaks: data.labelled_peaks,
+                axes: &ax_s,
+            }
         });
     }
     panels.push(Panel::TimeHistory {

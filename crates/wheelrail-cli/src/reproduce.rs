@@ -262,6 +262,15 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
         .as_ref()
         .map_or_else(Default::default, |s| s.first_plot_data(4));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
+    let frequencies = run
+        .evidence
+        .outcome
+        .as_ref()
+        .ok()
+        .and_then(|m| m.frequencies.as_ref());
+    let labelled = frequencies
+        .map(|f| crate::figures::combination_peaks(f, omega_max, 6))
+        .unwrap_or_default();
     let name = if run.name.starts_with("probe-") {
         "Probe".to_string()
     } else if run.name == "coexistence-confirmed" {
@@ -284,6 +293,8 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
             trajectory: &run.output.trajectory,
             spectrum: (&omega, &amp),
             peaks: &peaks,
+            labelled_peaks: &labelled,
+            resolution: frequencies.map(|f| f.d_omega),
             omega_max,
             log_spectrum: true,
         },

@@ -260,7 +260,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     // Every file is written before the first line is printed, so that a closed pipe
     // (`simulate | head -1`) cannot cut the work short.
     let figures = if args.plot {
-        Some(draw(args, &resolved, &out, spectra.as_ref(), px, py)?)
+        Some(draw(
+            args,
+            &resolved,
+            &out,
+            spectra.as_ref(),
+            frequencies.as_ref(),
+            px,
+            py,
+        )?)
     } else {
         None
     };
@@ -339,6 +347,7 @@ fn draw(
     resolved: &Resolved,
     out: &RunOutput,
     spectra: Option<&Spectra>,
+    frequencies: Option<&FrequencyContent>,
     px: usize,
     py: usize,
 ) -> Result<usize> {
@@ -399,6 +408,9 @@ fn draw(
     count += 1;
     let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.first_plot_data(6));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
+    let labelled = frequencies
+        .map(|f| crate::figures::combination_peaks(f, omega_max, 6))
+        .unwrap_or_default();
     if !omega.is_empty() {
         wheelrail_plot::spectrum(
             &dir.join("spectrum_x1"),
@@ -424,6 +436,8 @@ fn draw(
                 trajectory: &out.trajectory,
                 spectrum: (&omega, &amp),
                 peaks: &peaks,
+                labelled_peaks: &labelled,
+                resolution: frequencies.map(|f| f.d_omega),
                 omega_max,
                 log_spectrum: true,
             },

@@ -378,6 +378,17 @@ pub enum Panel<'a> {
         /// Texts and ranges.
         axes: &'a Axes,
     },
+    /// Line with peaks marked like [`Panel::Spectrum`], each labelled with its own text
+    /// (e.g. its combination `2ω₀ − ω₂`) instead of its frequency.
+    LabelledSpectrum {
+        /// The amplitude spectrum.
+        series: &'a Series,
+        /// Peaks `(frequency, amplitude, label)` to mark, the most important first (a label
+        /// that would overlap one drawn before it is left out).
+        peaks: &'a [(f64, f64, String)],
+        /// Texts and ranges.
+        axes: &'a Axes,
+    },
 }
 
 /// Why a figure could not be written.

@@ -51,6 +51,8 @@ pub(crate) struct Chart {
     pub kind: Kind,
     pub series: Vec<CleanSeries>,
     pub peaks: Vec<(f64, f64)>,
+    /// The label of each peak; `None`: its frequency.
+    pub peak_texts: Vec<Option<String>>,
     /// Zoom window to outline (full view of a zoomed Poincaré map).
     pub mark: Option<Zoom>,
     pub legend: Option<Corner>,
@@ -180,7 +182,7 @@ pub(crate) fn kind_name(panel: &Panel<'_>) -> &'static str {
         Panel::Poincare { .. } => "Poincaré map",
         Panel::PhasePlane { .. } => "phase plane",
         Panel::TimeHistory { .. } => "time history",
-        Panel::Spectrum { .. } => "amplitude spectrum",
+        Panel::Spectrum { .. } | Panel::LabelledSpectrum { .. } => "amplitude spectrum",
     }
 }
 
@@ -196,7 +198,7 @@ pub(crate) fn prepare(
     let mut branches: &[Branch] = &[];
     let (kind, series, axes, peaks, is_spectrum) = match *panel {
         Panel::Bifurcation { series, axes } | Panel::Poincare { series, axes } => {
-            (Kind::Scatter, series, axes, &[][..], false)
+            (Kind::Scatter, series, axes, Vec::new(), false)
         }
         Panel::Branches {
             series,
@@ -204,16 +206,36 @@ pub(crate) fn prepare(
             axes,
         } => {
             branches = b;
-            (Kind::Scatter, series, axes, &[][..], false)
+            (Kind::Scatter, series, axes, Vec::new(), false)
         }
         Panel::PhasePlane { series, axes } | Panel::TimeHistory { series, axes } => {
-            (Kind::Line, series, axes, &[][..], false)
+            (Kind::Line, series, axes, Vec::new(), false)
         }
         Panel::Spectrum {
             series,
             peaks,
             axes,
-        } => (Kind::Line, std::slice::from_ref(series), axes, peaks, true),
+        } => (
+            Kind::Line,
+            std::slice::from_ref(series),
+            axes,
+            peaks.iter().map(|&(f, a)| (f, a, None)).collect(),
+            true,
+        ),
+        Panel::LabelledSpectrum {
+            series,
+            peaks,
+            axes,
+        } => (
+            Kind::Line,
+            std::slice::from_ref(series),
+            axes,
+            peaks
+                .iter()
+                .map(|(f, a, t)| (*f, *a, Some(t.clone())))
+                .collect(),
+            true,
+        ),
     };
 
     for (axis, range) in [("x", axes.x_range), ("y", axes.y_range)] {
@@ -304,10 +326,12 @@ pub(crate) fn prepare(
         });
     }
     let mut clean_peaks = Vec::with_capacity(peaks.len());
-    for &(f, a) in peaks {
+    let mut peak_texts = Vec::with_capacity(peaks.len());
+    for (f, a, text) in peaks {
         let a = ty(a);
         if f.is_finite() && a.is_finite() {
             clean_peaks.push((f, a));
+            peak_texts.push(text);
         } else {
             non_finite += 1;
         }
@@ -399,7 +423,11 @@ pub(crate) fn prepare(
             runs,
         });
     }
-    clean_peaks.retain(inside);
+    let keep: Vec<bool> = clean_peaks.iter().map(inside).collect();
+    let mut kept = keep.iter();
+    clean_peaks.retain(|_| *kept.next().unwrap_or(&false));
+    let mut kept = keep.iter();
+    peak_texts.retain(|_| *kept.next().unwrap_or(&false));
 
     let clean_branches: Vec<CleanBranch> = branches
         .iter()
@@ -458,6 +486,7 @@ pub(crate) fn prepare(
         kind,
         series: clean,
         peaks: clean_peaks,
+        peak_texts,
         mark: None,
         legend,
         non_finite,

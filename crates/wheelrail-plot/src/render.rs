@@ -506,8 +506,13 @@ fn draw_chart<DB: DrawingBackend>(
         // label drawn before it.
         let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
         let mut labels = Vec::new();
-        for &(f, a) in &c.peaks {
-            let text = peak_label(f);
+        for (i, &(f, a)) in c.peaks.iter().enumerate() {
+            let text = c
+                .peak_texts
+                .get(i)
+                .cloned()
+                .flatten()
+                .unwrap_or_else(|| peak_label(f));
             let (tw, th) = area.estimate_text_size(&text, &label_style)?;
             let (x, y) = chart.backend_coord(&(f, a));
             let b = (

@@ -1016,3 +1016,42 @@ fn sparse_markers_stay_off_the_frame() {
         );
     }
 }
+
+/// A labelled spectrum draws each peak's own text (its combination), not its frequency,
+/// and drops peaks outside the axis range together with their labels.
+#[test]
+fn labelled_spectrum_draws_the_given_labels() {
+    let dir = TestDir::new("labelled-spectrum");
+    let spec = Series::new(
+        "",
+        (0..100).map(f64::from).collect(),
+        (0..100)
+            .map(|i| {
+                (-(f64::from(i) - 30.0).powi(2)).exp()
+                    + 0.5 * (-(f64::from(i) - 60.0).powi(2)).exp()
+            })
+            .collect(),
+    );
+    let axes = Axes::new("(b) spectrum, bin 1e-3", "x", "y").with_x_range(0.0, 80.0);
+    let peaks = [
+        (30.0, 1.0, "ω₀".to_string()),
+        (60.0, 0.5, "2ω₀ − ω₂".to_string()),
+        (90.0, 0.2, "outside".to_string()),
+    ];
+    let charts = [Panel::LabelledSpectrum {
+        series: &spec,
+        peaks: &peaks,
+        axes: &axes,
+    }];
+    let w = panel(&dir.stem("spec"), "", &charts, FigureSize::new(700, 500)).unwrap();
+    let texts = svg_texts(&w.svg);
+    for t in ["ω₀", "2ω₀ − ω₂", "(b) spectrum, bin 1e-3"] {
+        assert!(texts.iter().any(|s| s == t), "{t} missing from {texts:?}");
+    }
+    // No numeric peak label: "30" is no tick, "60" only the tick.
+    assert!(
+        !texts.iter().any(|s| s == "outside" || s == "30"),
+        "{texts:?}"
+    );
+    assert_eq!(texts.iter().filter(|s| *s == "60").count(), 1, "{texts:?}");
+}

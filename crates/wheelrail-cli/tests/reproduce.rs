@@ -275,7 +275,11 @@ fn failed_runs_are_explicit_verdicts_never_defaults() {
         );
     }
     let md = read(&dir.join("REPORT.md"));
-    assert!(md.contains("could not be judged (of 22)"), "summary");
+    let of = format!(
+        "could not be judged (of {})",
+        wheelrail::study::paper_claims().len()
+    );
+    assert!(md.contains(&of), "summary");
     assert!(md.contains("chattering"), "the error is named");
     assert!(md.contains("not drawn: fig09_bifurcation"));
     assert!(md.contains("**Contact law**: rigid"));

@@ -243,7 +243,7 @@ pub enum IntegrationError {
 
 /// Serde for an `f64` that may be non-finite: finite values as JSON numbers, the others as
 /// the text `"NaN"`, `"inf"` or `"-inf"` (JSON has no non-finite numbers).
-mod any_f64 {
+pub(crate) mod any_f64 {
     use serde::{Deserialize, Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {

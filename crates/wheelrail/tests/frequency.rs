@@ -559,3 +559,20 @@ fn docs_worked_example() {
     assert!(c.residual_fraction < 1e-12);
     assert_eq!(c.verdict.describe(), "2 incommensurate frequencies");
 }
+
+/// An unresolved line's infinite σ survives a JSON round trip (as "inf"), so evidence.json
+/// reads back.
+#[test]
+fn infinite_sigma_round_trips_through_json() {
+    let l = IdentifiedLine {
+        omega: 1.0,
+        amplitude: 0.5,
+        phase: 0.0,
+        sigma: f64::INFINITY,
+        status: LineStatus::Unresolved,
+    };
+    let text = serde_json::to_string(&l).unwrap();
+    assert!(text.contains("\"inf\""), "{text}");
+    let back: IdentifiedLine = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, l);
+}

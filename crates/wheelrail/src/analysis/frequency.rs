@@ -549,7 +549,9 @@ pub struct FrequencyOptions {
 pub struct MeasuredLine {
     /// The line of the whole record.
     pub line: Line,
-    /// Its uncertainty σ (see the module documentation); infinite when unresolved.
+    /// Its uncertainty σ (see the module documentation); infinite when unresolved (`"inf"`
+    /// in JSON).
+    #[serde(with = "crate::error::any_f64")]
     pub sigma: f64,
 }
 
@@ -616,7 +618,8 @@ pub struct IdentifiedLine {
     pub amplitude: f64,
     /// Phase (x ≈ A cos(ν t + φ), t from the first sample).
     pub phase: f64,
-    /// Uncertainty of ν.
+    /// Uncertainty of ν; infinite when unresolved (`"inf"` in JSON).
+    #[serde(with = "crate::error::any_f64")]
     pub sigma: f64,
     /// The identification.
     pub status: LineStatus,

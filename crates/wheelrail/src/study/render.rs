@@ -435,6 +435,41 @@ fn model_lines(r: &StudyReport, out: &mut String) {
     );
 }
 
+/// The frequency rule, with its numbers read from the library's defaults.
+fn frequency_method_lines(out: &mut String) {
+    use crate::analysis::frequency::{FrequencyOptions, STEADY_ROUNDING};
+    let o = FrequencyOptions::default();
+    line(
+        out,
+        format!(
+            "- **Measured frequencies** (the one rule of `wheelrail::analysis::frequency`): x1 \
+             of each case, by NAFF (Hann^{p} window, at most {terms} lines down to {amp:e} of the \
+             strongest) on the record and on its halves; a line's uncertainty σ is the spread of \
+             its three frequencies, at least the rounding floor; it is *unresolved* if it moves \
+             by more than a half-record bin. Each line is an integer combination of the forcing \
+             ω₀ (any harmonic, subharmonics ω₀/q up to q = {q}) and at most {bases} bases \
+             (coefficients up to {m}, one halving each) within its propagated σ, counted only \
+             when a random frequency would match as closely with a chance below {fm:e}. \
+             *Steady* if the standard deviation is below {steady}ε·max|x1|; *broadband* if a line \
+             is unresolved or unidentified or the lines leave more than {res:e} of the variance; \
+             else the number of bases used (1: periodic). A claim stating k frequencies (Figs \
+             10, 11, 13, 14, 18) keeps its state verdict at the paper's value only if the \
+             measured count there is k; at a shifted value the count is not measured. A claim \
+             with an unmeasured part is not judged when its measured parts hold, and takes \
+             their verdict when they fail.",
+            p = o.naff.window_power,
+            terms = o.naff.max_terms,
+            amp = o.naff.min_relative_amplitude,
+            q = o.identify.max_subharmonic,
+            bases = o.identify.max_bases,
+            m = o.identify.max_coefficient,
+            fm = o.identify.false_match,
+            steady = STEADY_ROUNDING,
+            res = o.identify.max_residual_fraction,
+        ),
+    );
+}
+
 fn method_lines(r: &StudyReport, out: &mut String) {
     let s = &r.options.settings;
     let rules = &r.options.rules;
@@ -444,6 +479,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
     line(out, "Stated once; every row below follows it.");
     line(out, "");
     model_lines(r, out);
+    frequency_method_lines(out);
     line(
         out,
         "- **Sections and q = p/n**: the impact section x1 = b, ẋ1 > 0 (the paper's map T); p \

@@ -7,6 +7,7 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use wheelrail::analysis::classify::{MotionClass, classify};
+use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
 use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
 use wheelrail::analysis::zero_one::ZeroOne;
@@ -34,6 +35,30 @@ pub fn write_spectrum_csv(path: &std::path::Path, s: &Spectra) -> Result<()> {
                 c[3].amplitude[k],
             ]
         }),
+    )
+}
+
+/// One line on the measured frequencies of x1: the record, the resolution, the `lines`
+/// strongest lines with their combinations, and the verdict.
+pub fn frequency_summary(f: &FrequencyContent, lines: usize) -> String {
+    let list: Vec<String> = f
+        .lines
+        .iter()
+        .zip(f.labels())
+        .take(lines)
+        .map(|(l, label)| match label {
+            Some(label) => format!("{:.6} = {label}", l.omega),
+            None => format!("{:.6} (?)", l.omega),
+        })
+        .collect();
+    format!(
+        "frequencies of x1 (NAFF over T = {:.1}, bin 2π/T = {:.2e}; {} lines): {}{}; {}",
+        f.duration,
+        f.d_omega,
+        f.lines.len(),
+        list.join(", "),
+        if f.lines.len() > lines { ", …" } else { "" },
+        f.verdict.describe()
     )
 }
 
@@ -262,6 +287,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     .context("integration failed")?;
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
+    let frequencies = wheelrail::analysis::state_spectra::first_frequency_content(
+        &out.samples,
+        dt,
+        Some(resolved.spec.params.omega),
+    )?;
     let lyap = if args.lyapunov {
         Some(lyapunov(
             &resolved.spec,
@@ -303,18 +333,26 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         &out,
         dt,
         elapsed,
-        spectra.as_ref(),
+        (spectra.as_ref(), frequencies.as_ref()),
         &stability,
     )?;
     // Every file is written before the first line is printed, so that a closed pipe
     // (`simulate | head -1`) cannot cut the work short.
     let figures = if args.plot {
-        Some(draw(args, &resolved, &out, spectra.as_ref(), px, py)?)
+        Some(draw(
+            args,
+            &resolved,
+            &out,
+            spectra.as_ref(),
+            frequencies.as_ref(),
+            px,
+            py,
+        )?)
     } else {
         None
     };
     activity.finish_and_clear();
-    print_summary(args, &resolved, &out, elapsed, spectra.as_ref());
+    print_summary(args, &resolved, &out, elapsed, frequencies.as_ref());
     if let Some(l) = &lyap {
         println!(
             "  largest Lyapunov exponent λ1 = {:.5} per unit time (first half {:.5}, second half {:.5}; d0 = {:e})",
@@ -389,6 +427,7 @@ fn draw(
     resolved: &Resolved,
     out: &RunOutput,
     spectra: Option<&Spectra>,
+    frequencies: Option<&FrequencyContent>,
     px: usize,
     py: usize,
 ) -> Result<usize> {
@@ -449,6 +488,9 @@ fn draw(
     count += 1;
     let (omega, amp, peaks) = spectra.map_or_else(Default::default, |s| s.first_plot_data(6));
     let omega_max = crate::figures::spectrum_omega_max(p.omega, &omega);
+    let labelled = frequencies
+        .map(|f| crate::figures::combination_peaks(f, omega_max, 6))
+        .unwrap_or_default();
     if !omega.is_empty() {
         wheelrail_plot::spectrum(
             &dir.join("spectrum_x1"),
@@ -474,6 +516,8 @@ fn draw(
                 trajectory: &out.trajectory,
                 spectrum: (&omega, &amp),
                 peaks: &peaks,
+                labelled_peaks: &labelled,
+                resolution: frequencies.map(|f| f.d_omega),
                 omega_max,
                 log_spectrum: true,
             },
@@ -492,7 +536,7 @@ fn write_outputs(
     out: &RunOutput,
     dt: f64,
     elapsed: f64,
-    spectra: Option<&Spectra>,
+    (spectra, frequencies): (Option<&Spectra>, Option<&FrequencyContent>),
     stability: &Stability,
 ) -> Result<()> {
     let lyap = stability.lyapunov.as_ref();
@@ -529,6 +573,16 @@ fn write_outputs(
             "normalisation": "one-sided amplitude: a sinusoid A sin(w t) gives a peak of height A at w",
             "peaks": s.peaks.iter().take(16).collect::<Vec<_>>(),
             "basis": s.basis,
+        });
+    }
+    if let Some(f) = frequencies {
+        record["frequencies"] = json!({
+            "coordinate": "x1",
+            "method": "NAFF (Hann window, Brent) on the record and its halves; integer combinations of the forcing and base frequencies; one verdict rule (wheelrail::analysis::frequency)",
+            "verdict": f.verdict,
+            "describe": f.verdict.describe(),
+            "labels": f.labels(),
+            "content": f,
         });
     }
     if let Some(l) = lyap {
@@ -592,7 +646,7 @@ fn print_summary(
     resolved: &Resolved,
     out: &RunOutput,
     elapsed: f64,
-    spectra: Option<&Spectra>,
+    frequencies: Option<&FrequencyContent>,
 ) {
     let s = &resolved.spec;
     let p = &s.params;
@@ -649,24 +703,8 @@ fn print_summary(
             s.periodicity.n_max, per.tol_abs
         ),
     }
-    if let Some(sp) = spectra {
-        let omega = resolved.spec.params.omega;
-        let bases: Vec<String> = sp
-            .basis
-            .bases
-            .iter()
-            .map(|b| format!("{:.5} (= {:.4}·ω)", b.omega, b.omega / omega))
-            .collect();
-        println!(
-            "  spectrum of x1 (Hann, resolution {:.2e}): base frequencies {}; spectral class {} (a heuristic: trust q and λ1 first)",
-            sp.coords[0].d_omega,
-            if bases.is_empty() {
-                "none".to_string()
-            } else {
-                bases.join(", ")
-            },
-            sp.basis.class.name()
-        );
+    if let Some(f) = frequencies {
+        println!("  {}", frequency_summary(f, 8));
     }
     println!(
         "  wrote {}/{{impacts.csv, section.csv, timeseries.csv, spectrum.csv, run.json}}",

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use wheelrail::analysis::classify::{ExponentEvidence, MotionClass, classify};
 use wheelrail::analysis::convergence::{GateCounts, GateVerdict};
 use wheelrail::analysis::crisis::Collision;
+use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::analysis::spectrum::SpectralClass;
 use wheelrail::analysis::{MotionLabel, Periodicity};
 use wheelrail::error::IntegrationError;
@@ -55,6 +56,10 @@ pub struct CaseMeasure {
     pub spectral_class: Option<SpectralClass>,
     /// The spectral base frequencies of x1 and whether each is flagged incommensurate.
     pub base_frequencies: Vec<(f64, bool)>,
+    /// The measured frequency content of x1 ([`wheelrail::analysis::frequency`]), with the
+    /// forcing as the first base; `None` when the record has too few samples.
+    #[serde(default)]
+    pub frequencies: Option<FrequencyContent>,
 }
 
 impl CaseMeasure {

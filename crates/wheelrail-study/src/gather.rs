@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use wheelrail::analysis::MotionLabel;
 use wheelrail::analysis::gate_run::GateOptions;
 use wheelrail::analysis::lyapunov::LyapunovOptions;
-use wheelrail::analysis::state_spectra::{StateSpectra, state_spectra};
+use wheelrail::analysis::state_spectra::{StateSpectra, first_frequency_content, state_spectra};
 use wheelrail::analysis::sweep::{
     PointAnalyses, PointResult, SweepMode, SweepSpec, regimes, run_sweep,
 };
@@ -576,7 +576,13 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
         .spec
         .sample_dt
         .and_then(|dt| state_spectra(&out.samples, dt).ok().flatten());
+    let frequencies = task.spec.sample_dt.and_then(|dt| {
+        first_frequency_content(&out.samples, dt, Some(task.spec.params.omega))
+            .ok()
+            .flatten()
+    });
     let measure = CaseMeasure {
+        frequencies,
         periodicity: out.periodicity,
         lyapunov,
         section_span: span_of(&section_states(&out.section)),

@@ -10,6 +10,7 @@ use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, 
 use std::fmt::Write as _;
 use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
 use wheelrail::analysis::crisis::CrisisVerdict;
+use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::error::IntegrationError;
 use wheelrail::model::physical::PhysicalInputs;
 use wheelrail::model::speed::{PAPER_SPEED_PAIRS, SpeedMapping, empirical_fit};
@@ -477,6 +478,41 @@ fn model_lines(r: &StudyReport, out: &mut String) {
     );
 }
 
+/// The frequency rule, with its numbers read from the library's defaults.
+fn frequency_method_lines(out: &mut String) {
+    use wheelrail::analysis::frequency::{FrequencyOptions, STEADY_ROUNDING};
+    let o = FrequencyOptions::default();
+    line(
+        out,
+        format!(
+            "- **Measured frequencies** (the one rule of `wheelrail::analysis::frequency`): x1 \
+             of each case, by NAFF (Hann^{p} window, at most {terms} lines down to {amp:e} of the \
+             strongest) on the record and on its halves; a line's uncertainty σ is the spread of \
+             its three frequencies, at least the rounding floor; it is *unresolved* if it moves \
+             by more than a half-record bin. Each line is an integer combination of the forcing \
+             ω₀ (any harmonic, subharmonics ω₀/q up to q = {q}) and at most {bases} bases \
+             (coefficients up to {m}, one halving each) within its propagated σ, counted only \
+             when a random frequency would match as closely with a chance below {fm:e}. \
+             *Steady* if the standard deviation is below {steady}ε·max|x1|; *broadband* if a line \
+             is unresolved or unidentified or the lines leave more than {res:e} of the variance; \
+             else the number of bases used (1: periodic). A claim stating k frequencies (Figs \
+             10, 11, 13, 14, 18) keeps its state verdict at the paper's value only if the \
+             measured count there is k; at a shifted value the count is not measured. A claim \
+             with an unmeasured part is not judged when its measured parts hold, and takes \
+             their verdict when they fail.",
+            p = o.naff.window_power,
+            terms = o.naff.max_terms,
+            amp = o.naff.min_relative_amplitude,
+            q = o.identify.max_subharmonic,
+            bases = o.identify.max_bases,
+            m = o.identify.max_coefficient,
+            fm = o.identify.false_match,
+            steady = STEADY_ROUNDING,
+            res = o.identify.max_residual_fraction,
+        ),
+    );
+}
+
 fn method_lines(r: &StudyReport, out: &mut String) {
     let s = &r.options.settings;
     let rules = &r.options.rules;
@@ -486,6 +522,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
     line(out, "Stated once; every row below follows it.");
     line(out, "");
     model_lines(r, out);
+    frequency_method_lines(out);
     line(
         out,
         "- **Sections and q = p/n**: the impact section x1 = b, ẋ1 > 0 (the paper's map T); p \
@@ -694,7 +731,7 @@ fn claims_table(r: &StudyReport, out: &mut String) {
                 c.claim.id,
                 c.claim.figure,
                 c.claim.statement,
-                finding_with_gap(c),
+                finding_with_gap(c) + &frequency_claim_text(c),
                 verdict_text(&c.judgement.verdict, c.claim.param),
                 note(c)
             ),
@@ -887,12 +924,54 @@ fn paper_words(name: &str, r: &StudyReport) -> String {
         .map_or(String::new(), |c| c.claim.statement.clone())
 }
 
+/// The `n` strongest measured lines as `ν = combination` (`ν (?)` where the verdict names
+/// none), with the record's bin.
+fn frequency_lines(f: &FrequencyContent, n: usize) -> String {
+    let list: Vec<String> = f
+        .lines
+        .iter()
+        .zip(f.labels())
+        .take(n)
+        .map(|(l, label)| match label {
+            Some(label) => format!("{:.6} = {label}", l.omega),
+            None => format!("{:.6} (?)", l.omega),
+        })
+        .collect();
+    format!(
+        "{}{} (bin {:.1e})",
+        list.join(", "),
+        if f.lines.len() > n { ", …" } else { "" },
+        f.d_omega
+    )
+}
+
+/// For a claim stating a number of frequencies: what the run at the paper's value measured.
+fn frequency_claim_text(c: &JudgedClaim) -> String {
+    let Some(k) = c.claim.frequencies else {
+        return String::new();
+    };
+    let measured = c
+        .evidence
+        .case
+        .as_ref()
+        .and_then(|e| e.outcome.as_ref().ok())
+        .and_then(|m| m.frequencies.as_ref());
+    match measured {
+        Some(f) => format!(
+            "; frequencies (paper: {k}): {} — {}",
+            f.verdict.describe(),
+            frequency_lines(f, 3)
+        ),
+        None => format!("; frequencies (paper: {k}): not measured"),
+    }
+}
+
 fn cases_table(r: &StudyReport, out: &mut String) {
     line(out, "## The cases and probes");
     line(out, "");
     line(
         out,
-        "| case | parameter | the paper | start | our state | λ1 ± ε | spectral base frequencies of x1 (* incommensurate) | spectral class (heuristic, no verdict uses it) |",
+        "| case | parameter | the paper | start | our state | λ1 ± ε | measured frequencies of x1 (NAFF, strongest first; ω₀ the forcing) | frequency verdict |",
     );
     line(out, "|---|---|---|---|---|---|---|---|");
     for c in &r.cases {
@@ -903,13 +982,12 @@ fn cases_table(r: &StudyReport, out: &mut String) {
                     Some(Err(e)) => format!("failed ({})", error_text(e)),
                     None => "—".into(),
                 },
-                m.base_frequencies
-                    .iter()
-                    .map(|(w, inc)| format!("{w:.4}{}", if *inc { "*" } else { "" }))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                m.spectral_class
-                    .map_or("—".into(), |s| s.name().to_string()),
+                m.frequencies
+                    .as_ref()
+                    .map_or("—".into(), |f| frequency_lines(f, 5)),
+                m.frequencies
+                    .as_ref()
+                    .map_or("—".into(), |f| f.verdict.describe()),
             ),
             Err(_) => ("—".into(), "—".into(), "—".into()),
         };

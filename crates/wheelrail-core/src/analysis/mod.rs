@@ -5,6 +5,7 @@
 pub mod classify;
 pub mod convergence;
 pub mod crisis;
+pub mod frequency;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod periodicity;

@@ -10,6 +10,7 @@ mod continuation;
 mod convergence;
 mod crisis;
 mod events;
+mod frequency;
 mod impact_oscillator;
 mod lyapunov;
 mod periodicity_reference;

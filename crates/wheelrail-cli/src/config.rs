@@ -293,7 +293,7 @@ struct RunRecord {
 
 /// The top-level keys of the run.json of `simulate`: any other key is refused (a typo, or
 /// a record of another program).
-pub const RECORD_KEYS: [&str; 27] = [
+pub const RECORD_KEYS: [&str; 28] = [
     "tool",
     "version",
     "command",
@@ -319,6 +319,7 @@ pub const RECORD_KEYS: [&str; 27] = [
     "lyapunov_spectrum",
     "zero_one",
     "motion_class",
+    "frequencies",
     "options",
     "files",
 ];

@@ -591,7 +591,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
                         w.param.name(),
                         w.from,
                         w.to,
-                        rules.shift_bound * w.width()
+                        num(rules.shift_bound * w.width())
                     )
                 })
                 .collect::<Vec<_>>()

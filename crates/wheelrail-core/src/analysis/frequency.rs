@@ -1074,14 +1074,25 @@ pub fn verdict(
 /// forcing frequency `forcing` when known: NAFF on the whole record and its halves, the
 /// identification, and the verdict, by the rules of the module documentation.
 ///
-/// Errors: as [`naff`] (too short, a non-finite sample, `dt` ≤ 0), options out of range,
-/// `forcing` not finite or not > 0.
+/// Errors: fewer than 2 × [`MIN_SAMPLES`] samples (each half is analysed too), as [`naff`]
+/// (a non-finite sample, `dt` ≤ 0), options out of range, `forcing` not finite or not > 0.
 pub fn frequency_content(
     samples: &[f64],
     dt: f64,
     forcing: Option<f64>,
     opts: &FrequencyOptions,
 ) -> Result<FrequencyContent, ParamError> {
+    if samples.len() < 2 * MIN_SAMPLES {
+        return Err(ParamError::new(
+            "samples.len()",
+            samples.len() as f64,
+            format!(
+                "must be >= {}: the record and each of its halves need {MIN_SAMPLES} samples for \
+                 a frequency analysis",
+                2 * MIN_SAMPLES
+            ),
+        ));
+    }
     opts.identify.validate()?;
     if let Some(w0) = forcing {
         check_positive("forcing", w0)?;

@@ -76,11 +76,11 @@ pub fn state_spectra<const N: usize>(
 /// The measured frequency content of the first coordinate of `samples` (x1 for the
 /// wheel-rail model), spaced `dt` apart, with the forcing frequency `forcing` as the first
 /// base ([`crate::analysis::frequency`], default options); `None` with fewer than
-/// [`crate::analysis::frequency::MIN_SAMPLES`] samples.
+/// 2 × [`crate::analysis::frequency::MIN_SAMPLES`] samples (the record and its halves).
 ///
 /// ```
-/// use wheelrail::analysis::frequency::FrequencyVerdict;
-/// use wheelrail::analysis::state_spectra::first_frequency_content;
+/// use wheelrail_core::analysis::frequency::FrequencyVerdict;
+/// use wheelrail_core::analysis::state_spectra::first_frequency_content;
 /// let dt = 0.05;
 /// let samples: Vec<(f64, [f64; 2])> = (0..8192)
 ///     .map(|k| { let t = k as f64 * dt; (t, [(1.1 * t).sin() + 0.2 * (2.2 * t).cos(), 0.0]) })
@@ -94,7 +94,7 @@ pub fn first_frequency_content<const N: usize>(
     dt: f64,
     forcing: Option<f64>,
 ) -> Result<Option<FrequencyContent>, ParamError> {
-    if samples.len() < crate::analysis::frequency::MIN_SAMPLES || N == 0 {
+    if samples.len() < 2 * crate::analysis::frequency::MIN_SAMPLES || N == 0 {
         return Ok(None);
     }
     let x: Vec<f64> = samples.iter().map(|(_, y)| y[0]).collect();

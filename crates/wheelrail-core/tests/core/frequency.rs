@@ -484,10 +484,13 @@ fn steady_threshold() {
 /// Bad input gets a typed error naming the value.
 #[test]
 fn bad_input_is_a_typed_error() {
-    let x = vec![1.0; 100];
+    let x = vec![1.0; 200];
     let o = FrequencyOptions::default();
-    let e = frequency_content(&x[..63], 0.1, None, &o).unwrap_err();
+    // The record and each half need MIN_SAMPLES: 2·MIN_SAMPLES − 1 is refused, 2·MIN_SAMPLES
+    // is not (a constant record is steady).
+    let e = frequency_content(&x[..2 * MIN_SAMPLES - 1], 0.1, None, &o).unwrap_err();
     assert_eq!(e.name, "samples.len()");
+    assert!(frequency_content(&x[..2 * MIN_SAMPLES], 0.1, None, &o).is_ok());
     let mut y = x.clone();
     y[17] = f64::NAN;
     assert_eq!(

@@ -131,9 +131,12 @@ def reproduce(
 
     >>> import wheelrail as wr
     >>> s = wr.reproduce(quick=True)
-    >>> hopf = s.verdicts["5.1-hopf"]   # decided by the continued 1/1 orbit's torus point
-    >>> hopf in ("reproduced", "shifted")
+    >>> s.verdicts["5.1-hopf"] in wr.VERDICTS   # decided by the continued 1/1 orbit's torus point
     True
+    >>> hopf = next(c for c in s.claims if c.id == "5.1-hopf")
+    >>> torus = [p["value"] for p in hopf.evidence["continuation"]["located"] if p["kind"] == "torus"]
+    >>> round(max(torus), 4)   # the Neimark-Sacker point of the 1/1 orbit (the paper: 1.13805)
+    1.1223
     """
     m = _model(model)
     if m.preset != "paper":

@@ -658,6 +658,9 @@ async function startSweep() {
   };
   delete body.settings.initial;
   document.querySelector('[data-error-for="sweep"]').textContent = '';
+  // Reset before the request: the stream's first points and progress can arrive before its
+  // answer does, and must not be discarded.
+  ex.sweep = { running: false, done: 0, total: 0, points: [], progress: [], stopped: null, finished: null, request: body, plans: [] };
   const res = await fetch('/api/sweep/start', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
   const j = await res.json();
   if (!res.ok) {
@@ -666,10 +669,10 @@ async function startSweep() {
     return;
   }
   ex.sweepParam = body.param;
-  ex.sweep = { running: true, done: 0, total: j.total, points: [], progress: [], stopped: null, finished: null, request: body, plans: j.plans };
+  Object.assign(ex.sweep, { running: ex.sweep.finished === null, total: j.total, plans: j.plans });
   plots.strip.axes[0].label = LABEL[body.param] || body.param;
-  $('sw-start').disabled = true; $('sw-stop').disabled = false;
-  $('sw-progress').max = j.total; $('sw-progress').value = 0;
+  if (ex.sweep.running) { $('sw-start').disabled = true; $('sw-stop').disabled = false; }
+  $('sw-progress').max = j.total; $('sw-progress').value = ex.sweep.done;
   redrawStrip();
 }
 

@@ -612,10 +612,16 @@ function jumpRegime(dirStep) {
   return true;
 }
 
-let events = null;
+let events = null, eventsOpen = null;
+// The stream must be open before a sweep starts: the server subscribes a stream before it
+// answers with headers, so after `open` no event of a sweep started later is lost.
 function openEvents() {
-  if (events) return;
+  if (events) return eventsOpen;
   events = new EventSource('/api/events');
+  eventsOpen = new Promise((resolve) => {
+    if (events.readyState === EventSource.OPEN) resolve();
+    events.addEventListener('open', () => resolve(), { once: true });
+  });
   events.addEventListener('point', (e) => {
     const p = JSON.parse(e.data);
     ex.sweep.points.push(p);
@@ -649,7 +655,7 @@ function updateLegend() {
 }
 
 async function startSweep() {
-  openEvents();
+  await openEvents();
   const body = {
     settings: { ...settings(), initial: undefined },
     param: $('sw-param').value,

@@ -527,12 +527,14 @@ fn config(state: &State) -> Response {
 }
 
 fn serve_events(state: &State, mut stream: TcpStream) {
+    // Subscribe before the headers go out: the page's EventSource fires `open` on the headers,
+    // and a sweep it starts after that must not lose its first events to a late subscription.
+    let rx = state.hub.subscribe();
     let mut head = Response::new(200, "text/event-stream", Vec::new());
     head.extra.push(("X-Accel-Buffering", "no".into()));
     if stream.write_all(&head.head_bytes(None)).is_err() {
         return;
     }
     let _ = stream.set_write_timeout(Some(READ_TIMEOUT));
-    let rx = state.hub.subscribe();
     crate::events::Hub::pump(&rx, &mut stream, &|| state.shutdown.load(Ordering::SeqCst));
 }

@@ -25,6 +25,11 @@
 //! [`ContinuationOptions::locate_tol`] in
 //! arclength (so to at most that times `σ` in the parameter). A fold is told from a branch point by the
 //! sign change of the tangent's parameter component (Seydel 2010, §5.2).
+//!
+//! Each located point is then located again with the map's integration tolerances
+//! tightened ×1/100, and its uncertainty is the larger of the shift between the two values
+//! and the bracket (the rule and its cost are stated in `relocate.rs`,
+//! [`crate::stability::TIGHTENING`]): the bracket alone says nothing of the map's error.
 
 use super::StabilityError;
 use super::arclength::{Equations, Evaluated, Next, Steps, correct, inf_norm, tangent, trace};
@@ -232,8 +237,13 @@ pub struct Bifurcation<const N: usize> {
     pub kind: BifurcationKind,
     /// The located parameter value.
     pub param: f64,
-    /// Width of the final bracket in the parameter.
-    pub uncertainty: f64,
+    /// The uncertainty of `param`: the larger of `bracket` and the shift of the point when
+    /// it is located again with the map's integration tolerances tightened ×1/100
+    /// ([`crate::stability::TIGHTENING`]); `None` when that relocation failed.
+    pub uncertainty: Option<f64>,
+    /// Width of the final location bracket in the parameter (for a branch that ends at a
+    /// grazing, the extrapolation's distance from the last point).
+    pub bracket: f64,
     /// The state there.
     #[serde(with = "serde_array")]
     pub state: [f64; N],
@@ -481,7 +491,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             Ok(Some(end)) => end,
             Ok(None) => BranchEnd::MaxPoints,
             Err((_, err)) => {
-                bifurcations.extend(grazing_end(points));
+                bifurcations.extend(grazing_end(points).map(|mut g| {
+                    g.uncertainty = self.grazing_end_uncertainty(points, g.param, g.bracket);
+                    g
+                }));
                 BranchEnd::StepTooSmall {
                     param: last_p.get(),
                     error: err.to_string(),
@@ -549,12 +562,14 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             found.push((s, kind, e, width));
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (_, kind, e, uncertainty) in found {
+        for (_, kind, e, bracket) in found {
             let t = tangent(&e, va);
+            let uncertainty = self.uncertainty(a, va, h, &kind, e.point.p, bracket);
             out.push(Bifurcation {
                 kind,
                 param: e.point.p,
                 uncertainty,
+                bracket,
                 state: e.point.x,
                 floquet: e.point.floquet.clone(),
                 between: (ia, ia + 1),
@@ -573,7 +588,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
 
     /// The Illinois method on a test function along the arclength in (0, h). Returns the
     /// located point, the width of the final parameter bracket and the arclength.
-    fn locate(
+    pub(super) fn locate(
         &self,
         a: &Eval<S, N>,
         va: &[f64],
@@ -617,7 +632,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
     }
 
     /// Bisection along the arclength in (0, h) for the change of the impact count.
-    fn locate_count(
+    pub(super) fn locate_count(
         &self,
         a: &Eval<S, N>,
         va: &[f64],
@@ -666,19 +681,26 @@ fn grazing_end<const N: usize>(points: &[BranchPoint<N>]) -> Option<Bifurcation<
         return None;
     }
     let w = gb / (ga - gb);
-    let param = b.param + w * (b.param - a.param);
+    let param = extrapolate_grazing(a.param, ga, b.param, gb);
+    let bracket = (param - b.param).abs();
     Some(Bifurcation {
         kind: BifurcationKind::Grazing {
             impacts_before: b.impacts,
             impacts_after: None,
         },
         param,
-        uncertainty: (param - b.param).abs(),
+        uncertainty: Some(bracket),
+        bracket,
         state: std::array::from_fn(|i| b.state[i] + w * (b.state[i] - a.state[i])),
         floquet: b.floquet.clone(),
         between: (points.len() - 2, points.len() - 1),
         tangent: b.tangent.clone(),
     })
+}
+
+/// The zero of the touch distance `g`, linear through `(pa, ga)` and `(pb, gb)`.
+pub(super) fn extrapolate_grazing(pa: f64, ga: f64, pb: f64, gb: f64) -> f64 {
+    pb + gb / (ga - gb) * (pb - pa)
 }
 
 /// The states at the impacts of a map image.

@@ -17,6 +17,7 @@ mod floquet;
 mod linalg;
 mod map;
 mod orbit;
+mod relocate;
 mod two_param;
 
 pub use continuation::{
@@ -29,6 +30,7 @@ pub use map::{
     impact_map, stroboscopic_map,
 };
 pub use orbit::{NewtonOptions, PeriodicOrbit, find_orbit};
+pub use relocate::{GRAZING_END_POINTS, MIN_RTOL, SAFETY, TIGHTENING};
 pub use two_param::{BifurcationCurve, CurveKind, CurvePoint, CurveSpec, continue_bifurcation};
 
 use crate::error::{IntegrationError, ParamError};

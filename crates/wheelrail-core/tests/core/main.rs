@@ -12,6 +12,7 @@ mod crisis;
 mod events;
 mod frequency;
 mod impact_oscillator;
+mod located_uncertainty;
 mod lyapunov;
 mod periodicity_reference;
 mod periodicity_synthetic;

@@ -128,7 +128,7 @@ fn the_1_1_orbit_loses_stability_by_a_neimark_sacker_bifurcation_as_omega_decrea
         panic!("expected a Neimark-Sacker point, got {:?}", ns.kind);
     };
     assert!((ns.param - 1.12233).abs() < 1e-4, "ω_NS = {}", ns.param);
-    assert!(ns.uncertainty < 1e-8 * ns.param);
+    assert!(ns.uncertainty.unwrap() < 1e-8 * ns.param);
     assert!(
         (argument - 2.4707).abs() < 1e-3
             && (rotation_number - argument / std::f64::consts::TAU).abs() < 1e-15
@@ -184,7 +184,7 @@ fn the_1_1_orbit_period_doubles_in_mu_k22_at_zeta_0_013() {
         .min_by(|a, b| a.param.total_cmp(&b.param))
         .unwrap();
     assert!((pd.param - 720.05).abs() < 0.1, "μk22_PD = {}", pd.param);
-    assert!(pd.uncertainty < 1e-8 * pd.param);
+    assert!(pd.uncertainty.unwrap() < 1e-8 * pd.param);
     assert!(
         pd.floquet
             .multipliers

@@ -237,6 +237,7 @@ def check_branches_against_cli(c, folder):
     for row, b in zip(bifs, c.bifurcations):
         assert (row["branch"], row["type"]) == (b.branch, b.kind)
         assert float(row[c.param]) == b.value and float(row["uncertainty"]) == b.uncertainty
+        assert float(row["bracket"]) == b.bracket
         assert [float(row[k]) for k in ("x1", "v1", "x2", "v2")] == b.state.tolist()
         for k in ("argument", "rotation_number"):
             assert np.array_equal(float(row[k]), getattr(b, k), equal_nan=True), k
@@ -348,7 +349,8 @@ def test_continuation_results_have_the_documented_shapes_and_types():
     for bf in b.bifurcations:
         i, j = bf.between
         lo, hi = sorted((b.values[i], b.values[j]))
-        assert j == i + 1 and lo <= bf.value <= hi and bf.uncertainty < 1e-9
+        assert j == i + 1 and lo <= bf.value <= hi and bf.bracket < 1e-9
+        assert bf.bracket <= bf.uncertainty < 1e-7
         assert bf.state.shape == (4,) and bf.tangent.shape == (5,)
         assert bf.param == "omega" and bf.branch == "main"
     df = c.to_dataframe()

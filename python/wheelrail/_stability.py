@@ -239,7 +239,9 @@ class Bifurcation:
     - ``kind``: ``fold``, ``branch-point``, ``period-doubling``, ``neimark-sacker`` or
       ``grazing``; ``branch``: the name of its branch (``main``, ``doubled-1``, …);
     - ``param`` (the parameter's name), ``value`` (where it lies), ``uncertainty`` (the
-      width of the final bracket in the parameter);
+      larger of the bracket and twice the shift of the point when it is located again with
+      the map's tolerances tightened ×1/100; ``None`` when that relocation failed),
+      ``bracket`` (the width of the location's final bracket in the parameter);
     - ``state``: ``(4,)`` float64 on the stroboscopic section; ``floquet`` there;
       ``tangent``: ``(5,)`` the unit tangent (state, then parameter/σ); ``between``: the
       indices of the branch points on either side;
@@ -261,7 +263,8 @@ class Bifurcation:
     kind: str
     param: str
     value: float
-    uncertainty: float
+    uncertainty: Optional[float]
+    bracket: float
     state: np.ndarray
     floquet: Floquet
     between: Tuple[int, int]
@@ -300,7 +303,7 @@ class Bifurcation:
         """From the native layer's dictionary."""
         return cls(
             branch=branch, kind=raw["kind"], param=param, value=raw["value"],
-            uncertainty=raw["uncertainty"], state=raw["state"],
+            uncertainty=raw["uncertainty"], bracket=raw["bracket"], state=raw["state"],
             floquet=Floquet.from_raw(raw["floquet"]), between=tuple(raw["between"]),
             tangent=raw["tangent"], argument=raw["argument"],
             rotation_number=raw["rotation_number"], impacts_before=raw["impacts_before"],
@@ -490,7 +493,7 @@ class Continuation:
             return pd.concat(frames, ignore_index=True)
         if table == "bifurcations":
             rows = [dict(branch=b.branch, type=b.kind, **{self.param: b.value},
-                         uncertainty=b.uncertainty,
+                         uncertainty=b.uncertainty, bracket=b.bracket,
                          **{n: v for n, v in zip(_STATE, b.state.tolist())},
                          argument=b.argument, rotation_number=b.rotation_number,
                          impacts_before=b.impacts_before, impacts_after=b.impacts_after,

@@ -140,7 +140,7 @@ fn write_bifurcations(path: &Path, param: &str, rows: &[(String, &Bifurcation<4>
     write_atomic(path, |w| {
         writeln!(
             w,
-            "branch,type,{param},uncertainty,x1,v1,x2,v2,argument,rotation_number,impacts_before,impacts_after,multipliers"
+            "branch,type,{param},uncertainty,bracket,x1,v1,x2,v2,argument,rotation_number,impacts_before,impacts_after,multipliers"
         )?;
         for (name, b) in rows {
             let (argument, rotation) = match b.kind {
@@ -166,8 +166,10 @@ fn write_bifurcations(path: &Path, param: &str, rows: &[(String, &Bifurcation<4>
                 .iter()
                 .map(|m| format!("{}{:+}i", m.re, m.im))
                 .collect();
-            write!(w, "{name},{},", b.kind.name())?;
-            let mut row = vec![b.param, b.uncertainty];
+            // An empty uncertainty: the relocation at the tight tolerance failed.
+            let uncertainty = b.uncertainty.map_or(String::new(), |u| u.to_string());
+            write!(w, "{name},{},{},{uncertainty},", b.kind.name(), b.param)?;
+            let mut row = vec![b.bracket];
             row.extend(b.state);
             row.extend([argument, rotation]);
             let mut text = String::new();
@@ -224,9 +226,12 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
             ),
         },
     };
+    let uncertainty = b.uncertainty.map_or("? (the relocation failed)".to_string(), |u| {
+        format!("{u:.1e}")
+    });
     format!(
-        "{param} = {:.10} (± {:.1e}): {what}",
-        b.param, b.uncertainty
+        "{param} = {:.10} (± {uncertainty}, bracket {:.1e}): {what}",
+        b.param, b.bracket
     )
 }
 

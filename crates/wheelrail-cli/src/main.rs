@@ -17,6 +17,7 @@ mod progress;
 mod report;
 mod reproduce;
 mod rerun;
+mod sensitivity;
 mod shard;
 mod simulate;
 mod sweep;

@@ -63,6 +63,13 @@ pub struct ReproduceArgs {
     /// Override a parameter of the `paper` preset for every run, e.g. `--set b=0.055`.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// After the study, run it again under each variant of the tolerance (1e-8 … 1e-11),
+    /// method (DOP853, DP5, RK4), transient (300, 1000, 3000), gap b (0.55, 0.5547, 0.055)
+    /// and contact law, and mark the claims whose verdict changes (SENSITIVITY.md,
+    /// sensitivity.json; REPORT.md marks the rows). With --quick the variants run on the
+    /// quick settings. It takes about as long as one study per variant.
+    #[arg(long)]
+    pub sensitivity: bool,
 }
 
 /// The model of the study: the `paper` preset with the user's overrides.
@@ -532,6 +539,15 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let Drawn { files, skipped } = pool.install(|| draw(out, &outcome, style))?;
     let elapsed = started.elapsed().as_secs_f64();
     let figures_s = elapsed - study_s;
+    // The sensitivity's variants run after the base study and its figures, timed apart.
+    let sensitivity = if args.sensitivity {
+        let report = pool.install(|| {
+            crate::sensitivity::run(&options, &outcome.report, study_s, out)
+        })?;
+        Some(report.changed())
+    } else {
+        None
+    };
     let command = std::iter::once("wheelrail".to_string())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
@@ -545,6 +561,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             threads,
             files: files.clone(),
             skipped: skipped.clone(),
+            sensitivity,
         },
     )?;
     write_json(

@@ -491,6 +491,7 @@ fn bifurcation_dict<'py>(py: Python<'py>, b: &Bifurcation<4>) -> PyResult<Bound<
     d.set_item("kind", b.kind.name())?;
     d.set_item("value", b.param)?;
     d.set_item("uncertainty", b.uncertainty)?;
+    d.set_item("bracket", b.bracket)?;
     d.set_item("state", vec_array(py, b.state.to_vec()))?;
     d.set_item("floquet", floquet_dict(py, &b.floquet)?)?;
     d.set_item("between", b.between)?;

@@ -93,6 +93,7 @@ pub fn reproduce_raw(
                 threads,
                 files: Vec::new(),
                 skipped: Vec::new(),
+                sensitivity: None,
             },
         );
         Ok((json, markdown, elapsed, threads))

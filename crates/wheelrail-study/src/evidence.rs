@@ -189,6 +189,14 @@ pub struct LocatedBifurcation {
     pub orbit: Option<(usize, usize)>,
     /// The Floquet multipliers at the point, as (re, im).
     pub multipliers: Vec<(f64, f64)>,
+    /// The uncertainty of `value` from two map tolerances
+    /// ([`wheelrail::stability::Bifurcation::uncertainty`]); `None` when the relocation
+    /// failed or was not made.
+    #[serde(default)]
+    pub uncertainty: Option<f64>,
+    /// The width of the location's final bracket.
+    #[serde(default)]
+    pub bracket: f64,
 }
 
 /// The bifurcation points continuation located over a parameter interval. When a claim's

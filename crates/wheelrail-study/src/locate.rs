@@ -169,8 +169,10 @@ pub fn locate_bifurcations(
 }
 
 /// The evidence of a continued branch: its covered interval, and each located point of a
-/// kind a claim can name, with the q of the orbit there and its multipliers. The tolerance
-/// is the largest location uncertainty (at least `locate_tol`).
+/// kind a claim can name, with the q of the orbit there, its multipliers and its
+/// uncertainty. The tolerance is the largest location uncertainty from two map tolerances
+/// (at least `locate_tol`; a point whose relocation failed counts with its bracket, and
+/// its row says that its uncertainty is unavailable).
 pub fn evidence_of(branch: &Branch<4>, locate_tol: f64) -> ContinuationEvidence {
     let lo = branch
         .points
@@ -193,13 +195,15 @@ pub fn evidence_of(branch: &Branch<4>, locate_tol: f64) -> ContinuationEvidence 
                 value: b.param,
                 orbit: Some((impacts, branch.periods)),
                 multipliers: b.floquet.multipliers.iter().map(|m| (m.re, m.im)).collect(),
+                uncertainty: b.uncertainty,
+                bracket: b.bracket,
             })
         })
         .collect();
     let tolerance = branch
         .bifurcations
         .iter()
-        .map(|b| b.uncertainty)
+        .map(|b| b.uncertainty.unwrap_or(b.bracket))
         .fold(locate_tol, f64::max);
     ContinuationEvidence {
         from: lo,

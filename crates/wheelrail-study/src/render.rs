@@ -30,6 +30,9 @@ pub struct RenderContext {
     pub files: Vec<String>,
     /// The figures not drawn, each with why (e.g. every run behind it failed).
     pub skipped: Vec<String>,
+    /// When `reproduce --sensitivity` ran: the claims whose verdict changes, each with the
+    /// variants that change it ([`crate::sensitivity::SensitivityReport::changed`]).
+    pub sensitivity: Option<Vec<(String, Vec<String>)>>,
 }
 
 /// A number with at most 5 decimals, trailing zeros dropped.
@@ -261,9 +264,10 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             if let Some(l) = located {
                 let _ = write!(
                     s,
-                    "; continuation locates a {} at {} (multipliers {})",
+                    "; continuation locates a {} at {} ± {} (multipliers {})",
                     l.kind.name(),
                     num(l.value),
+                    uncertainty_text(l.uncertainty, l.bracket),
                     l.multipliers
                         .iter()
                         .map(|(re, im)| format!("{re:.3}{im:+.3}i"))
@@ -287,6 +291,14 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             }
             s
         }
+    }
+}
+
+/// A located point's uncertainty from two map tolerances, with its bracket beside it.
+fn uncertainty_text(uncertainty: Option<f64>, bracket: f64) -> String {
+    match uncertainty {
+        Some(u) => format!("{u:.1e} (bracket {bracket:.1e})"),
+        None => format!("? (the relocation at the tight tolerance failed; bracket {bracket:.1e})"),
     }
 }
 
@@ -695,7 +707,7 @@ fn eq9_text() -> String {
     )
 }
 
-fn claims_table(r: &StudyReport, out: &mut String) {
+fn claims_table(r: &StudyReport, sensitivity: Option<&Vec<(String, Vec<String>)>>, out: &mut String) {
     line(out, "## Claims of section 5 against our results");
     line(out, "");
     let count = |label: &str| {
@@ -717,12 +729,28 @@ fn claims_table(r: &StudyReport, out: &mut String) {
         ),
     );
     line(out, "");
+    if let Some(changed) = sensitivity {
+        line(
+            out,
+            format!(
+                "Sensitivity (SENSITIVITY.md): {} of {} verdicts change under at least one                  variant of the tolerance, method, transient, b or contact law (marked ⚠).",
+                changed.len(),
+                r.claims.len()
+            ),
+        );
+        line(out, "");
+    }
     line(
         out,
         "| § | id | figure | the paper | our evidence | verdict | note |",
     );
     line(out, "|---|---|---|---|---|---|---|");
     for c in &r.claims {
+        let mark = sensitivity
+            .and_then(|s| s.iter().find(|(id, _)| *id == c.claim.id))
+            .map_or(String::new(), |(_, under)| {
+                format!(" ⚠ changes under {}", under.join(", "))
+            });
         line(
             out,
             format!(
@@ -732,7 +760,7 @@ fn claims_table(r: &StudyReport, out: &mut String) {
                 c.claim.figure,
                 c.claim.statement,
                 finding_with_gap(c) + &frequency_claim_text(c),
-                verdict_text(&c.judgement.verdict, c.claim.param),
+                verdict_text(&c.judgement.verdict, c.claim.param) + &mark,
                 note(c)
             ),
         );
@@ -1259,7 +1287,7 @@ pub fn render_markdown(r: &StudyReport, ctx: &RenderContext) -> String {
     line(&mut out, "");
     method_lines(r, &mut out);
     line(&mut out, "");
-    claims_table(r, &mut out);
+    claims_table(r, ctx.sensitivity.as_ref(), &mut out);
     line(&mut out, "");
     coexistence_lines(r, &mut out);
     line(&mut out, "");

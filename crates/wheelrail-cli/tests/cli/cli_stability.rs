@@ -143,6 +143,18 @@ fn continue_locates_the_neimark_sacker_points_and_writes_the_branch() {
         "the branch ends on the range's end"
     );
     let bifs = std::fs::read_to_string(dir.join("bifurcations.csv")).unwrap();
+    assert!(
+        bifs.starts_with("branch,type,omega,uncertainty,bracket,x1,"),
+        "{bifs}"
+    );
+    // Each point's uncertainty (from two map tolerances) is at least its bracket, and is
+    // printed with it.
+    for l in bifs.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        let (u, bracket): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        assert!(u >= bracket && bracket > 0.0, "{l}");
+    }
+    assert!(stdout.contains(", bracket "), "{stdout}");
     let ns: Vec<f64> = bifs
         .lines()
         .skip(1)

@@ -17,3 +17,4 @@ mod lyapunov;
 mod periodicity_reference;
 mod periodicity_synthetic;
 mod tableau;
+mod thresholds;

@@ -4,4 +4,5 @@
 
 mod gated_bands;
 mod study_judge;
+mod sensitivity;
 mod study_locate;

@@ -668,6 +668,8 @@ fn continuation_evidence_is_preferred_to_the_sweep() {
         to: 1.08,
         tolerance: 1e-6,
         located: vec![LocatedBifurcation {
+            uncertainty: Some(1e-6),
+            bracket: 1e-9,
             kind,
             value,
             orbit: Some((1, 1)),

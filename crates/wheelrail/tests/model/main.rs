@@ -11,6 +11,7 @@ mod impacts;
 mod lyapunov_spectrum;
 mod map2d;
 mod settle;
+mod saltation_visible;
 mod sweep;
 mod tangent;
 mod trajectory;

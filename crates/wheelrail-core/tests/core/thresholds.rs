@@ -31,7 +31,7 @@ fn class(exponent: f64, standard_error: f64, drift: f64) -> MotionClass {
 /// ε = 3σ (σ = 0.01, no drift) and ε = drift (0.05 > 3σ): λ1 at ±ε(1 ± δ).
 #[test]
 fn the_chaos_and_contraction_margins_at_one_percent() {
-    for (sigma, drift) in [(0.01, 0.0), (0.01, 0.05), (0.02, 0.059)] {
+    for (sigma, drift) in [(0.01f64, 0.0f64), (0.01, 0.05), (0.02, 0.059)] {
         let eps = (3.0 * sigma).max(drift);
         let at = |f: f64| class(f * eps, sigma, drift);
         assert_eq!(at(1.0 + DELTA), MotionClass::Chaotic, "σ {sigma} drift {drift}");

@@ -980,3 +980,33 @@ fn judging_the_evidence_read_back_gives_the_same_verdict() {
         judge(&c, &e, &Rules::default())
     );
 }
+
+/// The continuation's resolution at 1 %: a located point within 0.99 × its tolerance of the
+/// paper's value is reproduced, one at 1.01 × on either side is shifted (a rule that
+/// widened or narrowed the resolution by more than 1 % fails here).
+#[test]
+fn the_continuation_resolution_on_both_sides_at_one_percent() {
+    let c = claim("5.1-hopf");
+    let tol = 1e-6;
+    let at = |value: f64| {
+        let mut e = hopf_sweep(13, &[run(S::Quasi, 20)]);
+        e.continuation = Some(ContinuationEvidence {
+            from: 1.15,
+            to: 1.08,
+            tolerance: tol,
+            located: vec![LocatedBifurcation {
+                kind: BifurcationKind::Torus,
+                value,
+                orbit: Some((1, 1)),
+                multipliers: vec![(0.5, 0.866), (0.5, -0.866)],
+                uncertainty: Some(tol),
+                bracket: 1e-9,
+            }],
+        });
+        verdict(&c, &e)
+    };
+    assert_eq!(at(1.13805 + 0.99 * tol), Verdict::Reproduced);
+    assert_eq!(at(1.13805 - 0.99 * tol), Verdict::Reproduced);
+    assert!(matches!(at(1.13805 + 1.01 * tol), Verdict::Shifted { .. }));
+    assert!(matches!(at(1.13805 - 1.01 * tol), Verdict::Shifted { .. }));
+}

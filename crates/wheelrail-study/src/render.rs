@@ -640,10 +640,15 @@ fn method_lines(r: &StudyReport, out: &mut String) {
          and unstable parts alike (pseudo-arclength, {} at {}). The located point of \
          the claimed kind on that orbit nearest the paper's location decides, within the \
          location uncertainty or by the shift bound; its Floquet multipliers are printed, and \
-         the sweep's reading beside it. Where continuation fails or finds no start, the row says \
-         why and is read from its sweep by the rules above.",
+         the sweep's reading beside it. A located point's uncertainty is the larger of its \
+         bracket and {} times its shift when it is located again with the map's tolerances \
+         ×{} (the bracket alone says nothing of the map's error); both are printed. Where \
+         continuation fails or finds no start, the row says why and is read from its sweep by \
+         the rules above.",
             map.solver.method.name(),
-            map.solver.tol
+            map.solver.tol,
+            wheelrail::stability::SAFETY,
+            wheelrail::stability::TIGHTENING
         ),
     );
     let mut chosen: Vec<String> = r

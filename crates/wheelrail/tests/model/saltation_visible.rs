@@ -4,9 +4,13 @@
 //!   det Φ = r^(2p) exp(−T n (2ζ + 2ζ(1 + μc2)/μm)) (known-values.md, rigid impacts; tr Df
 //!   of the free mode); without saltation det Φ would miss the factor r^(2p) = 0.64^p;
 //! - the one-sided law with a contact damper 80 times the paper's (μc3 = 3.12, so the
-//!   damping force jumps by 2ζμc3 x1' = 0.08 x1' at each touch): the variational monodromy
-//!   against central differences of the stroboscopic map, and its multipliers against the
-//!   differences' multipliers.
+//!   damping force jumps by 2ζμc3 x1' = 0.08 x1' at each touch) and a soft rail (μk3 = 5):
+//!   the variational monodromy against central differences of the stroboscopic map, and its
+//!   multipliers against the differences' multipliers. The rail must be soft: with the
+//!   paper's μk3 = 34125 a contact lasts a half-turn of the fast contact oscillation, over
+//!   which the flow is nearly −I in (x1, x1'), and the entry and exit saltations
+//!   I ∓ 2ζμc3 e₂e₁ᵀ cancel to first order (dropping them passed every test at μk3 = 34125,
+//!   μc3 = 3.12; tried 2026-12-19).
 
 use crate::common::map_options;
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
@@ -92,6 +96,7 @@ fn rigid_impacts_carry_det_r_squared_into_the_monodromy() {
 fn a_strong_contact_damper_jump_is_in_the_multipliers() {
     let params = WheelRailParams {
         mu_c3: 3.12,
+        mu_k3: 5.0,
         ..WheelRailParams::paper()
     };
     let x = end_of_run(params, ContactLaw::OneSided);

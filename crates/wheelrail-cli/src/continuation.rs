@@ -226,9 +226,11 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
             ),
         },
     };
-    let uncertainty = b.uncertainty.map_or("? (the relocation failed)".to_string(), |u| {
-        format!("{u:.1e}")
-    });
+    let uncertainty = b
+        .uncertainty
+        .map_or("? (the relocation failed)".to_string(), |u| {
+            format!("{u:.1e}")
+        });
     format!(
         "{param} = {:.10} (± {uncertainty}, bracket {:.1e}): {what}",
         b.param, b.bracket

@@ -541,9 +541,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let figures_s = elapsed - study_s;
     // The sensitivity's variants run after the base study and its figures, timed apart.
     let sensitivity = if args.sensitivity {
-        let report = pool.install(|| {
-            crate::sensitivity::run(&options, &outcome.report, study_s, out)
-        })?;
+        let report =
+            pool.install(|| crate::sensitivity::run(&options, &outcome.report, study_s, out))?;
         Some(report.changed())
     } else {
         None

@@ -28,12 +28,17 @@ pub fn run(
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let report = run_sensitivity(options, base, base_s, &variants, &InMemory, &|v| {
-        match &v.verdicts {
+    let report = run_sensitivity(
+        options,
+        base,
+        base_s,
+        &variants,
+        &InMemory,
+        &|v| match &v.verdicts {
             Ok(_) => eprintln!("  {} done in {:.1} s", v.name, v.wall_s),
             Err(e) => eprintln!("  {} failed after {:.1} s: {e}", v.name, v.wall_s),
-        }
-    });
+        },
+    );
     let md = render_sensitivity(&report);
     write_atomic(&out.join("SENSITIVITY.md"), |w| {
         w.write_all(md.as_bytes())?;

@@ -712,7 +712,11 @@ fn eq9_text() -> String {
     )
 }
 
-fn claims_table(r: &StudyReport, sensitivity: Option<&Vec<(String, Vec<String>)>>, out: &mut String) {
+fn claims_table(
+    r: &StudyReport,
+    sensitivity: Option<&Vec<(String, Vec<String>)>>,
+    out: &mut String,
+) {
     line(out, "## Claims of section 5 against our results");
     line(out, "");
     let count = |label: &str| {

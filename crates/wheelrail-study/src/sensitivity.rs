@@ -134,12 +134,7 @@ pub fn verdict_labels(report: &StudyReport) -> Vec<(String, String)> {
     report
         .claims
         .iter()
-        .map(|c| {
-            (
-                c.claim.id.clone(),
-                c.judgement.verdict.label().to_string(),
-            )
-        })
+        .map(|c| (c.claim.id.clone(), c.judgement.verdict.label().to_string()))
         .collect()
 }
 

@@ -34,10 +34,26 @@ fn the_chaos_and_contraction_margins_at_one_percent() {
     for (sigma, drift) in [(0.01f64, 0.0f64), (0.01, 0.05), (0.02, 0.059)] {
         let eps = (3.0 * sigma).max(drift);
         let at = |f: f64| class(f * eps, sigma, drift);
-        assert_eq!(at(1.0 + DELTA), MotionClass::Chaotic, "σ {sigma} drift {drift}");
-        assert_eq!(at(1.0 - DELTA), MotionClass::QuasiPeriodic, "σ {sigma} drift {drift}");
-        assert_eq!(at(-(1.0 - DELTA)), MotionClass::QuasiPeriodic, "σ {sigma} drift {drift}");
-        assert_eq!(at(-(1.0 + DELTA)), MotionClass::NotSettled, "σ {sigma} drift {drift}");
+        assert_eq!(
+            at(1.0 + DELTA),
+            MotionClass::Chaotic,
+            "σ {sigma} drift {drift}"
+        );
+        assert_eq!(
+            at(1.0 - DELTA),
+            MotionClass::QuasiPeriodic,
+            "σ {sigma} drift {drift}"
+        );
+        assert_eq!(
+            at(-(1.0 - DELTA)),
+            MotionClass::QuasiPeriodic,
+            "σ {sigma} drift {drift}"
+        );
+        assert_eq!(
+            at(-(1.0 + DELTA)),
+            MotionClass::NotSettled,
+            "σ {sigma} drift {drift}"
+        );
     }
     // The bound is the larger of the two: with drift just below 3σ, 3σ decides, and just
     // above, the drift.
@@ -109,7 +125,10 @@ fn the_crisis_contact_is_three_spacings() {
             &o,
         )
     };
-    assert!(matches!(at(1.0 - DELTA), CrisisVerdict::BoundaryCrisis { .. }));
+    assert!(matches!(
+        at(1.0 - DELTA),
+        CrisisVerdict::BoundaryCrisis { .. }
+    ));
     assert!(matches!(
         at(1.0 + DELTA),
         CrisisVerdict::SuddenNoCollision { .. }

@@ -3,6 +3,6 @@
 //! linked against the whole library.)
 
 mod gated_bands;
-mod study_judge;
 mod sensitivity;
+mod study_judge;
 mod study_locate;

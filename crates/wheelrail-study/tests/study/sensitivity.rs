@@ -75,8 +75,14 @@ fn a_row_is_marked_exactly_when_its_label_differs() {
         variants: vec![],
         rows: rows.clone(),
     });
-    assert!(md.contains("| ⚠ flips |") && md.contains("| ⚠ missing |"), "{md}");
-    assert!(md.contains("| same |") && md.contains("| shift-moves |"), "{md}");
+    assert!(
+        md.contains("| ⚠ flips |") && md.contains("| ⚠ missing |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| same |") && md.contains("| shift-moves |"),
+        "{md}"
+    );
 }
 
 /// Smaller than `--quick`: only the plumbing is under test, not the verdicts.

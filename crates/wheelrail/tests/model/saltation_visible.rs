@@ -45,7 +45,9 @@ fn fd_monodromy(sys: &WheelRail, x: [f64; 4], h: f64, o: &MapOptions) -> [[f64; 
 }
 
 fn relative_difference(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> f64 {
-    let d = (0..16).fold(0.0f64, |m, k| m.max((a[k / 4][k % 4] - b[k / 4][k % 4]).abs()));
+    let d = (0..16).fold(0.0f64, |m, k| {
+        m.max((a[k / 4][k % 4] - b[k / 4][k % 4]).abs())
+    });
     let s = b.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
     d / s
 }
@@ -58,7 +60,11 @@ fn multipliers(j: &[[f64; 4]; 4]) -> Vec<(f64, f64)> {
         .iter()
         .map(|m| (m.re, m.im))
         .collect();
-    m.sort_by(|a, b| (a.0.hypot(a.1), a.1).partial_cmp(&(b.0.hypot(b.1), b.1)).unwrap());
+    m.sort_by(|a, b| {
+        (a.0.hypot(a.1), a.1)
+            .partial_cmp(&(b.0.hypot(b.1), b.1))
+            .unwrap()
+    });
     m
 }
 
@@ -103,7 +109,10 @@ fn a_strong_contact_damper_jump_is_in_the_multipliers() {
     let sys = WheelRail::new(params, ContactLaw::OneSided).unwrap();
     let o = map_options(1e-12);
     let image = stroboscopic_map(&sys, x, 0.0, 1, None, &o).unwrap();
-    assert!(image.impacts >= 1, "the wheel touches the rail within the period");
+    assert!(
+        image.impacts >= 1,
+        "the wheel touches the rail within the period"
+    );
     let fd = fd_monodromy(&sys, x, 1e-6, &o);
     let err = relative_difference(&image.jacobian, &fd);
     assert!(err < 1e-5, "relative difference {err:e}");

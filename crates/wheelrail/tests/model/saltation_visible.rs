@@ -12,6 +12,9 @@
 //!   I ∓ 2ζμc3 e₂e₁ᵀ cancel to first order (dropping them passed every test at μk3 = 34125,
 //!   μc3 = 3.12; tried 2026-12-19).
 
+// Index loops mirror the component-wise formulas.
+#![allow(clippy::needless_range_loop)]
+
 use crate::common::map_options;
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
 use wheelrail::run::{RunSpec, simulate};

@@ -15,7 +15,9 @@
 //! - the contact law: always-on (Eq 8 read literally) and rigid (a stop with Newton's
 //!   restitution), beside the default one-sided law.
 //!
-//! A value equal to the base's is not run again. The run lengths and grids stay the base's:
+//! A value equal to the base's is not run again (the transient only when all three
+//! transients equal it: the full study's sweeps use 300 but its scans and cases 400, so
+//! "transient 300" runs). The run lengths and grids stay the base's:
 //! with `--quick` settings every variant runs on them too.
 //!
 //! **The rule**, stated once ([`compare`]): a claim's verdict *changes* under a variant when
@@ -115,8 +117,9 @@ impl Variant {
 /// use wheelrail_study::sensitivity::standard_variants;
 /// let base = StudyOptions { model: ModelSetup::paper(), settings: StudySettings::full(), rules: Rules::default() };
 /// let names: Vec<String> = standard_variants(&base).iter().map(|v| v.name()).collect();
-/// // The base's rtol 1e-9, DOP853, transient 300, b = 0.55 and one-sided contact are not run again.
-/// assert_eq!(names.len(), 11);
+/// // The base's rtol 1e-9, DOP853, b = 0.55 and one-sided contact are not run again; the
+/// // transient 300 is (the full study's scans and cases use 400).
+/// assert_eq!(names.len(), 12);
 /// assert!(names.contains(&"method rk4".to_string()) && !names.contains(&"rtol 1e-9".to_string()));
 /// ```
 pub fn standard_variants(base: &StudyOptions) -> Vec<Variant> {

@@ -124,6 +124,7 @@ pub fn spec_of(args: &BasinsArgs) -> Result<(BasinSpec, String)> {
         refine: !args.no_refine,
     };
     spec.validate()?;
+    spec.check_step_budget()?;
     Ok((spec, resolved.preset))
 }
 

@@ -132,6 +132,7 @@ pub fn spec_of(args: &MapArgs) -> Result<(MapSpec, String)> {
         bail!("invalid value 0 for `chunk`: must be >= 1");
     }
     spec.validate()?;
+    spec.check_step_budget()?;
     if let Some(c) = &args.curves
         && !args.plot
     {

@@ -189,6 +189,10 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
     for p in &plans {
         p.spec.validate()?;
     }
+    // Both directions share the ends: one pilot pair is enough.
+    if let Some(p) = plans.first() {
+        p.spec.check_step_budget()?;
+    }
     Ok((plans, resolved))
 }
 

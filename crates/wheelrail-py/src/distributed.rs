@@ -126,6 +126,7 @@ pub fn sweep_plan(
         analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
+    spec.check_step_budget().map_err(param_error)?;
     Ok((to_json(&spec)?, spec.blocks().len()))
 }
 
@@ -210,6 +211,7 @@ pub fn map_plan(
         lyapunov: lyapunov_plan(lyapunov, lyapunov_periods, lyapunov_d0)?,
     };
     spec.validate().map_err(param_error)?;
+    spec.check_step_budget().map_err(param_error)?;
     Ok((to_json(&spec)?, spec.chunks().len()))
 }
 
@@ -321,6 +323,7 @@ pub fn basins_plan(
         refine,
     };
     spec.validate().map_err(param_error)?;
+    spec.check_step_budget().map_err(param_error)?;
     Ok((to_json(&spec)?, spec.chunks().len()))
 }
 

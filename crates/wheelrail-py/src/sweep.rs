@@ -72,6 +72,8 @@ pub fn sweep_raw<'py>(
         analyses: Default::default(),
     };
     spec.validate().map_err(param_error)?;
+    py.detach(|| spec.check_step_budget())
+        .map_err(param_error)?;
     let (pool, threads) = worker_pool(threads)?;
     let started = Instant::now();
     let results = run_sweep_interruptible(py, &spec, &pool)?;

@@ -638,7 +638,7 @@ fn a_run_record_with_an_unknown_key_or_a_newer_version_is_refused() {
 #[test]
 fn messages_name_the_option_to_change() {
     let dir = temp_dir("names");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 9] = [
         // Said "invalid value 1 for `forcing`".
         (
             &["simulate", "--set", "mu_k22=1e308"],
@@ -667,6 +667,47 @@ fn messages_name_the_option_to_change() {
         (
             &["simulate", "--record", "4e6", "--dt", "100"],
             "invalid value 4000000 for `record`: the first 10 forcing periods",
+        ),
+        // Each point of a sweep, map or basin grid ran into the step budget in turn.
+        (
+            &[
+                "sweep",
+                "--param",
+                "omega",
+                "--from",
+                "1.1",
+                "--to",
+                "1.15",
+                "--points",
+                "3",
+                "--transient",
+                "1e7",
+            ],
+            "(the pilot at omega = 1.1)",
+        ),
+        (
+            &[
+                "map",
+                "--x",
+                "omega:1.1:1.15:2",
+                "--y",
+                "mu_k22:900:1000:2",
+                "--transient",
+                "1e7",
+            ],
+            "(the pilot at omega = 1.1, mu_k22 = 900)",
+        ),
+        (
+            &[
+                "basins",
+                "--x",
+                "x1:-1:1:2",
+                "--y",
+                "v1:-1:1:2",
+                "--transient",
+                "1e7",
+            ],
+            "invalid value 10000000 for `transient`: the first 10 forcing periods",
         ),
     ];
     for (args, needle) in cases {

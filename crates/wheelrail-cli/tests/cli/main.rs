@@ -7,6 +7,7 @@ mod cli;
 mod cli_stability;
 mod cli_sweep_plot;
 mod docs_links;
+mod guide;
 mod maps;
 mod reproduce;
 mod rerun;

@@ -715,6 +715,18 @@ impl BasinSpec {
         Ok(sys)
     }
 
+    /// Refuses, before any point runs, a basin grid whose runs would exceed the step
+    /// budget: the pilot of [`crate::run::budget::check_step_budget`] from the grid's first
+    /// initial state (every point shares the model and the run length). Call it after
+    /// [`BasinSpec::validate`].
+    pub fn check_step_budget(&self) -> Result<(), ParamError> {
+        let spec = RunSpec {
+            initial: self.start(0),
+            ..self.base
+        };
+        crate::run::budget::check_points_budget([("the first grid point".to_string(), spec)])
+    }
+
     /// The initial state of grid point `index`.
     pub fn start(&self, index: usize) -> [f64; 4] {
         let nx = self.x.points.max(1);

@@ -365,6 +365,22 @@ impl MapSpec {
         Ok(())
     }
 
+    /// Refuses, before any point runs, a map whose points would run over the step budget:
+    /// the pilot of [`crate::run::budget::check_step_budget`] at the map's four corners.
+    /// Call it after [`MapSpec::validate`].
+    pub fn check_step_budget(&self) -> Result<(), ParamError> {
+        let (xn, yn) = (self.x.param.name(), self.y.param.name());
+        let mut corners = Vec::new();
+        for y in [self.y.from, self.y.to] {
+            for x in [self.x.from, self.x.to] {
+                let at = format!("{xn} = {x}, {yn} = {y}");
+                corners.push((at, self.point_spec(x, y, self.base.initial)));
+            }
+        }
+        corners.dedup_by(|a, b| a.0 == b.0);
+        crate::run::budget::check_points_budget(corners)
+    }
+
     /// The run specification of the point at `(x, y)` started from `start`.
     pub fn point_spec(&self, x: f64, y: f64, start: [f64; 4]) -> RunSpec {
         let mut spec = self.base;

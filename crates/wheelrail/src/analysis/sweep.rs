@@ -276,6 +276,19 @@ impl SweepSpec {
         Ok(())
     }
 
+    /// Refuses, before any point runs, a sweep whose points would run over the step budget:
+    /// the pilot of [`crate::run::budget::check_step_budget`] at both ends of the range.
+    /// Call it after [`SweepSpec::validate`].
+    pub fn check_step_budget(&self) -> Result<(), ParamError> {
+        let name = self.param.name();
+        crate::run::budget::check_points_budget([self.from, self.to].into_iter().map(|v| {
+            (
+                format!("{name} = {v}"),
+                self.point_spec(v, self.base.initial),
+            )
+        }))
+    }
+
     /// The run specification of the point at `value` started from `start`.
     pub fn point_spec(&self, value: f64, start: [f64; 4]) -> RunSpec {
         let mut spec = self.base;

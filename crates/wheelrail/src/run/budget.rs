@@ -67,3 +67,20 @@ pub fn check_step_budget(spec: &RunSpec) -> Result<(), ParamError> {
         _ => Ok(()),
     }
 }
+
+/// [`check_step_budget`] for the points of a sweep or a map, at the given parameter
+/// values (the ends of the range, or a map's corners): the forcing period and the contact's
+/// stiffness, which set the steps a period takes, are largest at one end of a range of ω,
+/// μk22 or μk3. A point between the ends that still runs over `max_steps` fails alone, with
+/// its error in its row, as before. The error says at which point the pilot was refused.
+pub fn check_points_budget(
+    points: impl IntoIterator<Item = (String, RunSpec)>,
+) -> Result<(), ParamError> {
+    for (at, spec) in points {
+        check_step_budget(&spec).map_err(|e| ParamError {
+            rule: format!("{} (the pilot at {at})", e.rule),
+            ..e
+        })?;
+    }
+    Ok(())
+}

@@ -35,27 +35,7 @@ fn set_physical(p: &mut PhysicalInputs, text: &str) -> Result<()> {
         .trim()
         .parse()
         .map_err(|_| anyhow!("`--phys {text}`: `{}` is not a number", value.trim()))?;
-    let slot = match name.trim() {
-        "m1" => &mut p.m1,
-        "m2" => &mut p.m2,
-        "c1" => &mut p.c1,
-        "c2" => &mut p.c2,
-        "k1" => &mut p.k1,
-        "k21" => &mut p.k21,
-        "k22" => &mut p.k22,
-        "rail_force" => &mut p.rail_force,
-        "rail_displacement" => &mut p.rail_displacement,
-        "rail_loop_area" => &mut p.rail_loop_area,
-        "delta1" => &mut p.delta1,
-        "delta2" => &mut p.delta2,
-        "k3_given" => &mut p.k3_given,
-        "c3_given" => &mut p.c3_given,
-        other => bail!(
-            "unknown physical input `{other}`; known: m1, m2, c1, c2, k1, k21, k22, rail_force, \
-             rail_displacement, rail_loop_area, delta1, delta2, k3_given, c3_given"
-        ),
-    };
-    *slot = v;
+    p.set_number(name.trim(), v)?;
     Ok(())
 }
 

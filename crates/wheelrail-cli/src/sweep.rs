@@ -454,24 +454,10 @@ pub fn run_record(
 /// Continuation blocks of a sweep when `--blocks` is not given.
 pub const DEFAULT_BLOCKS: usize = 8;
 
-/// The most worker threads (each has its own stack).
-const MAX_THREADS: usize = 1024;
-
-/// A rayon pool of `threads` workers (all cores when `None`), and its size.
+/// The library's worker pool (all cores when `None`), and its size.
 pub fn worker_pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
-    let threads =
-        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads < 1 {
-        bail!("invalid value 0 for `threads`: must be >= 1");
-    }
-    if threads > MAX_THREADS {
-        bail!("invalid value {threads} for `threads`: must be at most {MAX_THREADS}");
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))?;
-    Ok((pool, threads))
+    let threads = threads.map(|n| i64::try_from(n).unwrap_or(i64::MAX));
+    Ok(wheelrail::analysis::pool::worker_pool(threads)?)
 }
 
 /// A progress bar over `total` items called `unit`; it draws only on a terminal.

@@ -87,50 +87,15 @@ pub fn physical_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
 }
 
 fn physical_fields(p: &PhysicalInputs) -> [(&'static str, f64); 14] {
-    [
-        ("m1", p.m1),
-        ("m2", p.m2),
-        ("c1", p.c1),
-        ("c2", p.c2),
-        ("k1", p.k1),
-        ("k21", p.k21),
-        ("k22", p.k22),
-        ("rail_force", p.rail_force),
-        ("rail_displacement", p.rail_displacement),
-        ("rail_loop_area", p.rail_loop_area),
-        ("delta1", p.delta1),
-        ("delta2", p.delta2),
-        ("k3_given", p.k3_given),
-        ("c3_given", p.c3_given),
-    ]
+    p.numbers()
 }
 
 fn set_physical(p: &mut PhysicalInputs, name: &str, v: f64) -> PyResult<()> {
-    let slot = match name {
-        "m1" => &mut p.m1,
-        "m2" => &mut p.m2,
-        "c1" => &mut p.c1,
-        "c2" => &mut p.c2,
-        "k1" => &mut p.k1,
-        "k21" => &mut p.k21,
-        "k22" => &mut p.k22,
-        "rail_force" => &mut p.rail_force,
-        "rail_displacement" => &mut p.rail_displacement,
-        "rail_loop_area" => &mut p.rail_loop_area,
-        "delta1" => &mut p.delta1,
-        "delta2" => &mut p.delta2,
-        "k3_given" => &mut p.k3_given,
-        "c3_given" => &mut p.c3_given,
-        _ => {
-            let known: Vec<&str> = physical_fields(p).iter().map(|(n, _)| *n).collect();
-            return Err(PyValueError::new_err(format!(
-                "unknown physical input `{name}`; known: {}, rail",
-                known.join(", ")
-            )));
-        }
-    };
-    *slot = v;
-    Ok(())
+    // Python takes `rail` in the same dictionary, so it is among the known names.
+    p.set_number(name, v).map_err(|mut e| {
+        e.known.push("rail".into());
+        unknown_name(e)
+    })
 }
 
 /// Physical inputs from `{name: value}` (any subset; `rail` is `printed`, `recomputed` or

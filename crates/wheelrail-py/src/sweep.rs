@@ -81,22 +81,13 @@ pub fn sweep_raw<'py>(
     results_dict(py, &spec, &results, ordinate, threads, elapsed)
 }
 
-/// A pool of `threads` worker threads (all cores when `None`), and its size.
+/// The library's worker pool of `threads` threads (all cores when `None`), and its size.
 pub fn worker_pool(threads: Option<i64>) -> PyResult<(rayon::ThreadPool, usize)> {
-    let threads = match threads {
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        Some(n) if n >= 1 => n as usize,
-        Some(n) => {
-            return Err(PyValueError::new_err(format!(
-                "invalid value {n} for `threads`: must be >= 1"
-            )));
-        }
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start {threads} threads: {e}")))?;
-    Ok((pool, threads))
+    use wheelrail::analysis::pool::PoolError;
+    wheelrail::analysis::pool::worker_pool(threads).map_err(|e| match e {
+        PoolError::Threads(p) => param_error(p),
+        start @ PoolError::Start { .. } => PyRuntimeError::new_err(start.to_string()),
+    })
 }
 
 /// Runs the sweep on `pool` through [`run_interruptible`]: on Ctrl-C no new point starts.

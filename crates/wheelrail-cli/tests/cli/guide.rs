@@ -145,10 +145,10 @@ fn every_guide_command_runs_and_the_guide_prints_its_numbers() {
             skipped.push(command.clone());
             continue;
         }
-        if let Some(out) = value_after(&args, "--out") {
-            if let Some(before) = outs.insert(out.to_string(), command.clone()) {
-                assert_eq!(&before, command, "two different runs write to {out}");
-            }
+        if let Some(out) = value_after(&args, "--out")
+            && let Some(before) = outs.insert(out.to_string(), command.clone())
+        {
+            assert_eq!(&before, command, "two different runs write to {out}");
         }
         let run = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
             .args(&args)

@@ -9,6 +9,7 @@ pub mod frequency;
 pub mod lyapunov;
 pub mod lyapunov_spectrum;
 pub mod periodicity;
+pub mod pool;
 pub mod settling;
 pub mod shard;
 pub mod spectrum;

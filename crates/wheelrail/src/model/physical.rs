@@ -6,7 +6,7 @@
 //! paper prints 0.013); K3 = F/X gives 8.82e10 N/m (printed 8.19e10); and Eq 3 with the fit
 //! of Eq 2 gives C3 ≈ 1.14e10 N·s/m (printed 828.67). [`PhysicalInputs::derive`] shows both.
 
-use super::params::WheelRailParams;
+use super::params::{UnknownName, WheelRailParams};
 use crate::error::{ParamError, check_positive};
 use serde::{Deserialize, Serialize};
 
@@ -163,6 +163,71 @@ pub struct Derivation {
 }
 
 impl PhysicalInputs {
+    /// The numeric inputs by the names the CLI (`--phys NAME=VALUE`) and Python spell them,
+    /// in Table 2's order (the rail source, a name rather than a number, is apart).
+    ///
+    /// ```
+    /// use wheelrail::model::PhysicalInputs;
+    /// let p = PhysicalInputs::default();
+    /// assert_eq!(p.numbers()[0], ("m1", p.m1));
+    /// ```
+    pub fn numbers(&self) -> [(&'static str, f64); 14] {
+        [
+            ("m1", self.m1),
+            ("m2", self.m2),
+            ("c1", self.c1),
+            ("c2", self.c2),
+            ("k1", self.k1),
+            ("k21", self.k21),
+            ("k22", self.k22),
+            ("rail_force", self.rail_force),
+            ("rail_displacement", self.rail_displacement),
+            ("rail_loop_area", self.rail_loop_area),
+            ("delta1", self.delta1),
+            ("delta2", self.delta2),
+            ("k3_given", self.k3_given),
+            ("c3_given", self.c3_given),
+        ]
+    }
+
+    /// Sets the numeric input `name` (one of [`PhysicalInputs::numbers`]); values are checked
+    /// by [`PhysicalInputs::validate`].
+    ///
+    /// ```
+    /// use wheelrail::model::PhysicalInputs;
+    /// let mut p = PhysicalInputs::default();
+    /// p.set_number("m1", 900.0).unwrap();
+    /// assert_eq!(p.m1, 900.0);
+    /// assert!(p.set_number("mass", 1.0).unwrap_err().to_string().contains("known: m1, m2"));
+    /// ```
+    pub fn set_number(&mut self, name: &str, value: f64) -> Result<(), UnknownName> {
+        let slot = match name {
+            "m1" => &mut self.m1,
+            "m2" => &mut self.m2,
+            "c1" => &mut self.c1,
+            "c2" => &mut self.c2,
+            "k1" => &mut self.k1,
+            "k21" => &mut self.k21,
+            "k22" => &mut self.k22,
+            "rail_force" => &mut self.rail_force,
+            "rail_displacement" => &mut self.rail_displacement,
+            "rail_loop_area" => &mut self.rail_loop_area,
+            "delta1" => &mut self.delta1,
+            "delta2" => &mut self.delta2,
+            "k3_given" => &mut self.k3_given,
+            "c3_given" => &mut self.c3_given,
+            _ => {
+                return Err(UnknownName {
+                    kind: "physical input",
+                    name: name.to_string(),
+                    known: self.numbers().iter().map(|(n, _)| n.to_string()).collect(),
+                });
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+
     /// Checks every input: masses, stiffnesses, the rail inputs and depths must be > 0,
     /// dampings >= 0.
     pub fn validate(&self) -> Result<(), ParamError> {

@@ -316,8 +316,8 @@ pub const ZETA_5_2: f64 = 0.013;
 /// See [`ZETA_5_2`].
 pub const ZETA_5_3: f64 = 0.023;
 
-/// The claims of the paper's section 5 (and the one of its conclusions that bounds the
-/// 1/1 range), in the order of the paper.
+/// The claims of the paper's section 5 and the three ranges of its conclusion 2 (1/1, 9/9
+/// and chaos), in the order of the paper.
 ///
 /// ```
 /// let claims = wheelrail_study::paper_claims();
@@ -486,6 +486,19 @@ pub fn paper_claims() -> Vec<Claim> {
              points",
         ),
         Claim {
+            unmeasured: Some("the deformation of the 9 circles".into()),
+            ..omega(
+                "5.1-fig17",
+                "Fig 17",
+                K::State {
+                    value: 1.0957,
+                    state: S::QuasiPeriodic,
+                },
+                "at ω = 1.0957 the 9 invariant circles deform and the motion becomes a \
+                 multi-period (quasi-periodic) oscillation",
+            )
+        },
+        Claim {
             unmeasured: Some("the doubling of the 9 tori".into()),
             frequencies: Some(4),
             ..omega(
@@ -506,6 +519,27 @@ pub fn paper_claims() -> Vec<Claim> {
                 state: S::Chaotic,
             },
             "chaos at ω = 1.0935, a strange attractor",
+        ),
+        omega(
+            "5.1-range-9/9",
+            "Figs 9, 15",
+            K::Range {
+                from: 1.0972,
+                to: 1.1245,
+                state: p(9, 9),
+            },
+            "q = 9/9 on ω ∈ [1.0972, 1.1245] (v = 250–256 km/h; conclusion 2)",
+        ),
+        omega(
+            "5.1-range-chaos",
+            "Figs 9, 19",
+            K::Range {
+                from: 1.08,
+                to: 1.0945,
+                state: S::Chaotic,
+            },
+            "chaos on ω ∈ [1.08, 1.0945], entered by the 2T¹₉/₉ torus doubling at 1.0945 \
+             (v = 249.4 km/h; conclusion 2)",
         ),
         omega(
             "5.1-route",

@@ -10,9 +10,12 @@
 //! method, rtol, CPU seconds per run (thread CPU time, best of 3 batches), steps, f-evals
 //! and the point. With
 //! `--tableaux` it prints the DP5 and DOP853 tableaux instead (for the numba peers, so that
-//! both sides use the same coefficients).
+//! both sides use the same coefficients; DOP853 with its dense-output stages and
+//! coefficients, for `scripts/numba_dop853_peer.py`).
 
-use wheelrail::integrate::tableau::{DOP853, DOP853_E3, DOP853_E5, DP5, DP5_ERROR};
+use wheelrail::integrate::tableau::{
+    DOP853, DOP853_DENSE, DOP853_E3, DOP853_E5, DOP853_EXTRA_A, DOP853_EXTRA_C, DP5, DP5_ERROR,
+};
 use wheelrail::integrate::{ActionKind, Crossing, Flow, Observer};
 use wheelrail::model::ContactMode;
 use wheelrail::system::CrossingDirection;
@@ -68,7 +71,10 @@ fn tableaux() {
     let dp5_a: Vec<Vec<f64>> = DP5.a.iter().map(|r| r.to_vec()).collect();
     let v = serde_json::json!({
         "dp5": {"c": DP5.c, "a": dp5_a, "b": DP5.b, "e": DP5_ERROR},
-        "dop853": {"c": DOP853.c, "a": rows(&DOP853.a), "b": DOP853.b, "e5": DOP853_E5, "e3": DOP853_E3},
+        "dop853": {"c": DOP853.c, "a": rows(&DOP853.a), "b": DOP853.b, "e5": DOP853_E5, "e3": DOP853_E3,
+            "extra_c": DOP853_EXTRA_C,
+            "extra_a": DOP853_EXTRA_A.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+            "dense": DOP853_DENSE.iter().map(|r| r.to_vec()).collect::<Vec<_>>()},
     });
     println!("{v}");
 }

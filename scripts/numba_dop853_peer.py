@@ -30,7 +30,9 @@ workprecision`; numpy and numba: `pip install numpy numba`):
           thread CPU time, the process start and the JIT compilation left out;
   sweep   the independent 200-point omega sweep over [1.08, 1.15], 500 + 100 periods per
           point: wheelrail on 2 threads (`sections sweep`) against the peer on 2 processes,
-          alternating.
+          alternating;
+  ab      two builds of the engine (`--base` a copy of the older `sections`), alternating:
+          CPU time per period and whether their results are identical.
 Every timing line carries the load average (os.getloadavg) at its start.
 """
 import argparse
@@ -545,8 +547,8 @@ class Peer:
         return self.imp[:self.cnt[C_IMP]]
 
 
-def engine(*args):
-    out = subprocess.run([SECTIONS, *map(str, args)], check=True, capture_output=True,
+def engine(*args, binary=SECTIONS):
+    out = subprocess.run([binary, *map(str, args)], check=True, capture_output=True,
                          text=True).stdout
     return json.loads(out)
 
@@ -628,36 +630,74 @@ def peer_sweep(points, procs, transient, record, rtol, atol):
     omegas = [1.08 + 0.07 * i / (points - 1) for i in range(points)]
     chunks = [(omegas[i::4 * procs], transient, record, rtol, atol) for i in range(4 * procs)]
     wall = time.perf_counter()
-    with multiprocessing.get_context("fork").Pool(procs) as pool:
-        res = pool.map(_sweep_chunk, chunks, chunksize=1)
+    cpu0 = _children_cpu()
+    pool = multiprocessing.get_context("fork").Pool(procs)
+    res = pool.map(_sweep_chunk, chunks, chunksize=1)
+    pool.close()
+    pool.join()
     wall = time.perf_counter() - wall
+    cpu = _children_cpu() - cpu0
     flat = [x for r in res for x in r]
-    return wall, sum(x[0] for x in flat), sum(x[1] for x in flat)
+    return wall, cpu, sum(x[0] for x in flat), sum(x[1] for x in flat)
+
+
+def _children_cpu():
+    import resource
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def cmd_ab(a):
+    """Two builds of the engine's `sections` (a copy of the old one, `--base`, and this
+    tree's), alternating: CPU time per period and whether their results are identical."""
+    t_a, t_b, loads = [], [], []
+    for r in range(a.repeat):
+        loads.append(os.getloadavg()[0])
+        ra = engine("run", a.omega, a.periods, a.rtol, a.atol, binary=a.base)
+        rb = engine("run", a.omega, a.periods, a.rtol, a.atol)
+        t_a.append(ra["cpu_s"] / a.periods * 1e6)
+        t_b.append(rb["cpu_s"] / a.periods * 1e6)
+        print(f"repeat {r}: load {loads[-1]:.2f}: base {t_a[-1]:.2f} µs/period, "
+              f"this tree {t_b[-1]:.2f} µs/period, ratio {t_b[-1] / t_a[-1]:.3f}", flush=True)
+    same = all(ra[k] == rb[k] for k in ("accepted", "rejected", "rhs_evals", "state",
+                                        "impacts_total"))
+    print(f"base: {ra['accepted']} accepted, {ra['rejected']} rejected, {ra['rhs_evals']} "
+          f"f-evals; this tree: {rb['accepted']}, {rb['rejected']}, {rb['rhs_evals']}; "
+          f"final states and counters {'identical' if same else 'DIFFERENT'}")
+    ratios = [b / x for x, b in zip(t_a, t_b)]
+    print(f"base µs/period {spread(t_a)}; this tree {spread(t_b)}; ratio {spread(ratios)}; "
+          f"load {spread(loads)}")
 
 
 def cmd_sweep(a):
     kernel()
     _sweep_chunk(([1.15], 2, 2, a.rtol, a.atol))  # compile before forking
-    ew, pw, loads = [], [], []
+    ew, pw, ec, pc, loads = [], [], [], [], []
     for r in range(a.repeat):
         loads.append(os.getloadavg()[0])
         ref = engine("sweep", a.points, 2, a.transient, a.record, a.rtol, a.atol)
-        wall, nimp, chk = peer_sweep(a.points, 2, a.transient, a.record, a.rtol, a.atol)
+        wall, cpu, nimp, chk = peer_sweep(a.points, 2, a.transient, a.record, a.rtol, a.atol)
         ew.append(ref["wall_s"])
         pw.append(wall)
+        ec.append(ref["cpu_s"])
+        pc.append(cpu)
         print(f"repeat {r}: load {loads[-1]:.2f}: wheelrail (2 threads) {ew[-1]:.3f} s wall, "
-              f"{ref['cpu_s']:.3f} s CPU, {ref['impacts']} impacts; peer (2 processes) "
-              f"{wall:.3f} s wall, {nimp} impacts; ratio {ew[-1] / pw[-1]:.3f}", flush=True)
-    ratios = [e / p for e, p in zip(ew, pw)]
-    print(f"wheelrail s {spread(ew)}; peer s {spread(pw)}; ratio {spread(ratios)}; "
-          f"load {spread(loads)}")
+              f"{ec[-1]:.3f} s CPU, {ref['impacts']} impacts (x1' sum "
+              f"{ref['checksum_v1']:.12g}); peer (2 processes) {wall:.3f} s wall, "
+              f"{cpu:.3f} s CPU, {nimp} impacts (x1' sum {chk:.12g}); wall ratio "
+              f"{ew[-1] / pw[-1]:.3f}, CPU ratio {ec[-1] / pc[-1]:.3f}", flush=True)
+    print(f"wall: wheelrail s {spread(ew)}; peer s {spread(pw)}; ratio "
+          f"{spread([e / p for e, p in zip(ew, pw)])}")
+    print(f"CPU: wheelrail s {spread(ec)}; peer s {spread(pc)}; ratio "
+          f"{spread([e / p for e, p in zip(ec, pc)])}; load {spread(loads)}")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("check", "period", "sweep"):
+    for name in ("check", "period", "sweep", "ab"):
         s = sub.add_parser(name)
+        s.add_argument("--base", default=SECTIONS, help="ab: the other sections binary")
         s.add_argument("--omega", type=float, default=1.15)
         s.add_argument("--rtol", type=float, default=1e-9)
         s.add_argument("--atol", type=float, default=1e-11)
@@ -667,7 +707,7 @@ def main():
         s.add_argument("--transient", type=int, default=500)
         s.add_argument("--record", type=int, default=100)
     a = ap.parse_args()
-    return {"check": cmd_check, "period": cmd_period, "sweep": cmd_sweep}[a.cmd](a)
+    return {"check": cmd_check, "period": cmd_period, "sweep": cmd_sweep, "ab": cmd_ab}[a.cmd](a)
 
 
 if __name__ == "__main__":

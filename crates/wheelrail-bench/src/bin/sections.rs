@@ -81,7 +81,9 @@ fn run(args: &[String]) {
     // SECTIONS_T_END overrides the end time (to compare with the peer at any time).
     let t_end = std::env::var("SECTIONS_T_END")
         .ok()
-        .map_or(periods as f64 * period, |v| v.parse().expect("SECTIONS_T_END"));
+        .map_or(periods as f64 * period, |v| {
+            v.parse().expect("SECTIONS_T_END")
+        });
     s.integrate_to(t_end, &mut imp)
         .expect("the paper preset integrates");
     let cpu = wheelrail_bench::thread_cpu_seconds() - start;

@@ -511,7 +511,14 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
         // The crossing that ends this step early, if any. A recorded crossing ends it only
         // when the observer stopped there; its side was flipped already.
         let mut outcome: Option<(Located, CrossingAction<S::Mode, N>, [f64; N])> = None;
-        while let Some(loc) = self.earliest_crossing(&dense, seg_theta) {
+        // Most steps cross nothing: test that first on the step's ends alone (see
+        // `step_may_cross`), so that they skip the closures of `earliest_crossing`.
+        let mut next = if self.step_may_cross(t1) {
+            self.earliest_crossing(&dense, seg_theta)
+        } else {
+            None
+        };
+        while let Some(loc) = next {
             let y_star = dense.state_theta(loc.theta);
             let m = self.sys.surface_count();
             let action = if loc.index < m {
@@ -548,6 +555,7 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
                 if loc.theta >= 1.0 {
                     break;
                 }
+                next = self.earliest_crossing(&dense, seg_theta);
                 continue;
             }
             outcome = Some((loc, action, y_star));
@@ -683,6 +691,29 @@ impl<'s, S: PiecewiseSmooth<N>, const N: usize> Solver<'s, S, N> {
             }
         }
         Ok(())
+    }
+
+    /// Whether `earliest_crossing` from θ = 0 can find a crossing in the accepted step
+    /// `[self.t, t1]`: with no interior samples it looks only at the step's ends, and finds
+    /// nothing unless some surface is on its other side at the end (σ g(t1, y1) < 0) or its
+    /// rate turns from towards to away from it (σ g'(t0) < 0 < σ g'(t1)). The same tests on
+    /// the same exact end values, without the dense output; `false` means `None` there.
+    #[inline]
+    fn step_may_cross(&self, t1: f64) -> bool {
+        if self.opts.interior_samples > 0 {
+            return true;
+        }
+        let (y0, y1) = (&self.y, &self.work.y1);
+        let (f0, f1) = (&self.work.k[0], &self.work.f1);
+        (0..self.surface_total()).any(|index| {
+            let sigma = self.sides[index];
+            if sigma * self.g(index, t1, y1) < 0.0 {
+                return true;
+            }
+            let du = sigma * self.g_rate(index, self.t, y0, f0);
+            let dw = sigma * self.g_rate(index, t1, y1, f1);
+            du < 0.0 && dw > 0.0
+        })
     }
 
     /// The earliest crossing of any surface in `(θa, 1]` of the current step.

@@ -250,6 +250,7 @@ pub(crate) fn attempt<Sys: PiecewiseSmooth<N>, const N: usize>(
 }
 
 /// Completes an accepted step: `work.f1 = f(t + h, y1)`. Returns the evaluations spent.
+#[inline(always)]
 pub(crate) fn finish_step<Sys: PiecewiseSmooth<N>, const N: usize>(
     method: Method,
     sys: &Sys,

@@ -61,8 +61,11 @@ PAPER = dict(omega=1.15, tau=0.0, b=0.55, zeta=0.013, mu_m=1.39, mu_c2=0.714, mu
 S_T, S_Y, S_F, S_H, S_MODE, S_HMEM, S_HSET, S_BETA, S_LASTREJ, S_SIGMA = (
     0, 1, 5, 9, 10, 11, 13, 15, 16, 17)
 STATE_LEN = 18
-# Counters: accepted, rejected, f-evaluations, impacts stored, error flag.
-C_ACC, C_REJ, C_EVALS, C_IMP, C_ERR = range(5)
+# Counters: accepted, rejected, f-evaluations, impacts stored, error flag, rejected
+# attempts before the first accepted step after a switch into contact and out of it.
+C_ACC, C_REJ, C_EVALS, C_IMP, C_ERR, C_REJ_IN, C_REJ_OUT = range(7)
+# Then the rejected and the accepted attempts in free flight and in contact.
+C_REJ_FREE, C_REJ_CONTACT, C_ACC_FREE, C_ACC_CONTACT = range(7, 11)
 
 
 def mode_coefficients(p):
@@ -87,9 +90,12 @@ def mode_coefficients(p):
 # The engine's controller arithmetic (integrate/stepper.rs), operation for operation.
 
 LOG2_1E_MINUS_4 = -13.287712379549449
-HALF_EXPO = 0.5 * (1.0 / 8.0 - 0.04 * 0.2)
-HALF_BETA = 0.5 * 0.04
-LOG2_SAFETY = math.log2(0.9)
+# PEER_BETA and PEER_SAFETY change the controller from the engine's, for experiments with
+# the step control only (the check then fails by design).
+_BETA = float(os.environ.get("PEER_BETA", "0.04"))
+HALF_EXPO = 0.5 * (1.0 / 8.0 - _BETA * 0.2)
+HALF_BETA = 0.5 * _BETA
+LOG2_SAFETY = math.log2(float(os.environ.get("PEER_SAFETY", "0.9")))
 FAC_MIN, FAC_MAX = 0.333, 6.0
 SQRT_2 = math.sqrt(2.0)
 LN_2 = math.log(2.0)
@@ -294,6 +300,7 @@ def generate(tab):
     L.append(f"    sigma = st[{S_SIGMA}]")
     L.append("    cap = imp.shape[0]")
     L.append("    acc = 0; rej = 0; evals = 0; nimp = cnt[3]; attempts = 0")
+    L.append("    after_switch = False")
 
     def load_coeffs(ind):
         names = ["cf1", "ca1", "ca2", "ca3", "ca4", "ca0", "cf3", "cc0", "cc1", "cc2", "cc4",
@@ -335,6 +342,9 @@ def generate(tab):
     L.append(f"{ind}evals += 11")
     L.append(f"{ind}if err_sq > 1.0:")
     L.append(f"{ind}    rej += 1")
+    L.append(f"{ind}    cnt[7 + mode] += 1")
+    L.append(f"{ind}    if after_switch:")
+    L.append(f"{ind}        cnt[5 + (1 - mode)] += 1")
     L.append(f"{ind}    ratio = approx_exp2(LOG2_SAFETY - HALF_EXPO * approx_log2(err_sq))")
     L.append(f"{ind}    h = h * max(ratio, FAC_MIN)")
     L.append(f"{ind}    last_rejected = True")
@@ -343,6 +353,8 @@ def generate(tab):
     _rhs("t1", [f"y1_{n}" for n in range(4)], "k12", L, ind)
     L.append(f"{ind}evals += 1")
     L.append(f"{ind}acc += 1")
+    L.append(f"{ind}after_switch = False")
+    L.append(f"{ind}cnt[9 + mode] += 1")
     # Controller.accept
     L.append(f"{ind}l2 = approx_log2(max(err_sq, 1e-300))")
     L.append(f"{ind}ratio = approx_exp2(LOG2_SAFETY - HALF_EXPO * l2 + beta_old)")
@@ -414,6 +426,7 @@ def generate(tab):
     L.append(f"{ind3}st[{S_HMEM} + mode] = h_next")
     L.append(f"{ind3}st[{S_HSET} + mode] = 1.0")
     L.append(f"{ind3}mode = 1 - mode")
+    L.append(f"{ind3}after_switch = True")
     L.append(f"{ind3}sigma = -sigma")
     load_coeffs(ind3)
     L.append(f"{ind3}h = st[{S_HMEM} + mode] if st[{S_HSET} + mode] != 0.0 else h_next")
@@ -515,7 +528,7 @@ def start_state(t0, y, CF, b, omega, tau, rtol, atol):
     st[S_F:S_F + 4] = f
     st[S_H] = min(100.0 * h, h1)
     st[S_MODE] = mode
-    st[S_BETA] = 0.04 * LOG2_1E_MINUS_4
+    st[S_BETA] = _BETA * LOG2_1E_MINUS_4
     g = y[0] - b
     side = 1.0 if g > 0.0 else (-1.0 if g < 0.0 else (
         1.0 if f[0] > 0.0 else (-1.0 if f[0] < 0.0 else -1.0)))
@@ -534,7 +547,7 @@ class Peer:
         self.CF = mode_coefficients(p)
         self.st = start_state(0.0, np.zeros(4), self.CF, self.b, omega, self.tau, rtol, atol)
         self.imp = np.zeros((capacity, 4))
-        self.cnt = np.zeros(5, dtype=np.int64)
+        self.cnt = np.zeros(11, dtype=np.int64)
         self.cnt[C_EVALS] = 2  # f(t0, y0) and hinit's evaluation, as the engine counts
 
     def integrate_to(self, t_end, record=True):
@@ -561,7 +574,11 @@ def cmd_check(a):
     ei = np.array(ref["impacts"])
     print(f"engine: {ref['accepted']} accepted, {ref['rejected']} rejected, "
           f"{ref['rhs_evals']} f-evals, {len(ei)} impacts")
-    print(f"peer:   {peer.cnt[C_ACC]} accepted, {peer.cnt[C_REJ]} rejected, "
+    print(f"peer:   {peer.cnt[C_ACC]} accepted, {peer.cnt[C_REJ]} rejected "
+          f"({peer.cnt[C_REJ_IN]} of them right after entering contact, "
+          f"{peer.cnt[C_REJ_OUT]} right after leaving it; {peer.cnt[C_REJ_FREE]} in free "
+          f"flight, {peer.cnt[C_REJ_CONTACT]} in contact; accepted {peer.cnt[C_ACC_FREE]} "
+          f"free, {peer.cnt[C_ACC_CONTACT]} in contact), "
           f"{peer.cnt[C_EVALS]} f-evals, {len(pi)} impacts")
     if len(pi) != len(ei):
         print("FAIL: different numbers of impacts")
@@ -592,26 +609,47 @@ def spread(xs):
     return f"median {statistics.median(xs):.2f} (min {min(xs):.2f}, max {max(xs):.2f})"
 
 
+def old_peer_run(omega, periods, rtol, atol):
+    """scripts/numba_peers.py's DOP853 (tableau loops, events by re-integration) over the
+    same run: from rest to the first impact after `periods` periods."""
+    import numba_peers as npeer
+    tab = load_tableaux()
+    P = npeer.PAPER.copy()
+    P[0] = omega
+    arr = lambda k: np.array(tab[k], dtype=np.float64)  # noqa: E731
+    start = time.thread_time()
+    _, _, attempts, evals = npeer.impact_after(
+        1, 0.0, np.zeros(4), periods * 2.0 * math.pi / omega, P, arr("a"), arr("c"), arr("b"),
+        arr("e5"), arr("e3"), rtol, atol, 1.0 / 8.0 - 0.04 * 0.2, 0.04, 0.333, 6.0, False)
+    return time.thread_time() - start, attempts
+
+
 def cmd_period(a):
+    sys.path.insert(0, HERE)
     kernel()
     peer_period_run(a.omega, 10, a.rtol, a.atol)  # compile outside the timing
-    e_us, p_us, loads = [], [], []
+    old_peer_run(a.omega, 10, a.rtol, a.atol)
+    e_us, p_us, o_us, loads = [], [], [], []
     for r in range(a.repeat):
         loads.append(os.getloadavg()[0])
         ref = engine("run", a.omega, a.periods, a.rtol, a.atol, 0)
         cpu, peer = peer_period_run(a.omega, a.periods, a.rtol, a.atol)
+        ocpu, oatt = old_peer_run(a.omega, a.periods, a.rtol, a.atol)
         e_us.append(ref["cpu_s"] / a.periods * 1e6)
         p_us.append(cpu / a.periods * 1e6)
+        o_us.append(ocpu / a.periods * 1e6)
         print(f"repeat {r}: load {loads[-1]:.2f}: wheelrail {e_us[-1]:.2f} µs/period, "
-              f"peer {p_us[-1]:.2f} µs/period, ratio {e_us[-1] / p_us[-1]:.3f}", flush=True)
+              f"peer {p_us[-1]:.2f}, old peer {o_us[-1]:.2f}; wheelrail/peer "
+              f"{e_us[-1] / p_us[-1]:.3f}", flush=True)
     per = a.periods
     print(f"steps per period: wheelrail {ref['accepted'] / per:.2f} accepted + "
           f"{ref['rejected'] / per:.2f} rejected, {ref['rhs_evals'] / per:.1f} f-evals; "
           f"peer {peer.cnt[C_ACC] / per:.2f} + {peer.cnt[C_REJ] / per:.2f}, "
-          f"{peer.cnt[C_EVALS] / per:.1f} f-evals")
-    ratios = [e / p for e, p in zip(e_us, p_us)]
-    print(f"wheelrail µs/period {spread(e_us)}; peer {spread(p_us)}; "
-          f"ratio {spread(ratios)}; load {spread(loads)}")
+          f"{peer.cnt[C_EVALS] / per:.1f} f-evals; old peer {oatt / per:.2f} attempts")
+    print(f"µs/period: wheelrail {spread(e_us)}; peer {spread(p_us)}; old peer "
+          f"{spread(o_us)}")
+    print(f"wheelrail/peer {spread([e / p for e, p in zip(e_us, p_us)])}; wheelrail/old "
+          f"peer {spread([e / o for e, o in zip(e_us, o_us)])}; load {spread(loads)}")
 
 
 def _sweep_chunk(args):

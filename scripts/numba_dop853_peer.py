@@ -50,7 +50,8 @@ from numba import njit
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-SECTIONS = os.path.join(ROOT, "target", "release", "sections")
+# SECTIONS_BIN: another build of the engine's `sections` (e.g. one for the host CPU).
+SECTIONS = os.environ.get("SECTIONS_BIN", os.path.join(ROOT, "target", "release", "sections"))
 WORKPRECISION = os.path.join(ROOT, "target", "release", "workprecision")
 
 # The `paper` preset (WheelRailParams::paper).

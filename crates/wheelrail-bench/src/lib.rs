@@ -8,7 +8,10 @@
 //! - `cargo run --release -p wheelrail-bench --bin workprecision`: the Rust curves of the
 //!   work-precision diagram (see `scripts/work_precision.py`);
 //! - `cargo run --release -p wheelrail-bench --bin tangent`: the tangent dynamics (one
-//!   period of the monodromy matrix) against the state alone.
+//!   period of the monodromy matrix) against the state alone;
+//! - `cargo run --release -p wheelrail-bench --bin sections`: the engine's side of the
+//!   numba DOP853 peer (`scripts/numba_dop853_peer.py`): impact-section points, counters and
+//!   CPU time of a long run, and the integration-only ω sweep.
 
 use wheelrail::integrate::Stats;
 

@@ -42,7 +42,9 @@ class LyapunovSpectrum:
     - ``start_state``: where the spectrum started (t = 0, phase τ);
     - ``motion`` (:class:`Motion`) and ``q``: the library's label of the run it started
       after, with λ1 of this spectrum as the exponent evidence (``None`` with a given
-      ``start_state``).
+      ``start_state``);
+    - ``error_control``: what the step control watched (``"full"`` or ``"state-only"``)
+      and ``rhs_evals``: the vector-field evaluations it cost.
 
     >>> import wheelrail as wr
     >>> s = wr.lyapunov_spectrum(wr.Model(omega=1.15), transient=300, record=20, periods=40,
@@ -65,6 +67,8 @@ class LyapunovSpectrum:
     start_state: np.ndarray
     motion: Optional[Motion]
     q: Optional[str]
+    error_control: str = "full"
+    rhs_evals: int = 0
 
     @property
     def liouville_error(self) -> float:
@@ -85,6 +89,7 @@ def lyapunov_spectrum(
     settle_periods: int = _A["lyapunov_settle_periods"],
     start_state: Optional[Sequence[float]] = None,
     grazing_tol: float = _A["grazing_tol"],
+    error_control: str = _A["spectrum_error_control"],
     transient: int = _D["transient"],
     record: int = _D["record"],
     initial: Sequence[float] = tuple(_D["initial"]),
@@ -113,7 +118,11 @@ def lyapunov_spectrum(
     lyapunov_spectrum_after_run``). With a run, ``motion`` is the library's
     label (``analysis::classify``) of that run's periodicity with λ1 of the spectrum.
     Check ``liouville_error``: the exponents must sum to the mean of tr ∂f/∂y plus the mean
-    ln |det S| per unit time. The GIL is released.
+    ln |det S| per unit time. ``error_control`` says what the step control watches:
+    ``"full"`` (the default: the state and the tangent vectors) or ``"state-only"``
+    (cheaper, but the exponents of a contracting direction go wrong once the motion
+    settles: ``wheelrail::analysis::lyapunov_spectrum::SPECTRUM_ERROR_CONTROL``). The GIL
+    is released.
 
     >>> import wheelrail as wr
     >>> s = wr.lyapunov_spectrum(wr.Model(omega=1.15), transient=300, record=20,
@@ -123,6 +132,9 @@ def lyapunov_spectrum(
     >>> wr.lyapunov_spectrum(periods=1)
     Traceback (most recent call last):
     ValueError: invalid value 1 for `periods`: must be >= 2
+    >>> wr.lyapunov_spectrum(periods=2, error_control="state")
+    Traceback (most recent call last):
+    ValueError: invalid value `state` for `error_control`: one of full, state-only
     """
     m = _model(model)
     spec = _spec(m, transient, record, initial, rtol, atol, method, max_steps,
@@ -133,7 +145,7 @@ def lyapunov_spectrum(
         if v < 0:
             raise ValueError(f"invalid value {v} for `{name}`: must be >= 0")
     raw = _native.lyapunov_spectrum_raw(spec, _state("start_state", start_state), n, k,
-                                        float(grazing_tol))
+                                        float(grazing_tol), str(error_control))
     motion = None if raw["motion"] is None else Motion(**raw["motion"])
     q = None if raw["periodicity"] is None else raw["periodicity"]["q"]
     return LyapunovSpectrum(
@@ -143,6 +155,7 @@ def lyapunov_spectrum(
         crossings=raw["crossings"], sum=raw["sum"], liouville_sum=raw["liouville_sum"],
         kaplan_yorke_dimension=raw["kaplan_yorke_dimension"],
         start_state=raw["start_state"], motion=motion, q=q,
+        error_control=raw["error_control"], rhs_evals=raw["rhs_evals"],
     )
 
 

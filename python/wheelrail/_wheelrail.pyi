@@ -202,6 +202,7 @@ def lyapunov_spectrum_raw(
     periods: int,
     settle_periods: int,
     grazing_tol: float,
+    error_control: str,
 ) -> Dict[str, Any]: ...
 def zero_one_raw(
     series: npt.NDArray[np.float64], frequencies: int, seed: int

@@ -276,6 +276,9 @@ pub struct RecordedOptions {
     /// `--lyapunov-spectrum`.
     #[serde(default)]
     pub lyapunov_spectrum: bool,
+    /// `--spectrum-error-control`.
+    #[serde(default)]
+    pub spectrum_error_control: Option<wheelrail::tangent::TangentErrorControl>,
     /// `--zero-one`.
     #[serde(default)]
     pub zero_one: bool,

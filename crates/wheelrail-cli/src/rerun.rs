@@ -11,6 +11,7 @@ use crate::simulate::SimulateArgs;
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+use wheelrail::tangent::TangentErrorControl;
 
 /// Options of `wheelrail rerun`.
 #[derive(Debug, Clone, clap::Args)]
@@ -81,6 +82,12 @@ fn simulate_args(record: &Value, path: &Path, out: PathBuf) -> Result<SimulateAr
         lyapunov: options["lyapunov"].as_bool().unwrap_or(false),
         lyapunov_d0: options["lyapunov_d0"].as_f64(),
         lyapunov_spectrum: options["lyapunov_spectrum"].as_bool().unwrap_or(false),
+        spectrum_error_control: match options["spectrum_error_control"].as_str() {
+            Some(name) => Some(TangentErrorControl::parse(name).with_context(|| {
+                format!("{}: unknown spectrum_error_control `{name}`", path.display())
+            })?),
+            None => None,
+        },
         zero_one: options["zero_one"].as_bool().unwrap_or(false),
     })
 }

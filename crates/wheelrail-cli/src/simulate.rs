@@ -8,8 +8,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 use wheelrail::analysis::classify::{MotionClass, classify};
 use wheelrail::analysis::frequency::FrequencyContent;
-use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
-use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
+use wheelrail::analysis::lyapunov_spectrum::{LyapunovSpectrum, SPECTRUM_ERROR_CONTROL};
+use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run_with, zero_one_of_run};
+use wheelrail::tangent::TangentErrorControl;
 use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
 use wheelrail::options::OptionsGiven;
@@ -104,6 +105,11 @@ pub struct SimulateArgs {
     /// the final state, with its Liouville check.
     #[arg(long = "lyapunov-spectrum")]
     pub lyapunov_spectrum: bool,
+    /// What the step control of the spectrum's tangent dynamics watches: `full` (the state
+    /// and the tangent vectors) or `state-only` (cheaper; its exponents can be wrong once the
+    /// motion settles) [default: full].
+    #[arg(long = "spectrum-error-control", value_parser = parse_error_control)]
+    pub spectrum_error_control: Option<TangentErrorControl>,
     /// Also run the 0-1 test for chaos on the stroboscopic x1 of the recorded window (needs
     /// --record >= 100).
     #[arg(long = "zero-one")]
@@ -112,6 +118,14 @@ pub struct SimulateArgs {
 
 /// The default separation of the two orbits of the Lyapunov estimate.
 pub const LYAPUNOV_D0: f64 = 1e-6;
+
+/// Parses `--spectrum-error-control` by the library's names.
+fn parse_error_control(name: &str) -> Result<TangentErrorControl, String> {
+    TangentErrorControl::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
+        format!("unknown error control `{name}`: one of {}", names.join(", "))
+    })
+}
 
 impl SimulateArgs {
     /// The separation d0 of the Lyapunov estimate.
@@ -194,6 +208,10 @@ pub fn keep_recorded(
             *given = true;
             kept.push(name);
         }
+    }
+    if a.spectrum_error_control.is_none() && recorded.spectrum_error_control.is_some() {
+        a.spectrum_error_control = recorded.spectrum_error_control;
+        kept.push("--spectrum-error-control");
     }
     if a.lyapunov_d0.is_none() && recorded.lyapunov_d0.is_some() {
         a.lyapunov_d0 = recorded.lyapunov_d0;
@@ -307,7 +325,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         class: MotionClass::Unclassified,
         spectrum: if args.lyapunov_spectrum {
             Some(
-                lyapunov_spectrum_after_run(&resolved.spec, &out, resolved.spec.record_periods)
+                lyapunov_spectrum_after_run_with(
+                    &resolved.spec,
+                    &out,
+                    resolved.spec.record_periods,
+                    args.spectrum_error_control
+                        .unwrap_or(SPECTRUM_ERROR_CONTROL),
+                )
                     .context("the Lyapunov spectrum failed")?,
             )
         } else {
@@ -594,6 +618,7 @@ fn write_outputs(
             "sum": s.sum(),
             "liouville_sum": s.liouville_sum(),
             "kaplan_yorke_dimension": s.kaplan_yorke_dimension(),
+            "error_control": args.spectrum_error_control.unwrap_or(SPECTRUM_ERROR_CONTROL).name(),
             "method": "tangent dynamics with saltation matrices, Gram-Schmidt QR every forcing period",
         });
     }
@@ -609,6 +634,7 @@ fn write_outputs(
         "lyapunov": args.lyapunov,
         "lyapunov_d0": args.lyapunov_d0,
         "lyapunov_spectrum": args.lyapunov_spectrum,
+        "spectrum_error_control": args.spectrum_error_control.map(|c| c.name()),
         "zero_one": args.zero_one,
     });
     record["files"] = json!(files);

@@ -9,13 +9,13 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use wheelrail::analysis::classify;
 use wheelrail::analysis::lyapunov_spectrum::{
-    LyapunovSpectrum, SpectrumOptions, lyapunov_spectrum,
+    LyapunovSpectrum, SPECTRUM_ERROR_CONTROL, SpectrumOptions, lyapunov_spectrum,
 };
 use wheelrail::analysis::run_summary::LYAPUNOV_SETTLE_PERIODS;
 use wheelrail::analysis::zero_one::{ZeroOneOptions, zero_one_test};
 use wheelrail::model::WheelRail;
 use wheelrail::run::simulate;
-use wheelrail::tangent::TangentOptions;
+use wheelrail::tangent::{TangentErrorControl, TangentOptions};
 
 /// The library's defaults of the analyses: the settling periods of a Lyapunov estimate
 /// after a run, and the 0-1 test's frequency count and seed.
@@ -27,6 +27,7 @@ pub fn analysis_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("zero_one_frequencies", z.frequencies)?;
     d.set_item("zero_one_seed", z.seed)?;
     d.set_item("grazing_tol", TangentOptions::default().grazing_tol)?;
+    d.set_item("spectrum_error_control", SPECTRUM_ERROR_CONTROL.name())?;
     Ok(d)
 }
 
@@ -37,7 +38,7 @@ pub fn analysis_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
 /// then the motion class of the run is the library's rule applied to the run's
 /// periodicity and λ1 of the spectrum.
 #[pyfunction]
-#[pyo3(signature = (spec, start_state, periods, settle_periods, grazing_tol))]
+#[pyo3(signature = (spec, start_state, periods, settle_periods, grazing_tol, error_control))]
 pub fn lyapunov_spectrum_raw<'py>(
     py: Python<'py>,
     spec: &Bound<'py, PyDict>,
@@ -45,17 +46,19 @@ pub fn lyapunov_spectrum_raw<'py>(
     periods: u64,
     settle_periods: u64,
     grazing_tol: f64,
+    error_control: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let spec = spec_from(spec)?;
-    let opts = SpectrumOptions {
-        interval: spec.params.forcing_period(),
-        intervals: periods,
-        settle_intervals: settle_periods,
-        tangent: TangentOptions {
-            grazing_tol,
-            ..TangentOptions::default()
-        },
-    };
+    let control = TangentErrorControl::parse(error_control).ok_or_else(|| {
+        let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
+        PyValueError::new_err(format!(
+            "invalid value `{error_control}` for `error_control`: one of {}",
+            names.join(", ")
+        ))
+    })?;
+    let mut opts = SpectrumOptions::new(spec.params.forcing_period(), periods, settle_periods);
+    opts.tangent.grazing_tol = grazing_tol;
+    opts.tangent.error_control = control;
     if periods < 2 {
         return Err(PyValueError::new_err(format!(
             "invalid value {periods} for `periods`: must be >= 2"
@@ -78,6 +81,7 @@ pub fn lyapunov_spectrum_raw<'py>(
         })
     })?;
     let d = spectrum_dict(py, &spectrum)?;
+    d.set_item("error_control", control.name())?;
     d.set_item("start_state", vec_array(py, start.to_vec()))?;
     match run {
         Some(per) => {
@@ -115,6 +119,7 @@ fn spectrum_dict<'py>(py: Python<'py>, s: &LyapunovSpectrum) -> PyResult<Bound<'
     d.set_item("sum", s.sum())?;
     d.set_item("liouville_sum", s.liouville_sum())?;
     d.set_item("kaplan_yorke_dimension", s.kaplan_yorke_dimension())?;
+    d.set_item("rhs_evals", s.stats.rhs_evals)?;
     Ok(d)
 }
 

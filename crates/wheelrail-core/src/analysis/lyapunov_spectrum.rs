@@ -11,11 +11,24 @@
 //! A check comes with it: the exponents sum to the time average of `tr ∂f/∂y` plus the mean
 //! `ln |det S|` per unit time (Liouville's formula with jumps), both computed along the same
 //! run by [`crate::tangent::TangentRecorder`].
+//!
+//! The step control watches the tangent columns too by default
+//! ([`SpectrumOptions::new`], [`SPECTRUM_ERROR_CONTROL`]): when a trajectory settles on an
+//! attractor the state alone allows long steps, and a strongly contracting tangent
+//! direction integrated with them is wrong (Lorenz at ρ = 20 gave λ3 = −1.51 for −13.357
+//! with [`TangentErrorControl::StateOnly`]). The exponents come from the tangent vectors,
+//! so their accuracy is what the tolerance must control.
 
 use crate::analysis::classify::ExponentEvidence;
 use crate::error::{IntegrationError, ParamError, check_positive};
-use crate::integrate::{Solver, SolverOptions};
-use crate::tangent::{TangentDim, TangentOptions, TangentRecorder, TangentSystem, fundamental};
+use crate::integrate::{Solver, SolverOptions, Stats};
+use crate::tangent::{
+    TangentDim, TangentErrorControl, TangentOptions, TangentRecorder, TangentSystem, fundamental,
+};
+
+/// The spectrum's default error control: every component of the tangent state, the
+/// fundamental-matrix columns included (see the module's notes).
+pub const SPECTRUM_ERROR_CONTROL: TangentErrorControl = TangentErrorControl::Full;
 use serde::{Deserialize, Serialize};
 
 /// Options of [`lyapunov_spectrum`].
@@ -32,6 +45,27 @@ pub struct SpectrumOptions {
 }
 
 impl SpectrumOptions {
+    /// Options with the spectrum's defaults: the tangent dynamics of
+    /// [`TangentOptions::default`] with the step control of [`SPECTRUM_ERROR_CONTROL`].
+    ///
+    /// ```
+    /// use wheelrail_core::analysis::lyapunov_spectrum::SpectrumOptions;
+    /// use wheelrail_core::tangent::TangentErrorControl;
+    /// let o = SpectrumOptions::new(1.0, 400, 10);
+    /// assert_eq!(o.tangent.error_control, TangentErrorControl::Full);
+    /// ```
+    pub fn new(interval: f64, intervals: u64, settle_intervals: u64) -> SpectrumOptions {
+        SpectrumOptions {
+            interval,
+            intervals,
+            settle_intervals,
+            tangent: TangentOptions {
+                error_control: SPECTRUM_ERROR_CONTROL,
+                ..TangentOptions::default()
+            },
+        }
+    }
+
     /// Checks the options.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_positive("interval", self.interval)?;
@@ -62,6 +96,10 @@ pub struct LyapunovSpectrum {
     pub saltation_rate: f64,
     /// Crossings (switches, resets, records) of the system's surfaces in the window.
     pub crossings: usize,
+    /// The solver's work over the whole run, settling included: the cost of the error
+    /// control chosen.
+    #[serde(default)]
+    pub stats: Stats,
 }
 
 impl LyapunovSpectrum {
@@ -129,7 +167,7 @@ fn orthonormalise<const N: usize>(a: &mut [[f64; N]; N]) -> [f64; N] {
 /// use wheelrail_core::SolverOptions;
 /// // A damped linear oscillator that never reaches its stop: both exponents are −c/2.
 /// let sys = ImpactOscillator { c: 0.2, k: 1.0, amplitude: 0.1, omega: 0.7, stop: 100.0, restitution: 0.8 };
-/// let opts = SpectrumOptions { interval: 1.0, intervals: 400, settle_intervals: 10, tangent: Default::default() };
+/// let opts = SpectrumOptions::new(1.0, 400, 10);
 /// let s = lyapunov_spectrum(&sys, 0.0, [0.0, 0.0], SolverOptions::default(), &opts).unwrap();
 /// assert!((s.exponents[0] + 0.1).abs() < 5e-3 && (s.exponents[1] + 0.1).abs() < 5e-3);
 /// assert!((s.sum() + 0.2).abs() < 1e-8);
@@ -185,5 +223,6 @@ pub fn lyapunov_spectrum<S: TangentDim<N, M>, const N: usize, const M: usize>(
         trace_average: window.trace_integral / time,
         saltation_rate: window.log_det_saltation / time,
         crossings: window.crossings.len(),
+        stats: run.stats(),
     })
 }

@@ -113,6 +113,31 @@ pub enum TangentErrorControl {
     Full,
 }
 
+impl TangentErrorControl {
+    /// Every choice, in the order front ends list them.
+    pub const ALL: [TangentErrorControl; 2] =
+        [TangentErrorControl::Full, TangentErrorControl::StateOnly];
+
+    /// The name front ends use (`full`, `state-only`), as serde spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TangentErrorControl::Full => "full",
+            TangentErrorControl::StateOnly => "state-only",
+        }
+    }
+
+    /// Parses a name of [`TangentErrorControl::name`].
+    ///
+    /// ```
+    /// use wheelrail_core::tangent::TangentErrorControl;
+    /// assert_eq!(TangentErrorControl::parse("full"), Some(TangentErrorControl::Full));
+    /// assert_eq!(TangentErrorControl::parse("state"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<TangentErrorControl> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
 /// Options of the tangent dynamics.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TangentOptions {

@@ -13,6 +13,7 @@ mod events;
 mod frequency;
 mod impact_oscillator;
 mod lyapunov;
+mod lyapunov_spectrum;
 mod periodicity_reference;
 mod periodicity_synthetic;
 mod tableau;

@@ -5,13 +5,14 @@
 
 use crate::analysis::lyapunov::{LyapunovEstimate, LyapunovOptions};
 use crate::analysis::lyapunov_spectrum::{
-    LyapunovSpectrum, SpectrumOptions as LyapunovSpectrumOptions, lyapunov_spectrum,
+    LyapunovSpectrum, SPECTRUM_ERROR_CONTROL, SpectrumOptions as LyapunovSpectrumOptions,
+    lyapunov_spectrum,
 };
 use crate::analysis::zero_one::{ZeroOne, ZeroOneOptions, zero_one_test};
 use crate::error::{IntegrationError, ParamError};
 use crate::model::WheelRail;
 use crate::run::{RunOutput, RunSpec};
-use crate::tangent::TangentOptions;
+use crate::tangent::TangentErrorControl;
 
 pub use crate::analysis::state_spectra::{StateSpectra, state_spectra};
 
@@ -68,13 +69,33 @@ pub fn lyapunov_spectrum_after_run(
     out: &RunOutput,
     periods: u64,
 ) -> Result<LyapunovSpectrum, IntegrationError> {
+    lyapunov_spectrum_after_run_with(spec, out, periods, SPECTRUM_ERROR_CONTROL)
+}
+
+/// [`lyapunov_spectrum_after_run`] with the step control of the tangent dynamics chosen:
+/// [`TangentErrorControl::Full`] (the default) or the cheaper
+/// [`TangentErrorControl::StateOnly`], whose exponents can be wrong once the motion
+/// settles (see [`crate::analysis::lyapunov_spectrum`]).
+///
+/// ```
+/// use wheelrail::analysis::run_summary::lyapunov_spectrum_after_run_with;
+/// use wheelrail::run::{RunSpec, simulate};
+/// use wheelrail::tangent::TangentErrorControl;
+/// let spec = RunSpec { transient_periods: 300, record_periods: 5, ..RunSpec::default() };
+/// let out = simulate(&spec).unwrap();
+/// let s = lyapunov_spectrum_after_run_with(&spec, &out, 20, TangentErrorControl::StateOnly).unwrap();
+/// assert!((s.sum() - s.liouville_sum()).abs() < 1e-8);
+/// ```
+pub fn lyapunov_spectrum_after_run_with(
+    spec: &RunSpec,
+    out: &RunOutput,
+    periods: u64,
+    error_control: TangentErrorControl,
+) -> Result<LyapunovSpectrum, IntegrationError> {
     let sys = WheelRail::new(spec.params, spec.contact)?;
-    let opts = LyapunovSpectrumOptions {
-        interval: out.period,
-        intervals: periods.max(2),
-        settle_intervals: LYAPUNOV_SETTLE_PERIODS,
-        tangent: TangentOptions::default(),
-    };
+    let mut opts =
+        LyapunovSpectrumOptions::new(out.period, periods.max(2), LYAPUNOV_SETTLE_PERIODS);
+    opts.tangent.error_control = error_control;
     lyapunov_spectrum(&sys, 0.0, out.final_state, spec.solver, &opts)
 }
 

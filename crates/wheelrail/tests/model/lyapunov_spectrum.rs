@@ -14,13 +14,61 @@ fn dop853(rtol: f64) -> SolverOptions {
     tolerant(Method::Dop853, rtol)
 }
 
+/// The spectrum's default options (the step control watches the tangent vectors too).
 fn options(interval: f64, intervals: u64) -> SpectrumOptions {
-    SpectrumOptions {
-        interval,
-        intervals,
-        settle_intervals: 20,
-        tangent: Default::default(),
+    SpectrumOptions::new(interval, intervals, 20)
+}
+
+/// The built-in model with forcing = 0 from near rest never reaches the rail (x1 < b), and
+/// its cubic air spring vanishes to first order at x2 = 0: the motion decays as the damped
+/// linear 2-DOF system x1'' = −2ζ(x1' − x2') − (x1 − x2), μm x2'' = 2ζx1' − 2ζ(1 + μc2)x2'
+/// + x1 − (1 + μk21)x2 (paper Eq 8 without contact and forcing), whose exponents are the
+/// real parts of its eigenvalues, each complex pair's twice. With the state-only control the
+/// steps grew with the decaying state and λ3,4 came out −0.0325 instead of −0.0256.
+#[test]
+fn unforced_model_has_the_exponents_of_the_damped_linear_system() {
+    let mut p = WheelRailParams::paper();
+    p.forcing = 0.0;
+    let a = nalgebra::Matrix4::new(
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        -1.0,
+        -2.0 * p.zeta,
+        1.0,
+        2.0 * p.zeta,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        1.0 / p.mu_m,
+        2.0 * p.zeta / p.mu_m,
+        -(1.0 + p.mu_k21) / p.mu_m,
+        -2.0 * p.zeta * (1.0 + p.mu_c2) / p.mu_m,
+    );
+    let mut expected: Vec<f64> = a.complex_eigenvalues().iter().map(|z| z.re).collect();
+    expected.sort_by(|x, y| y.total_cmp(x));
+    assert!((expected[2] + 0.0256).abs() < 5e-5, "{expected:?}");
+    let sys = WheelRail::new(p, ContactLaw::OneSided).unwrap();
+    let s = lyapunov_spectrum(
+        &sys,
+        0.0,
+        [1e-3, 0.0, 5e-4, 0.0],
+        dop853(1e-10),
+        &options(p.forcing_period(), 600),
+    )
+    .unwrap();
+    eprintln!(
+        "forcing = 0: {:?} vs Re eig {expected:?}, {} RHS evaluations",
+        s.exponents, s.stats.rhs_evals
+    );
+    assert_eq!(s.crossings, 0, "never reaches the rail");
+    for (i, (got, want)) in s.exponents.iter().zip(&expected).enumerate() {
+        assert!((got - want).abs() < 1e-3, "λ{} = {got} vs {want}", i + 1);
     }
+    let trace: f64 = expected.iter().sum();
+    assert!((s.sum() - trace).abs() < 1e-8, "Σλ = {} vs tr A = {trace}", s.sum());
 }
 
 /// Lorenz σ = 10, ρ = 28, β = 8/3: λ1 ≈ 0.906, λ2 = 0, λ3 ≈ −14.57, and exactly

@@ -246,7 +246,10 @@ class Bifurcation:
     - ``argument`` and ``rotation_number`` (arg μ / 2π) of the critical pair of a
       Neimark-Sacker point (NaN otherwise); ``impacts_before``, ``impacts_after`` of a
       grazing (``None`` otherwise; ``impacts_after`` is also ``None`` when the branch ends
-      there).
+      there); ``jump``: at a grazing between two branch points, the multipliers on either
+      side, ``(before, after)`` as :class:`Floquet` (``None`` otherwise): a multiplier jump
+      there is the grazing's, never a fold or a period doubling of its own
+      (``stability::sign_change_cause``).
 
     Hand it to :func:`continue_bifurcation` to follow it in a second parameter.
 
@@ -270,6 +273,7 @@ class Bifurcation:
     rotation_number: float
     impacts_before: Optional[int]
     impacts_after: Optional[int]
+    jump: Optional[Tuple[Floquet, Floquet]] = None
     _handle: Any = field(repr=False, compare=False, default=None)
     _context: Dict[str, Any] = field(repr=False, compare=False, default_factory=dict)
 
@@ -304,7 +308,10 @@ class Bifurcation:
             floquet=Floquet.from_raw(raw["floquet"]), between=tuple(raw["between"]),
             tangent=raw["tangent"], argument=raw["argument"],
             rotation_number=raw["rotation_number"], impacts_before=raw["impacts_before"],
-            impacts_after=raw["impacts_after"], _handle=raw["handle"], _context=context,
+            impacts_after=raw["impacts_after"],
+            jump=None if raw["jump"] is None else (Floquet.from_raw(raw["jump"]["before"]),
+                                                   Floquet.from_raw(raw["jump"]["after"])),
+            _handle=raw["handle"], _context=context,
         )
 
 

@@ -218,7 +218,16 @@ fn describe(b: &Bifurcation<4>, param: &str) -> String {
             impacts_before,
             impacts_after,
         } => match impacts_after {
-            Some(a) => format!("grazing: impacts per period {impacts_before} → {a}"),
+            Some(a) => {
+                let jump = b.jump.as_ref().map_or(String::new(), |j| {
+                    let (m0, m1) = (j.before.leading(), j.after.leading());
+                    format!(
+                        "; the multipliers jump (a discontinuity-induced bifurcation), leading μ {:.4}{:+.4}i → {:.4}{:+.4}i",
+                        m0.re, m0.im, m1.re, m1.im
+                    )
+                });
+                format!("grazing: impacts per period {impacts_before} → {a}{jump}")
+            }
             None => format!(
                 "grazing: the branch ends touching the surface ({impacts_before} impacts per period before)"
             ),

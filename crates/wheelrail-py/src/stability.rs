@@ -513,6 +513,17 @@ fn bifurcation_dict<'py>(py: Python<'py>, b: &Bifurcation<4>) -> PyResult<Bound<
     };
     d.set_item("impacts_before", before)?;
     d.set_item("impacts_after", after)?;
+    // At a grazing between two branch points: the multipliers on either side, where they
+    // jump (`stability::sign_change_cause`).
+    match &b.jump {
+        Some(j) => {
+            let jump = PyDict::new(py);
+            jump.set_item("before", floquet_dict(py, &j.before)?)?;
+            jump.set_item("after", floquet_dict(py, &j.after)?)?;
+            d.set_item("jump", jump)?;
+        }
+        None => d.set_item("jump", py.None())?,
+    }
     d.set_item(
         "handle",
         Py::new(py, BifurcationHandle { inner: b.clone() })?,

@@ -19,6 +19,11 @@
 //! - the number of impacts in n periods (grazing: an extremum of the contact surface
 //!   function passes through zero and the impact count changes),
 //!
+//! A sign change of the first three that happens only across a grazing is the multipliers'
+//! jump there, reported as the grazing (with the multipliers on either side), never as a
+//! fold, period doubling or Neimark-Sacker point (the rule of
+//! [`crate::stability::sign_change_cause`]).
+//!
 //! are watched. A sign change (a count change for grazing) is located by the Illinois
 //! method on the arclength between the two points (bisection for the count), each trial
 //! point corrected onto the branch, until the parameter is bracketed to
@@ -29,6 +34,7 @@
 use super::StabilityError;
 use super::arclength::{Equations, Evaluated, Next, Steps, correct, inf_norm, tangent, trace};
 use super::floquet::{Floquet, MultiplierKind, floquet_multipliers};
+use super::grazing::{MultiplierJump, SignChangeCause, sign_change_cause};
 use super::linalg::{bialternate_square, det_shifted, dmatrix, null_vector};
 use super::map::{MapImage, MapOptions, stroboscopic_map};
 use super::orbit::{NewtonOptions, find_orbit};
@@ -243,6 +249,10 @@ pub struct Bifurcation<const N: usize> {
     pub between: (usize, usize),
     /// The unit tangent there (scaled coordinates).
     pub tangent: Vec<f64>,
+    /// At a grazing located between two branch points: the multipliers on either side,
+    /// where they jump (see [`crate::stability::sign_change_cause`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jump: Option<MultiplierJump>,
 }
 
 /// Why a branch ended.
@@ -507,8 +517,27 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             return;
         }
         let (ta, tb) = (&a.point.test, &b.point.test);
-        let changes = |f: fn(&TestFunctions) -> f64| f(ta).signum() * f(tb).signum() < 0.0;
-        let mut found: Vec<(f64, BifurcationKind, Eval<S, N>, f64)> = Vec::new();
+        // A change of the impact count first: a smooth test function's sign change across
+        // its bracket is the multipliers' jump, not a bifurcation of its own (the rule of
+        // `sign_change_cause`).
+        let (before, after) = (a.point.image.impacts, b.point.image.impacts);
+        let grazing = if before != after {
+            self.locate_count(a, va, h, before)
+        } else {
+            None
+        };
+        let bracket = grazing.as_ref().map(|(e, _, _, lo)| (lo.0, e.point.test));
+        let changes = |f: fn(&TestFunctions) -> f64| {
+            sign_change_cause(f(ta), bracket.map(|(lo, hi)| (f(&lo), f(&hi))), f(tb))
+                == SignChangeCause::Smooth
+        };
+        let mut found: Vec<(
+            f64,
+            BifurcationKind,
+            Eval<S, N>,
+            f64,
+            Option<MultiplierJump>,
+        )> = Vec::new();
         if changes(|t| t.fold)
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.fold)
         {
@@ -518,12 +547,12 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             } else {
                 BifurcationKind::BranchPoint
             };
-            found.push((s, kind, e, width));
+            found.push((s, kind, e, width, None));
         }
         if changes(|t| t.period_doubling)
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.period_doubling)
         {
-            found.push((s, BifurcationKind::PeriodDoubling, e, width));
+            found.push((s, BifurcationKind::PeriodDoubling, e, width, None));
         }
         // A sign change without a change of the complex multipliers outside the unit
         // circle is a neutral saddle (a real pair with μ1 μ2 = 1), not a bifurcation.
@@ -536,20 +565,21 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 argument,
                 rotation_number: argument / std::f64::consts::TAU,
             };
-            found.push((s, kind, e, width));
+            found.push((s, kind, e, width, None));
         }
-        let (before, after) = (a.point.image.impacts, b.point.image.impacts);
-        if before != after
-            && let Some((e, width, s)) = self.locate_count(a, va, h, before)
-        {
+        if let Some((e, width, s, (_, floquet_before))) = grazing {
             let kind = BifurcationKind::Grazing {
                 impacts_before: before,
                 impacts_after: Some(after),
             };
-            found.push((s, kind, e, width));
+            let jump = MultiplierJump {
+                before: floquet_before,
+                after: e.point.floquet.clone(),
+            };
+            found.push((s, kind, e, width, Some(jump)));
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (_, kind, e, uncertainty) in found {
+        for (_, kind, e, uncertainty, jump) in found {
             let t = tangent(&e, va);
             out.push(Bifurcation {
                 kind,
@@ -559,6 +589,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 floquet: e.point.floquet.clone(),
                 between: (ia, ia + 1),
                 tangent: t.iter().map(|x| sign * x).collect(),
+                jump,
             });
         }
     }
@@ -616,16 +647,21 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         Some((best, (p_hi - p_lo).abs(), lo))
     }
 
-    /// Bisection along the arclength in (0, h) for the change of the impact count.
+    /// Bisection along the arclength in (0, h) for the change of the impact count. Returns
+    /// the first located point with another count, the width of the parameter bracket, the
+    /// arclength, and the test functions and multipliers at the bracket's other end (the
+    /// last point with the count `before`).
+    #[allow(clippy::type_complexity)]
     fn locate_count(
         &self,
         a: &Eval<S, N>,
         va: &[f64],
         h: f64,
         before: usize,
-    ) -> Option<(Eval<S, N>, f64, f64)> {
+    ) -> Option<(Eval<S, N>, f64, f64, (TestFunctions, Floquet))> {
         let (mut lo, mut hi) = (0.0, h);
         let mut p_lo = a.point.p;
+        let mut lo_side = (a.point.test, a.point.floquet.clone());
         let mut changed: Option<Eval<S, N>> = None;
         for _ in 0..100 {
             if hi - lo <= self.opts.locate_tol {
@@ -636,6 +672,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             if e.point.image.impacts == before {
                 lo = s;
                 p_lo = e.point.p;
+                lo_side = (e.point.test, e.point.floquet.clone());
             } else {
                 hi = s;
                 changed = Some(e);
@@ -646,7 +683,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             None => self.at_arclength(a, va, hi)?,
         };
         let width = (e.point.p - p_lo).abs();
-        Some((e, width, lo))
+        Some((e, width, lo, lo_side))
     }
 }
 
@@ -678,6 +715,7 @@ fn grazing_end<const N: usize>(points: &[BranchPoint<N>]) -> Option<Bifurcation<
         floquet: b.floquet.clone(),
         between: (points.len() - 2, points.len() - 1),
         tangent: b.tangent.clone(),
+        jump: None,
     })
 }
 

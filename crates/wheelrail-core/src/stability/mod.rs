@@ -14,6 +14,7 @@
 mod arclength;
 mod continuation;
 mod floquet;
+mod grazing;
 mod linalg;
 mod map;
 mod orbit;
@@ -24,6 +25,7 @@ pub use continuation::{
     Direction, TestFunctions, continue_orbit, switch_at_period_doubling,
 };
 pub use floquet::{Floquet, Multiplier, MultiplierKind, REAL_TOL, floquet_multipliers};
+pub use grazing::{MultiplierJump, SignChangeCause, sign_change_cause};
 pub use map::{
     ImpactPoint, ImpactSection, MapImage, MapOptions, eliminated_component, impact_coords,
     impact_map, stroboscopic_map,

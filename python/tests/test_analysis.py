@@ -91,6 +91,32 @@ def test_spectrum_and_zero_one_equal_the_cli_bit_for_bit(cli, tmp_path):
     assert (zr["k"], tuple(zr["k_range"]), zr["samples"]) == (z.k, (z.k_min, z.k_max), z.samples)
 
 
+def test_spectrum_error_control_is_full_by_default_and_an_option():
+    # Without forcing the model decays to rest as the damped linear 2-DOF system (paper
+    # Eq 8 with H = 0; its cubic spring vanishes to first order at x2 = 0): the exponents
+    # are the real parts of its eigenvalues, each complex pair's twice. The state-only step
+    # control lets the steps grow with the decaying state and gets lambda_3,4 wrong
+    # (-0.0325 for -0.0256, issue 16).
+    m = wr.Model(forcing=0.0)
+    p = m.params
+    z, mm, c2, k21 = p["zeta"], p["mu_m"], p["mu_c2"], p["mu_k21"]
+    a = np.array([[0, 1, 0, 0],
+                  [-1, -2 * z, 1, 2 * z],
+                  [0, 0, 0, 1],
+                  [1 / mm, 2 * z / mm, -(1 + k21) / mm, -2 * z * (1 + c2) / mm]])
+    expected = np.sort(np.linalg.eigvals(a).real)[::-1]
+    x0 = (1e-3, 0.0, 5e-4, 0.0)
+    full = wr.lyapunov_spectrum(m, start_state=x0, periods=600, settle_periods=20)
+    assert full.error_control == "full"
+    assert np.abs(full.exponents - expected).max() < 1e-3, (full.exponents, expected)
+    state = wr.lyapunov_spectrum(m, start_state=x0, periods=600, settle_periods=20,
+                                 error_control="state-only")
+    assert state.error_control == "state-only"
+    assert state.rhs_evals < full.rhs_evals
+    with pytest.raises(ValueError, match="one of full, state-only"):
+        wr.lyapunov_spectrum(m, start_state=x0, periods=2, error_control="tangent")
+
+
 def test_spectrum_shapes_types_and_start():
     x0 = wr.orbit(wr.Model(omega=1.15), **RUN).state
     s = wr.lyapunov_spectrum(wr.Model(omega=1.15), start_state=x0, periods=20,

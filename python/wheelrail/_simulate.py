@@ -377,7 +377,10 @@ def simulate(
     - with ``lyapunov=True``, λ1 over ``record`` periods from the final state.
 
     The GIL is released while it runs. Bad options raise ``ValueError`` with the library's
-    message; a failed integration raises :class:`IntegrationFailed`.
+    message; a failed integration raises :class:`IntegrationFailed`, whose ``partial`` is
+    the :class:`Simulation` of what the run integrated up to its last accepted step (the
+    recorded window so far, ``final_time`` where it stopped; no λ1), or ``None`` when it
+    failed before its first step (``wheelrail::run::simulate_partial``).
 
     >>> import wheelrail as wr
     >>> sim = wr.simulate(transient=300, record=20)   # paper preset, ω = 1.15, DOP853
@@ -422,6 +425,14 @@ def simulate(
         settle_window=settle_window,
     )
     spec = run_spec(m, **options)
-    raw = _native.simulate_raw(spec, bool(lyapunov), float(lyapunov_d0))
+    try:
+        raw = _native.simulate_raw(spec, bool(lyapunov), float(lyapunov_d0))
+    except _native.IntegrationFailed as e:
+        # What the run integrated before it failed (as scipy's solve_ivp returns the
+        # partial solution with status -1): a Simulation up to the last accepted step.
+        options.update(lyapunov=False, lyapunov_d0=lyapunov_d0)
+        partial_raw = getattr(e, "partial_raw", None)
+        e.partial = None if partial_raw is None else Simulation(partial_raw, m, options)
+        raise
     options.update(lyapunov=lyapunov, lyapunov_d0=lyapunov_d0)
     return Simulation(raw, m, options)

@@ -296,7 +296,7 @@ struct RunRecord {
 
 /// The top-level keys of the run.json of `simulate`: any other key is refused (a typo, or
 /// a record of another program).
-pub const RECORD_KEYS: [&str; 28] = [
+pub const RECORD_KEYS: [&str; 30] = [
     "tool",
     "version",
     "command",
@@ -325,6 +325,8 @@ pub const RECORD_KEYS: [&str; 28] = [
     "frequencies",
     "options",
     "files",
+    "partial",
+    "error",
 ];
 
 /// Parses `major.minor.patch` (a pre-release or build suffix ignored).

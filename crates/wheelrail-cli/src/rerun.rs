@@ -84,7 +84,10 @@ fn simulate_args(record: &Value, path: &Path, out: PathBuf) -> Result<SimulateAr
         lyapunov_spectrum: options["lyapunov_spectrum"].as_bool().unwrap_or(false),
         spectrum_error_control: match options["spectrum_error_control"].as_str() {
             Some(name) => Some(TangentErrorControl::parse(name).with_context(|| {
-                format!("{}: unknown spectrum_error_control `{name}`", path.display())
+                format!(
+                    "{}: unknown spectrum_error_control `{name}`",
+                    path.display()
+                )
             })?),
             None => None,
         },

@@ -10,13 +10,13 @@ use wheelrail::analysis::classify::{MotionClass, classify};
 use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::analysis::lyapunov_spectrum::{LyapunovSpectrum, SPECTRUM_ERROR_CONTROL};
 use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run_with, zero_one_of_run};
-use wheelrail::tangent::TangentErrorControl;
 use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
 use wheelrail::options::OptionsGiven;
 use wheelrail::run::MAX_SAMPLES;
-use wheelrail::run::{RunOutput, simulate};
+use wheelrail::run::{RunOutput, simulate_partial};
 use wheelrail::section::SectionPoint;
+use wheelrail::tangent::TangentErrorControl;
 
 /// The spectra of a run's state coordinates (the library's bundle).
 pub use wheelrail::analysis::state_spectra::StateSpectra as Spectra;
@@ -123,7 +123,10 @@ pub const LYAPUNOV_D0: f64 = 1e-6;
 fn parse_error_control(name: &str) -> Result<TangentErrorControl, String> {
     TangentErrorControl::parse(name).ok_or_else(|| {
         let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
-        format!("unknown error control `{name}`: one of {}", names.join(", "))
+        format!(
+            "unknown error control `{name}`: one of {}",
+            names.join(", ")
+        )
     })
 }
 
@@ -291,18 +294,31 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let started = Instant::now();
     let activity = crate::progress::activity("wheelrail simulate");
     // Figures draw the phase planes from the resolved trajectory of the last periods.
-    let out = if args.plot {
-        wheelrail::run::simulate_with_trajectory(
-            &resolved.spec,
-            wheelrail::run::TrajectoryRequest {
-                last_periods: PLOTTED_PERIODS,
-                dt: dt / 4.0,
-            },
-        )
-    } else {
-        simulate(&resolved.spec)
-    }
-    .context("integration failed")?;
+    let trajectory = args.plot.then_some(wheelrail::run::TrajectoryRequest {
+        last_periods: PLOTTED_PERIODS,
+        dt: dt / 4.0,
+    });
+    // A failed run writes what it integrated, marked partial, and the command fails.
+    let out = match simulate_partial(&resolved.spec, trajectory) {
+        Ok(out) => out,
+        Err(failure) => {
+            activity.finish_and_clear();
+            let elapsed = started.elapsed().as_secs_f64();
+            let error = anyhow::Error::new(failure.error.clone()).context("integration failed");
+            return match failure.partial {
+                Some(partial) => {
+                    write_partial(args, &resolved, &partial, dt, elapsed, &failure.error)?;
+                    Err(error.context(format!(
+                        "the run stopped at t = {}: the partial time series, sections and \
+                         run.json (\"partial\": true) are in {}",
+                        num(partial.final_time),
+                        args.out.display()
+                    )))
+                }
+                None => Err(error),
+            };
+        }
+    };
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
     let frequencies = wheelrail::analysis::state_spectra::first_frequency_content(
@@ -332,7 +348,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                     args.spectrum_error_control
                         .unwrap_or(SPECTRUM_ERROR_CONTROL),
                 )
-                    .context("the Lyapunov spectrum failed")?,
+                .context("the Lyapunov spectrum failed")?,
             )
         } else {
             None
@@ -638,6 +654,42 @@ fn write_outputs(
         "zero_one": args.zero_one,
     });
     record["files"] = json!(files);
+    write_json(&dir.join("run.json"), &record)
+}
+
+/// The outputs of a run that failed: its impacts, section and time series up to the last
+/// accepted step, and a run.json marked `"partial": true` with the typed error (no
+/// analyses: they need the whole record).
+fn write_partial(
+    args: &SimulateArgs,
+    resolved: &Resolved,
+    out: &RunOutput,
+    dt: f64,
+    elapsed: f64,
+    error: &wheelrail::IntegrationError,
+) -> Result<()> {
+    let dir = &args.out;
+    let p = &resolved.spec.params;
+    write_csv(
+        &dir.join("impacts.csv"),
+        SECTION_HEADER,
+        section_rows(&out.impacts),
+    )?;
+    write_csv(
+        &dir.join("section.csv"),
+        SECTION_HEADER,
+        section_rows(&out.section),
+    )?;
+    write_csv(
+        &dir.join("timeseries.csv"),
+        TIMESERIES_HEADER,
+        timeseries_rows(out, p.omega, p.tau),
+    )?;
+    let mut record = run_record(resolved, out, elapsed);
+    record["sample_dt"] = json!(dt);
+    record["partial"] = json!(true);
+    record["error"] = json!({"message": error.to_string(), "error": error});
+    record["files"] = json!(["impacts.csv", "section.csv", "timeseries.csv", "run.json"]);
     write_json(&dir.join("run.json"), &record)
 }
 

@@ -12,7 +12,7 @@ use wheelrail::analysis::lyapunov::LyapunovEstimate;
 use wheelrail::analysis::run_summary::{StateSpectra, lyapunov_after_run, state_spectra};
 use wheelrail::analysis::{MotionClass, Periodicity, PeriodicityOptions};
 use wheelrail::integrate::Stats;
-use wheelrail::run::{RunOutput, RunSpec, SettleOptions, simulate};
+use wheelrail::run::{RunOutput, RunSpec, SettleOptions, simulate, simulate_partial};
 use wheelrail::section::{PlaneDirection, SectionPoint, SectionSpec};
 use wheelrail::{Method, SolverOptions, Tolerances};
 
@@ -162,10 +162,23 @@ pub fn simulate_raw<'py>(
     // As `wheelrail simulate`: a run far over its step budget is refused at once.
     py.detach(|| wheelrail::run::budget::check_step_budget(&spec))
         .map_err(param_error)?;
-    let sim = py.detach(|| {
+    // A failed run keeps what it integrated (`simulate_partial`): the exception carries it
+    // as `partial_raw`, which the Python layer wraps as `IntegrationFailed.partial`.
+    let ran = py.detach(|| {
         no_panic(|| {
             let started = Instant::now();
-            let out = simulate(&spec).map_err(integration_error)?;
+            let out = match simulate_partial(&spec, None) {
+                Ok(out) => out,
+                Err(failure) => {
+                    let partial = failure.partial.map(|out| Simulated {
+                        spectra: state_spectra(&out.samples, dt).ok().flatten(),
+                        out: *out,
+                        lyapunov: None,
+                        elapsed: started.elapsed().as_secs_f64(),
+                    });
+                    return Ok(Err((failure.error, partial)));
+                }
+            };
             let elapsed = started.elapsed().as_secs_f64();
             let spectra = state_spectra(&out.samples, dt).map_err(param_error)?;
             let lyapunov = if lyapunov {
@@ -176,15 +189,26 @@ pub fn simulate_raw<'py>(
             } else {
                 None
             };
-            Ok(Simulated {
+            Ok(Ok(Simulated {
                 out,
                 spectra,
                 lyapunov,
                 elapsed,
-            })
+            }))
         })
     })?;
-    simulated_dict(py, &spec, dt, sim)
+    match ran {
+        Ok(sim) => simulated_dict(py, &spec, dt, sim),
+        Err((error, partial)) => {
+            let err = integration_error(error);
+            let raw = match partial {
+                Some(sim) => simulated_dict(py, &spec, dt, sim)?.into_any(),
+                None => py.None().into_bound(py),
+            };
+            err.value(py).setattr("partial_raw", raw)?;
+            Err(err)
+        }
+    }
 }
 
 /// The rows `[t, phase, x1, v1, x2, v2]` of section points.

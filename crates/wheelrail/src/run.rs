@@ -10,7 +10,10 @@ use crate::section::{Recorder, SectionPoint, SectionSpec, TrajectorySample, plan
 use serde::{Deserialize, Serialize};
 
 pub mod budget;
+mod partial;
 mod settle;
+
+pub use partial::{RunFailure, simulate_partial};
 
 pub use settle::{
     OrbitEvidence, SettleOptions, SettleVerdict, SettleWatch, run_transient, settle_verdict,
@@ -348,7 +351,9 @@ impl RunSpec {
 /// assert_eq!(out.strobe.len(), 3);
 /// ```
 pub fn simulate(spec: &RunSpec) -> Result<RunOutput, IntegrationError> {
-    simulate_with(spec, None, &|| false).map(|out| out.expect("a run never cancelled finishes"))
+    simulate_with(spec, None, &|| false)
+        .map(|out| out.expect("a run never cancelled finishes"))
+        .map_err(|f| f.error)
 }
 
 /// [`simulate`] (with the trajectory of [`simulate_with_trajectory`] when `trajectory` is
@@ -372,7 +377,7 @@ pub fn simulate_cancellable(
     if let Some(r) = trajectory {
         crate::error::check_positive("trajectory dt", r.dt)?;
     }
-    simulate_with(spec, trajectory, cancel)
+    simulate_with(spec, trajectory, cancel).map_err(|f| f.error)
 }
 
 /// An observer that forwards everything to `inner` and also stops when `cancel` says so.
@@ -423,22 +428,26 @@ pub fn simulate_with_trajectory(
     crate::error::check_positive("trajectory dt", request.dt)?;
     simulate_with(spec, Some(request), &|| false)
         .map(|out| out.expect("a run never cancelled finishes"))
+        .map_err(|f| f.error)
 }
 
-fn simulate_with(
+/// The run of [`simulate`], [`simulate_cancellable`] and [`simulate_with_trajectory`]; a
+/// failure carries what the run recorded up to its last accepted step ([`RunFailure`]).
+pub(crate) fn simulate_with(
     spec: &RunSpec,
     trajectory: Option<TrajectoryRequest>,
     cancel: &dyn Fn() -> bool,
-) -> Result<Option<RunOutput>, IntegrationError> {
-    let sys = spec.validate()?;
+) -> Result<Option<RunOutput>, RunFailure> {
+    let sys = spec.validate().map_err(RunFailure::before_start)?;
     let period = spec.params.forcing_period();
-    let mut solver = Solver::new(&sys, 0.0, spec.initial, spec.solver)?;
+    let mut solver =
+        Solver::new(&sys, 0.0, spec.initial, spec.solver).map_err(RunFailure::before_start)?;
     let strobe_phase = match spec.section {
         SectionSpec::Strobe { phase } => phase,
         _ => spec.params.tau,
     };
     if let Some(plane) = plane_of(&spec.section) {
-        solver.watch(plane)?;
+        solver.watch(plane).map_err(RunFailure::before_start)?;
     }
     let recorder = |record_start: f64| {
         let mut rec =
@@ -468,13 +477,17 @@ fn simulate_with(
     // and a recorder that starts at the next whole period takes over.
     let transient_used = match spec.settle {
         None => {
-            solver.integrate_to(
+            let run = solver.integrate_to(
                 full_end,
                 &mut Cancellable {
                     inner: &mut rec,
                     cancel,
                 },
-            )?;
+            );
+            if let Err(e) = run {
+                let partial = assemble(spec, rec, &solver, spec.transient_periods, period);
+                return Err(RunFailure::with_partial(e, partial));
+            }
             spec.transient_periods
         }
         Some(settle) => {
@@ -486,7 +499,7 @@ fn simulate_with(
                 settle,
                 spec.periodicity,
             );
-            match settle::integrate_settling(
+            let settling = settle::integrate_settling(
                 &mut solver,
                 full_end,
                 &mut watch,
@@ -495,19 +508,28 @@ fn simulate_with(
                     inner: &mut rec,
                     cancel,
                 },
-            )? {
-                None => spec.transient_periods,
-                Some(_) if cancel() => return Ok(None),
-                Some(used) => {
+            );
+            match settling {
+                Err(e) => {
+                    let partial = assemble(spec, rec, &solver, spec.transient_periods, period);
+                    return Err(RunFailure::with_partial(e, partial));
+                }
+                Ok(None) => spec.transient_periods,
+                Ok(Some(_)) if cancel() => return Ok(None),
+                Ok(Some(used)) => {
                     rec = recorder(used as f64 * period);
                     let end = (used + spec.record_periods) as f64 * period;
-                    solver.integrate_to(
+                    let run = solver.integrate_to(
                         end,
                         &mut Cancellable {
                             inner: &mut rec,
                             cancel,
                         },
-                    )?;
+                    );
+                    if let Err(e) = run {
+                        let partial = assemble(spec, rec, &solver, used, period);
+                        return Err(RunFailure::with_partial(e, partial));
+                    }
                     used
                 }
             }
@@ -516,6 +538,18 @@ fn simulate_with(
     if cancel() {
         return Ok(None);
     }
+    Ok(Some(assemble(spec, rec, &solver, transient_used, period)))
+}
+
+/// The output of a run from its recorder and its solver, finished or stopped by a failure
+/// (then the solver is at its last accepted step and the recorder holds what came before).
+fn assemble(
+    spec: &RunSpec,
+    mut rec: Recorder<4, ContactMode>,
+    solver: &Solver<'_, WheelRail, 4>,
+    transient_used: u64,
+    period: f64,
+) -> RunOutput {
     let record_start = transient_used as f64 * period;
     let strobe_states: Vec<[f64; 4]> = rec.strobe.iter().map(|p| p.state).collect();
     let impact_times: Vec<f64> = rec.impacts.iter().map(|p| p.t).collect();
@@ -537,7 +571,7 @@ fn simulate_with(
     } else {
         0.0
     };
-    Ok(Some(RunOutput {
+    RunOutput {
         impacts: rec.impacts,
         section,
         strobe: rec.strobe,
@@ -553,7 +587,7 @@ fn simulate_with(
         record_start,
         period,
         transient_used,
-    }))
+    }
 }
 
 /// The largest Lyapunov exponent of the motion from the end of `out` (the run of `spec`),

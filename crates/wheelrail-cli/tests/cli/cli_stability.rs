@@ -272,6 +272,10 @@ fn simulate_reports_the_spectrum_the_zero_one_test_and_the_class() {
         "150",
         "--lyapunov",
         "--lyapunov-spectrum",
+        // The state-only step control takes the steps of the state alone, as the
+        // two-orbit estimate's reference orbit does, so both follow the same trajectory.
+        "--spectrum-error-control",
+        "state-only",
         "--zero-one",
         "--out",
         d,
@@ -451,4 +455,69 @@ fn continue_plots_the_branch_over_a_sweep() {
         &["--plot", "--overlay", other.to_str().unwrap()],
     ));
     assert!(e.contains("not a sweep over omega"), "{e}");
+}
+
+/// `--spectrum-error-control`: the default watches the tangent vectors (`full`), and
+/// `state-only` is the cheaper option. Without forcing the model rests at x = 0, where the
+/// state alone lets the steps grow to the largest allowed and the tangent vectors go wrong;
+/// the full control gives the damped linear system's exponents, each complex pair's real
+/// part twice (λ3,4 = −0.0256: the model test `unforced_model_has_the_exponents_of_the_
+/// damped_linear_system` computes them from the eigenvalues).
+#[test]
+fn simulate_spectrum_error_control_is_full_by_default_and_an_option() {
+    let exponents = |r: &Value| -> Vec<f64> {
+        r["lyapunov_spectrum"]["spectrum"]["exponents"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let run = |name: &str, extra: &[&str]| -> Value {
+        let dir = temp_dir(name);
+        let d = dir.to_str().unwrap();
+        let mut args = vec![
+            "simulate",
+            "--set",
+            "forcing=0",
+            "--initial",
+            "0.001,0,0.0005,0",
+            "--transient",
+            "20",
+            "--record",
+            "600",
+            "--lyapunov-spectrum",
+            "--out",
+            d,
+        ];
+        args.extend_from_slice(extra);
+        ok(&args);
+        json(&dir.join("run.json"))
+    };
+    let full = run("spectrum-full", &[]);
+    assert_eq!(full["lyapunov_spectrum"]["error_control"], "full");
+    assert_eq!(full["options"]["spectrum_error_control"], Value::Null);
+    let l = exponents(&full);
+    assert!(
+        (l[2] + 0.0256).abs() < 1e-3 && (l[3] + 0.0256).abs() < 1e-3,
+        "{l:?}"
+    );
+    let state = run(
+        "spectrum-state",
+        &["--spectrum-error-control", "state-only"],
+    );
+    assert_eq!(state["lyapunov_spectrum"]["error_control"], "state-only");
+    assert_eq!(state["options"]["spectrum_error_control"], "state-only");
+    let evals = |r: &Value| r["lyapunov_spectrum"]["spectrum"]["stats"]["rhs_evals"].as_u64();
+    assert!(evals(&full).unwrap() > evals(&state).unwrap());
+    let e = fails(&[
+        "simulate",
+        "--lyapunov-spectrum",
+        "--spectrum-error-control",
+        "state",
+    ]);
+    assert!(
+        e.contains("unknown error control `state`: one of full, state-only"),
+        "{e}"
+    );
 }

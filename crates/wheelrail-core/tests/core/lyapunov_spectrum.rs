@@ -81,7 +81,11 @@ fn lorenz_sink_spectrum_is_the_real_parts_of_the_jacobian_eigenvalues() {
         assert!((got - want).abs() < 1e-3, "λ{} = {got} vs {want}", i + 1);
     }
     let exact = -(l.sigma + 1.0 + l.beta);
-    assert!((s.sum() - exact).abs() < 1e-6, "Σλ = {} vs {exact}", s.sum());
+    assert!(
+        (s.sum() - exact).abs() < 1e-6,
+        "Σλ = {} vs {exact}",
+        s.sum()
+    );
     assert!((s.liouville_sum() - exact).abs() < 1e-9);
 }
 

@@ -14,6 +14,7 @@ mod frequency;
 mod impact_oscillator;
 mod lyapunov;
 mod lyapunov_spectrum;
+mod partial;
 mod periodicity_reference;
 mod periodicity_synthetic;
 mod tableau;

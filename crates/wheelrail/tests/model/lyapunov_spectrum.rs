@@ -8,6 +8,7 @@ use wheelrail::analysis::lyapunov_spectrum::{SpectrumOptions, lyapunov_spectrum}
 use wheelrail::model::{ContactLaw, WheelRail, WheelRailParams};
 use wheelrail::reference::{Duffing, ImpactOscillator, Lorenz};
 use wheelrail::run::{RunSpec, simulate};
+use wheelrail::tangent::TangentErrorControl;
 use wheelrail::{Method, SolverOptions};
 
 fn dop853(rtol: f64) -> SolverOptions {
@@ -68,7 +69,11 @@ fn unforced_model_has_the_exponents_of_the_damped_linear_system() {
         assert!((got - want).abs() < 1e-3, "λ{} = {got} vs {want}", i + 1);
     }
     let trace: f64 = expected.iter().sum();
-    assert!((s.sum() - trace).abs() < 1e-8, "Σλ = {} vs tr A = {trace}", s.sum());
+    assert!(
+        (s.sum() - trace).abs() < 1e-8,
+        "Σλ = {} vs tr A = {trace}",
+        s.sum()
+    );
 }
 
 /// Lorenz σ = 10, ρ = 28, β = 8/3: λ1 ≈ 0.906, λ2 = 0, λ3 ≈ −14.57, and exactly
@@ -164,14 +169,13 @@ fn wheel_rail_spectrum_agrees_with_the_two_orbit_estimate() {
     let sys = WheelRail::new(params, ContactLaw::OneSided).unwrap();
     let period = params.forcing_period();
     let t0 = start.final_time;
-    let s = lyapunov_spectrum(
-        &sys,
-        t0,
-        start.final_state,
-        dop853(1e-10),
-        &options(period, 600),
-    )
-    .unwrap();
+    // The state-only step control, so that the tangent run takes the steps of the state
+    // alone, as the two-orbit estimate's reference orbit does: the two then follow the same
+    // trajectory through the chaos (the default full control takes other steps, and the
+    // trajectories part within a few hundred periods).
+    let mut opts = options(period, 600);
+    opts.tangent.error_control = TangentErrorControl::StateOnly;
+    let s = lyapunov_spectrum(&sys, t0, start.final_state, dop853(1e-10), &opts).unwrap();
     assert_eq!(s.saltation_rate, 0.0, "det S = 1 at every contact switch");
     let p = params;
     let contact_fraction =
@@ -211,4 +215,49 @@ fn wheel_rail_spectrum_agrees_with_the_two_orbit_estimate() {
         "spectrum λ1 = {l1} vs two-orbit {}",
         two_orbit.exponent
     );
+}
+
+/// The cost of the two step controls on the paper preset, for BENCHMARKS.md (run with
+/// `--nocapture`): vector-field evaluations of the spectrum over 200 forcing periods after
+/// 20, at the stable 1/1 orbit (ω = 1.15) and in the chaotic regime (ω = 1.0935), from the
+/// end of a 300-period run. Each spectrum must still satisfy Liouville's formula.
+#[test]
+fn spectrum_cost_of_the_two_error_controls() {
+    for omega in [1.15, 1.0935] {
+        let mut params = WheelRailParams::paper();
+        params.omega = omega;
+        let spec = RunSpec {
+            params,
+            transient_periods: 300,
+            record_periods: 1,
+            ..RunSpec::default()
+        };
+        let start = simulate(&spec).unwrap();
+        let sys = WheelRail::new(params, ContactLaw::OneSided).unwrap();
+        let mut evals = Vec::new();
+        for control in [TangentErrorControl::Full, TangentErrorControl::StateOnly] {
+            let mut opts = options(params.forcing_period(), 200);
+            opts.tangent.error_control = control;
+            let started = std::time::Instant::now();
+            let s = lyapunov_spectrum(
+                &sys,
+                start.final_time,
+                start.final_state,
+                spec.solver,
+                &opts,
+            )
+            .unwrap();
+            let wall = started.elapsed().as_secs_f64();
+            assert!((s.sum() - s.liouville_sum()).abs() < 1e-8, "{control:?}");
+            eprintln!(
+                "spectrum cost, ω = {omega}, {control:?}: {} RHS evaluations, {} steps, {wall:.3} s; {:?}",
+                s.stats.rhs_evals, s.stats.accepted_steps, s.exponents
+            );
+            evals.push(s.stats.rhs_evals as f64);
+        }
+        eprintln!(
+            "spectrum cost, ω = {omega}: full / state-only = {:.2}",
+            evals[0] / evals[1]
+        );
+    }
 }

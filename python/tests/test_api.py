@@ -52,6 +52,8 @@ def test_stability_defaults_equal_the_library_defaults():
     assert sig.parameters["seed"].default == a["zero_one_seed"]
     sig = inspect.signature(wr.lyapunov_spectrum)
     assert sig.parameters["settle_periods"].default == a["lyapunov_settle_periods"] == 20
+    # lyapunov_spectrum::SPECTRUM_ERROR_CONTROL: the tangent vectors enter the step control.
+    assert sig.parameters["error_control"].default == a["spectrum_error_control"] == "full"
 
 
 def test_the_stub_declares_every_native_name():

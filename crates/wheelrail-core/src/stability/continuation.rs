@@ -19,22 +19,24 @@
 //! - the number of impacts in n periods (grazing: an extremum of the contact surface
 //!   function passes through zero and the impact count changes),
 //!
-//! A sign change of the first three that happens only across a grazing is the multipliers'
-//! jump there, reported as the grazing (with the multipliers on either side), never as a
-//! fold, period doubling or Neimark-Sacker point (the rule of
-//! [`crate::stability::sign_change_cause`]).
-//!
 //! are watched. A sign change (a count change for grazing) is located by the Illinois
 //! method on the arclength between the two points (bisection for the count), each trial
 //! point corrected onto the branch, until the parameter is bracketed to
 //! [`ContinuationOptions::locate_tol`] in
 //! arclength (so to at most that times `σ` in the parameter). A fold is told from a branch point by the
 //! sign change of the tangent's parameter component (Seydel 2010, §5.2).
+//!
+//! A sign change of the first three that happens only across a grazing, or that its locator
+//! places where the orbit touches the surface, is the multipliers' jump there, reported as
+//! the grazing (with the multipliers on either side), never as a fold, period doubling or
+//! Neimark-Sacker point (the rule of [`crate::stability::sign_change_cause`]).
 
 use super::StabilityError;
 use super::arclength::{Equations, Evaluated, Next, Steps, correct, inf_norm, tangent, trace};
 use super::floquet::{Floquet, MultiplierKind, floquet_multipliers};
-use super::grazing::{MultiplierJump, SignChangeCause, sign_change_cause};
+use super::grazing::{
+    GRAZING_TOUCH, MultiplierJump, SignChangeCause, sign_change_cause, touches_surface,
+};
 use super::linalg::{bialternate_square, det_shifted, dmatrix, null_vector};
 use super::map::{MapImage, MapOptions, stroboscopic_map};
 use super::orbit::{NewtonOptions, find_orbit};
@@ -328,6 +330,16 @@ pub(crate) struct OrbitData<S: Forced<N>, const N: usize> {
 
 type Eval<S, const N: usize> = Evaluated<OrbitData<S, N>>;
 
+/// A located point between two branch points: its arclength from the first, its kind, the
+/// corrected point, the parameter bracket's width and, at a grazing, the multipliers' jump.
+type Found<S, const N: usize> = (
+    f64,
+    BifurcationKind,
+    Eval<S, N>,
+    f64,
+    Option<MultiplierJump>,
+);
+
 /// The equations `F(x, p/σ) = Pⁿ(x, p) − x` of a branch, and its range.
 pub(crate) struct Tracer<'a, S: Forced<N>, const N: usize, const M: usize> {
     pub sys: &'a S,
@@ -531,13 +543,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             sign_change_cause(f(ta), bracket.map(|(lo, hi)| (f(&lo), f(&hi))), f(tb))
                 == SignChangeCause::Smooth
         };
-        let mut found: Vec<(
-            f64,
-            BifurcationKind,
-            Eval<S, N>,
-            f64,
-            Option<MultiplierJump>,
-        )> = Vec::new();
+        let mut found: Vec<Found<S, N>> = Vec::new();
         if changes(|t| t.fold)
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.fold)
         {
@@ -567,6 +573,8 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             };
             found.push((s, kind, e, width, None));
         }
+        // A smooth point located where the orbit touches the surface is the grazing's.
+        found.retain(|(_, _, e, _, _)| !touches_surface(e.point.test.grazing));
         if let Some((e, width, s, (_, floquet_before))) = grazing {
             let kind = BifurcationKind::Grazing {
                 impacts_before: before,
@@ -686,10 +694,6 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         Some((e, width, lo, lo_side))
     }
 }
-
-/// Distance to the impact surface below which a branch that stops is taken to end at a
-/// grazing.
-const GRAZING_TOUCH: f64 = 1e-6;
 
 /// A grazing at which a branch ended: the extremum of the impact surface function nearest
 /// to zero reached [`GRAZING_TOUCH`] at the last point and the corrector could not go on.

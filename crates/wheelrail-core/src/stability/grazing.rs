@@ -17,10 +17,34 @@
 //! sign on `[a, g⁻]` and on `[g⁺, b]`: then its only sign change is across the grazing's
 //! bracket, the multipliers jumped there, and the point is the grazing (reported once, with
 //! the multipliers on either side, [`MultiplierJump`]), never a fold, a period doubling or
-//! a Neimark-Sacker point.
+//! a Neimark-Sacker point. And a smooth sign change that its locator places where the orbit
+//! touches the surface (the extremum of the surface function nearest zero within
+//! [`GRAZING_TOUCH`], [`touches_surface`]) is the grazing's too: with a compliant contact the
+//! multipliers do not jump in one step but change with an unbounded slope just past the
+//! grazing (the contact time grows like the square root of the penetration; Kundu, Banerjee,
+//! Ing, Pavlovskaia & Wiercigroch, Physica D 2012), so a test function can finish its change
+//! a few 1e-11 past the grazing's bracket (the wheel-rail model at ω = 0.8: a
+//! "Neimark-Sacker point" 3e-11 past the grazing, at a penetration of about 1e-10).
 
 use super::floquet::Floquet;
 use serde::{Deserialize, Serialize};
+
+/// Distance to the impact surface within which an orbit touches it: a branch that stops
+/// there ends at a grazing, and a smooth test function's sign change located there is the
+/// grazing's ([`touches_surface`]).
+pub const GRAZING_TOUCH: f64 = 1e-6;
+
+/// Whether an orbit whose surface-function extremum nearest zero is `distance` touches the
+/// surface (`|distance| <= GRAZING_TOUCH`); `None` (no extremum) never does.
+///
+/// ```
+/// use wheelrail_core::stability::{GRAZING_TOUCH, touches_surface};
+/// assert!(touches_surface(Some(-0.5 * GRAZING_TOUCH)));
+/// assert!(!touches_surface(Some(2.0 * GRAZING_TOUCH)) && !touches_surface(None));
+/// ```
+pub fn touches_surface(distance: Option<f64>) -> bool {
+    distance.is_some_and(|d| d.abs() <= GRAZING_TOUCH)
+}
 
 /// The multipliers on either side of a grazing, where they jump instead of crossing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -77,6 +101,15 @@ mod tests {
 
     /// Every outcome of the rule, and each boundary of its sign test (a value just above and
     /// just below zero at each of the four places).
+    #[test]
+    fn touching_is_within_the_touch_distance_either_side() {
+        let (above, below) = (GRAZING_TOUCH * (1.0 + 1e-12), GRAZING_TOUCH * (1.0 - 1e-12));
+        assert!(touches_surface(Some(below)) && touches_surface(Some(-below)));
+        assert!(touches_surface(Some(GRAZING_TOUCH)) && touches_surface(Some(0.0)));
+        assert!(!touches_surface(Some(above)) && !touches_surface(Some(-above)));
+        assert!(!touches_surface(Some(f64::NAN)) && !touches_surface(None));
+    }
+
     #[test]
     fn every_outcome_of_the_rule() {
         use SignChangeCause::{Grazing, NoChange, Smooth};

@@ -25,7 +25,9 @@ pub use continuation::{
     Direction, TestFunctions, continue_orbit, switch_at_period_doubling,
 };
 pub use floquet::{Floquet, Multiplier, MultiplierKind, REAL_TOL, floquet_multipliers};
-pub use grazing::{MultiplierJump, SignChangeCause, sign_change_cause};
+pub use grazing::{
+    GRAZING_TOUCH, MultiplierJump, SignChangeCause, sign_change_cause, touches_surface,
+};
 pub use map::{
     ImpactPoint, ImpactSection, MapImage, MapOptions, eliminated_component, impact_coords,
     impact_map, stroboscopic_map,

@@ -198,7 +198,14 @@ fn impact_oscillator_grazing_is_located_at_the_closed_form_amplitude() {
             .iter()
             .find(|b| matches!(b.kind, BifurcationKind::Grazing { .. }))
             .unwrap_or_else(|| panic!("ω = {omega}: no grazing found; end {:?}", branch.end));
-        // The rigid stop's square-root singularity ends the branch at the grazing.
+        // The grazing is the only point reported (no fold or PD from the jump there), and
+        // the rigid stop's square-root singularity ends the branch at it.
+        assert_eq!(
+            branch.bifurcations.len(),
+            1,
+            "ω = {omega}: {:?}",
+            branch.bifurcations
+        );
         assert_eq!(
             graze.kind,
             BifurcationKind::Grazing {

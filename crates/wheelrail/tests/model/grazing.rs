@@ -84,7 +84,7 @@ fn grazing_of_the_linear_orbit_is_reported_only_as_grazing_at_the_closed_form_fo
                     b.param,
                     b.jump
                         .as_ref()
-                        .map(|j| (j.before.leading().clone(), j.after.leading().clone()))
+                        .map(|j| (*j.before.leading(), *j.after.leading()))
                 ))
                 .collect::<Vec<_>>(),
             branch.end
@@ -130,7 +130,6 @@ fn grazing_of_the_linear_orbit_is_reported_only_as_grazing_at_the_closed_form_fo
 fn no_smooth_bifurcation_is_reported_at_a_grazing_of_the_cubic_model() {
     let mut p = WheelRailParams::paper();
     p.omega = 0.8;
-    p.mu_k22 = WheelRailParams::paper().mu_k22;
     let (y1, _) = linear_response(&WheelRailParams { mu_k22: 0.0, ..p });
     let f_lin = p.b / y1.norm();
     p.forcing = 0.5 * f_lin;
@@ -168,10 +167,10 @@ fn no_smooth_bifurcation_is_reported_at_a_grazing_of_the_cubic_model() {
             .map(|b| (
                 b.kind,
                 b.param,
-                b.floquet.leading().clone(),
+                *b.floquet.leading(),
                 b.jump
                     .as_ref()
-                    .map(|j| (j.before.leading().clone(), j.after.leading().clone()))
+                    .map(|j| (*j.before.leading(), *j.after.leading()))
             ))
             .collect::<Vec<_>>(),
         branch.end

@@ -14,7 +14,12 @@ MAX_DIM: int
 
 class IntegrationFailed(RuntimeError):
     """An integration stopped before its end time (step budget, step-size underflow, a
-    non-finite state, chattering or a grazing crossing)."""
+    non-finite state, chattering or a grazing crossing). From ``simulate_raw`` it carries
+    ``partial_raw``: the raw result up to the last accepted step (``None`` when nothing was
+    integrated), which ``wheelrail.simulate`` wraps as ``partial``."""
+
+    partial_raw: Optional[Dict[str, Any]]
+    partial: Any
 
 def parameters() -> List[Tuple[str, str]]: ...
 def presets() -> List[Tuple[str, str]]: ...

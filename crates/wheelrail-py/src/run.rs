@@ -12,7 +12,7 @@ use wheelrail::analysis::lyapunov::LyapunovEstimate;
 use wheelrail::analysis::run_summary::{StateSpectra, lyapunov_after_run, state_spectra};
 use wheelrail::analysis::{MotionClass, Periodicity, PeriodicityOptions};
 use wheelrail::integrate::Stats;
-use wheelrail::run::{RunOutput, RunSpec, SettleOptions, simulate, simulate_partial};
+use wheelrail::run::{RunOutput, RunSpec, SettleOptions, simulate_partial};
 use wheelrail::section::{PlaneDirection, SectionPoint, SectionSpec};
 use wheelrail::{Method, SolverOptions, Tolerances};
 

@@ -22,8 +22,9 @@ fn options(interval: f64, intervals: u64) -> SpectrumOptions {
 
 /// The built-in model with forcing = 0 from near rest never reaches the rail (x1 < b), and
 /// its cubic air spring vanishes to first order at x2 = 0: the motion decays as the damped
-/// linear 2-DOF system x1'' = −2ζ(x1' − x2') − (x1 − x2), μm x2'' = 2ζx1' − 2ζ(1 + μc2)x2'
-/// + x1 − (1 + μk21)x2 (paper Eq 8 without contact and forcing), whose exponents are the
+/// linear 2-DOF system x1'' = −2ζ(x1' − x2') − (x1 − x2),
+/// μm x2'' = 2ζx1' − 2ζ(1 + μc2)x2' + x1 − (1 + μk21)x2 (paper Eq 8 without contact and
+/// forcing), whose exponents are the
 /// real parts of its eigenvalues, each complex pair's twice. With the state-only control the
 /// steps grew with the decaying state and λ3,4 came out −0.0325 instead of −0.0256.
 #[test]

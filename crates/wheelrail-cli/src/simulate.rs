@@ -8,14 +8,15 @@ use std::path::PathBuf;
 use std::time::Instant;
 use wheelrail::analysis::classify::{MotionClass, classify};
 use wheelrail::analysis::frequency::FrequencyContent;
-use wheelrail::analysis::lyapunov_spectrum::LyapunovSpectrum;
-use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
+use wheelrail::analysis::lyapunov_spectrum::{LyapunovSpectrum, SPECTRUM_ERROR_CONTROL};
+use wheelrail::analysis::run_summary::{lyapunov_spectrum_after_run_with, zero_one_of_run};
 use wheelrail::analysis::zero_one::ZeroOne;
 use wheelrail::error::format_number as num;
 use wheelrail::options::OptionsGiven;
 use wheelrail::run::MAX_SAMPLES;
-use wheelrail::run::{RunOutput, simulate};
+use wheelrail::run::{RunOutput, simulate_partial};
 use wheelrail::section::SectionPoint;
+use wheelrail::tangent::TangentErrorControl;
 
 /// The spectra of a run's state coordinates (the library's bundle).
 pub use wheelrail::analysis::state_spectra::StateSpectra as Spectra;
@@ -104,6 +105,11 @@ pub struct SimulateArgs {
     /// the final state, with its Liouville check.
     #[arg(long = "lyapunov-spectrum")]
     pub lyapunov_spectrum: bool,
+    /// What the step control of the spectrum's tangent dynamics watches: `full` (the state
+    /// and the tangent vectors) or `state-only` (cheaper; its exponents can be wrong once the
+    /// motion settles) [default: full].
+    #[arg(long = "spectrum-error-control", value_parser = parse_error_control)]
+    pub spectrum_error_control: Option<TangentErrorControl>,
     /// Also run the 0-1 test for chaos on the stroboscopic x1 of the recorded window (needs
     /// --record >= 100).
     #[arg(long = "zero-one")]
@@ -112,6 +118,17 @@ pub struct SimulateArgs {
 
 /// The default separation of the two orbits of the Lyapunov estimate.
 pub const LYAPUNOV_D0: f64 = 1e-6;
+
+/// Parses `--spectrum-error-control` by the library's names.
+fn parse_error_control(name: &str) -> Result<TangentErrorControl, String> {
+    TangentErrorControl::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
+        format!(
+            "unknown error control `{name}`: one of {}",
+            names.join(", ")
+        )
+    })
+}
 
 impl SimulateArgs {
     /// The separation d0 of the Lyapunov estimate.
@@ -195,6 +212,10 @@ pub fn keep_recorded(
             kept.push(name);
         }
     }
+    if a.spectrum_error_control.is_none() && recorded.spectrum_error_control.is_some() {
+        a.spectrum_error_control = recorded.spectrum_error_control;
+        kept.push("--spectrum-error-control");
+    }
     if a.lyapunov_d0.is_none() && recorded.lyapunov_d0.is_some() {
         a.lyapunov_d0 = recorded.lyapunov_d0;
         kept.push("--lyapunov-d0");
@@ -273,18 +294,31 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let started = Instant::now();
     let activity = crate::progress::activity("wheelrail simulate");
     // Figures draw the phase planes from the resolved trajectory of the last periods.
-    let out = if args.plot {
-        wheelrail::run::simulate_with_trajectory(
-            &resolved.spec,
-            wheelrail::run::TrajectoryRequest {
-                last_periods: PLOTTED_PERIODS,
-                dt: dt / 4.0,
-            },
-        )
-    } else {
-        simulate(&resolved.spec)
-    }
-    .context("integration failed")?;
+    let trajectory = args.plot.then_some(wheelrail::run::TrajectoryRequest {
+        last_periods: PLOTTED_PERIODS,
+        dt: dt / 4.0,
+    });
+    // A failed run writes what it integrated, marked partial, and the command fails.
+    let out = match simulate_partial(&resolved.spec, trajectory) {
+        Ok(out) => out,
+        Err(failure) => {
+            activity.finish_and_clear();
+            let elapsed = started.elapsed().as_secs_f64();
+            let error = anyhow::Error::new(failure.error.clone()).context("integration failed");
+            return match failure.partial {
+                Some(partial) => {
+                    write_partial(args, &resolved, &partial, dt, elapsed, &failure.error)?;
+                    Err(error.context(format!(
+                        "the run stopped at t = {}: the partial time series, sections and \
+                         run.json (\"partial\": true) are in {}",
+                        num(partial.final_time),
+                        args.out.display()
+                    )))
+                }
+                None => Err(error),
+            };
+        }
+    };
     let elapsed = started.elapsed().as_secs_f64();
     let spectra = spectra(&out.samples, dt)?;
     let frequencies = wheelrail::analysis::state_spectra::first_frequency_content(
@@ -307,8 +341,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         class: MotionClass::Unclassified,
         spectrum: if args.lyapunov_spectrum {
             Some(
-                lyapunov_spectrum_after_run(&resolved.spec, &out, resolved.spec.record_periods)
-                    .context("the Lyapunov spectrum failed")?,
+                lyapunov_spectrum_after_run_with(
+                    &resolved.spec,
+                    &out,
+                    resolved.spec.record_periods,
+                    args.spectrum_error_control
+                        .unwrap_or(SPECTRUM_ERROR_CONTROL),
+                )
+                .context("the Lyapunov spectrum failed")?,
             )
         } else {
             None
@@ -594,6 +634,7 @@ fn write_outputs(
             "sum": s.sum(),
             "liouville_sum": s.liouville_sum(),
             "kaplan_yorke_dimension": s.kaplan_yorke_dimension(),
+            "error_control": args.spectrum_error_control.unwrap_or(SPECTRUM_ERROR_CONTROL).name(),
             "method": "tangent dynamics with saltation matrices, Gram-Schmidt QR every forcing period",
         });
     }
@@ -609,9 +650,46 @@ fn write_outputs(
         "lyapunov": args.lyapunov,
         "lyapunov_d0": args.lyapunov_d0,
         "lyapunov_spectrum": args.lyapunov_spectrum,
+        "spectrum_error_control": args.spectrum_error_control.map(|c| c.name()),
         "zero_one": args.zero_one,
     });
     record["files"] = json!(files);
+    write_json(&dir.join("run.json"), &record)
+}
+
+/// The outputs of a run that failed: its impacts, section and time series up to the last
+/// accepted step, and a run.json marked `"partial": true` with the typed error (no
+/// analyses: they need the whole record).
+fn write_partial(
+    args: &SimulateArgs,
+    resolved: &Resolved,
+    out: &RunOutput,
+    dt: f64,
+    elapsed: f64,
+    error: &wheelrail::IntegrationError,
+) -> Result<()> {
+    let dir = &args.out;
+    let p = &resolved.spec.params;
+    write_csv(
+        &dir.join("impacts.csv"),
+        SECTION_HEADER,
+        section_rows(&out.impacts),
+    )?;
+    write_csv(
+        &dir.join("section.csv"),
+        SECTION_HEADER,
+        section_rows(&out.section),
+    )?;
+    write_csv(
+        &dir.join("timeseries.csv"),
+        TIMESERIES_HEADER,
+        timeseries_rows(out, p.omega, p.tau),
+    )?;
+    let mut record = run_record(resolved, out, elapsed);
+    record["sample_dt"] = json!(dt);
+    record["partial"] = json!(true);
+    record["error"] = json!({"message": error.to_string(), "error": error});
+    record["files"] = json!(["impacts.csv", "section.csv", "timeseries.csv", "run.json"]);
     write_json(&dir.join("run.json"), &record)
 }
 

@@ -737,7 +737,12 @@ fn long_runs_print_a_heartbeat_off_a_terminal() {
             "wheelrail simulate: running for",
         ),
         (
-            ["orbit", "--transient", "2000"].map(String::from).to_vec(),
+            // With its own --out: without one it wrote out/orbit into the crate's folder.
+            ["orbit", "--transient", "2000", "--out"]
+                .map(String::from)
+                .into_iter()
+                .chain([out("orbit")])
+                .collect(),
             "wheelrail orbit: running for",
         ),
         (

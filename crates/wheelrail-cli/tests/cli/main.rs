@@ -9,6 +9,7 @@ mod cli_sweep_plot;
 mod docs_links;
 mod guide;
 mod maps;
+mod partial;
 mod reproduce;
 mod rerun;
 mod slow;

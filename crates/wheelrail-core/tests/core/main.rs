@@ -13,6 +13,8 @@ mod events;
 mod frequency;
 mod impact_oscillator;
 mod lyapunov;
+mod lyapunov_spectrum;
+mod partial;
 mod periodicity_reference;
 mod periodicity_synthetic;
 mod tableau;

@@ -17,6 +17,7 @@ pub mod gather;
 pub mod judge;
 pub mod locate;
 pub mod render;
+pub mod view;
 
 pub use claims::{
     BifurcationKind, Claim, ClaimKind, ClaimedState, Direction, Location, PaperSection,

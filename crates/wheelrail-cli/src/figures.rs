@@ -355,15 +355,47 @@ pub fn case_panel(
     py: usize,
     style: Style,
 ) -> Result<Written> {
+    case_figure(stem, title, data, ("", &[]), (px, py), &[], style)
+}
+
+/// A Poincaré map drawn beside a case's figure: our motion at our matching value (a sweep
+/// point's section), captioned with that value.
+pub struct Ours {
+    /// Caption words (after the letter), e.g. `ours: ω = 1.1208`.
+    pub caption: String,
+    /// The legend of its points: the class of the sweep point's band, e.g.
+    /// `quasi-periodic`.
+    pub legend: String,
+    /// Section points [t, phase, x1, v1, x2, v2].
+    pub section: Vec<[f64; 6]>,
+}
+
+/// A case's 2×2 panel ([`case_panel`]) with, below it, one Poincaré map per entry of
+/// `ours`, two to a row. `members` (when not empty) replaces the case's own Poincaré map by
+/// the section points of every case the figure stands for, captioned `members.0`.
+pub fn case_figure(
+    stem: &Path,
+    title: &str,
+    data: &CaseData<'_>,
+    members: (&str, &[Series]),
+    (px, py): (usize, usize),
+    ours: &[Ours],
+    style: Style,
+) -> Result<Written> {
     let names = crate::sweep::COLUMNS;
     let col = |rows: &[[f64; 6]], c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
-    let poincare = [Series::new(
+    let own = [Series::new(
         "",
         col(data.section, px),
         col(data.section, py),
     )];
+    let (poincare, words): (&[Series], &str) = if members.1.is_empty() {
+        (&own, "Poincaré map")
+    } else {
+        (members.1, members.0)
+    };
     let ax_p = Axes::new(
-        style.caption("(a)", "Poincaré map"),
+        style.caption("(a)", words),
         symbol(names[px]),
         symbol(names[py]),
     );
@@ -385,10 +417,32 @@ pub fn case_panel(
     let ax_t = Axes::new(style.caption("(c)", "time history"), "t", "x₁");
     let phase = motion(data, 0, 1);
     let ax_ph = Axes::new(style.caption("(d)", "phase plane"), "x₁", "ẋ₁");
+    let letters = ["(e)", "(f)", "(g)", "(h)", "(i)", "(j)"];
+    let ours_series: Vec<[Series; 1]> = ours
+        .iter()
+        .map(|o| {
+            [Series::new(
+                o.legend.as_str(),
+                col(&o.section, px),
+                col(&o.section, py),
+            )]
+        })
+        .collect();
+    let ours_axes: Vec<Axes> = ours
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            Axes::new(
+                style.caption(letters[i.min(letters.len() - 1)], &o.caption),
+                symbol(names[px]),
+                symbol(names[py]),
+            )
+        })
+        .collect();
     let mut panels = Vec::new();
-    if !data.section.is_empty() {
+    if poincare.iter().any(|s| !s.x.is_empty()) {
         panels.push(Panel::Poincare {
-            series: &poincare,
+            series: poincare,
             axes: &ax_p,
         });
     }
@@ -415,12 +469,18 @@ pub fn case_panel(
         series: present(&phase),
         axes: &ax_ph,
     });
+    for (series, axes) in ours_series.iter().zip(&ours_axes) {
+        if !series[0].x.is_empty() {
+            panels.push(Panel::Poincare { series, axes });
+        }
+    }
+    let rows = panels.len().div_ceil(2).max(2);
     wheelrail_plot::panel_grid(
         stem,
         &style.title(title),
         &panels,
-        (2, 2),
-        FigureSize::new(1000, 1000),
+        (rows, 2),
+        FigureSize::new(1000, 500 * rows as u32),
     )
     .map_err(|e| anyhow!("{e}"))
 }
@@ -444,7 +504,7 @@ pub fn column_of_three(
     phase: bool,
     style: Style,
 ) -> Result<Option<Written>> {
-    let letters = ["(a)", "(b)", "(c)", "(d)"];
+    let letters = ["(a)", "(b)", "(c)", "(d)", "(e)", "(f)"];
     let series: Vec<[Series; 2]> = charts
         .iter()
         .map(|c| {
@@ -466,7 +526,7 @@ pub fn column_of_three(
     let axes: Vec<Axes> = charts
         .iter()
         .enumerate()
-        .map(|(i, c)| Axes::new(style.caption(letters[i.min(3)], &c.caption), "x₂", "ẋ₂"))
+        .map(|(i, c)| Axes::new(style.caption(letters[i.min(5)], &c.caption), "x₂", "ẋ₂"))
         .collect();
     let panels: Vec<Panel<'_>> = series
         .iter()

@@ -1,6 +1,7 @@
 //! `wheelrail`: the command-line front end of the wheel-rail vibro-impact toolkit.
 
 mod basins;
+mod compare;
 mod config;
 mod continuation;
 mod explore;

@@ -3,9 +3,10 @@
 //! run. This module only parses the options, journals the sweeps (so `--resume` works),
 //! and draws.
 
+use crate::compare::symbol_value;
 use crate::config::{ModelArgs, RunArgs, resolve_with};
 use crate::figures::{
-    CaseData, Column, Style, UpDownDiagram, branch_q, case_panel, column_of_three, plot_branches,
+    CaseData, Column, Style, UpDownDiagram, branch_q, column_of_three, plot_branches,
     up_down_bifurcation, write_hysteresis, zoom_window,
 };
 use crate::output::{prepare_dir, write_csv, write_json};
@@ -244,17 +245,21 @@ fn state_of(run: &CaseRun) -> String {
     }
 }
 
-fn symbol_value(param: Param, value: f64) -> String {
-    let s = if param == Param::Omega {
-        "ω"
-    } else {
-        "μₖ₂₂"
-    };
-    format!("{s} = {value}")
-}
 
-/// Draws a case's 2×2 panel and, if asked, its zoomed Poincaré map.
-fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<String>> {
+/// Draws the 2×2 panel of a case, or of a group of cases that show one motion (their
+/// Poincaré maps overlaid, the first case's other panels, the file named after every
+/// case: `fig11+fig13`), with our motion at our matching values below it where the claims
+/// are not reproduced; and, if asked, each case's zoomed Poincaré map.
+fn draw_case(
+    dir: &Path,
+    outcome: &StudyOutcome,
+    group: &[&CaseRun],
+    zoom: bool,
+    style: Style,
+) -> Result<Vec<String>> {
+    let Some(run) = group.first() else {
+        return Ok(Vec::new());
+    };
     let section = section_rows(run);
     let p = &run.spec.params;
     let (px, py) = if run.param == Param::Omega {
@@ -280,17 +285,49 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
         "Probe".to_string()
     } else if run.name == "coexistence-confirmed" {
         "Second motion".to_string()
+    } else if group.len() > 1 {
+        let figs: Vec<String> = group
+            .iter()
+            .map(|r| r.name.trim_start_matches("fig").to_string())
+            .collect();
+        format!("Figs {}", figs.join(", "))
     } else {
         run.name.replace("fig", "Fig ")
     };
-    let title = format!(
-        "{name}: {}, ours {}",
-        symbol_value(run.param, run.value),
-        state_of(run)
+    let names: Vec<&str> = group.iter().map(|r| r.name.as_str()).collect();
+    let ours = crate::compare::ours_of(outcome, &names);
+    let state = state_of(run);
+    let title = crate::compare::title(
+        &name,
+        group.len() > 1,
+        &crate::compare::paper_values(outcome, group),
+        &state,
+        &ours,
     );
+    // A group's Poincaré map holds the section points of every case (one fixed point each
+    // for a 1/1 group) and names the figures: `Figs 11–14, 1/1 each`.
+    let members: Vec<Series> = if group.len() > 1 {
+        let rows: Vec<[f64; 6]> = group.iter().flat_map(|r| section_rows(r)).collect();
+        vec![Series::new(
+            "",
+            rows.iter().map(|q| q[px]).collect(),
+            rows.iter().map(|q| q[py]).collect(),
+        )]
+    } else {
+        Vec::new()
+    };
+    let figs = match (group.first(), group.last()) {
+        (Some(a), Some(b)) => format!(
+            "Figs {}–{}: {state}",
+            a.name.trim_start_matches("fig"),
+            b.name.trim_start_matches("fig")
+        ),
+        _ => String::new(),
+    };
+    let ours_panels: Vec<crate::figures::Ours> = ours.into_iter().map(|(_, o)| o).collect();
     let mut files = Vec::new();
-    let w = case_panel(
-        &dir.join(&run.name),
+    let w = crate::figures::case_figure(
+        &dir.join(names.join("+")),
         &title,
         &CaseData {
             section: &section,
@@ -303,12 +340,18 @@ fn draw_case(dir: &Path, run: &CaseRun, zoom: bool, style: Style) -> Result<Vec<
             omega_max,
             log_spectrum: true,
         },
-        px,
-        py,
+        (&figs, &members),
+        (px, py),
+        &ours_panels,
         style,
     )?;
     files.push(file_name(&w.png));
-    if zoom && !section.is_empty() {
+    for run in group.iter().filter(|_| zoom) {
+        let section = section_rows(run);
+        if section.is_empty() {
+            continue;
+        }
+        let name = run.name.replace("fig", "Fig ");
         let col = |k: usize| section.iter().map(|s| s[k]).collect::<Vec<f64>>();
         let names = crate::sweep::COLUMNS;
         let w = wheelrail_plot::poincare(
@@ -422,13 +465,23 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
     for run in &outcome.cases {
         write_case_data(out, run)?;
     }
-    for run in outcome.cases.iter().filter(|c| {
-        c.name.starts_with("fig1")
-            || c.name.starts_with("probe-")
-            || c.name == "coexistence-confirmed"
-    }) {
-        let zoom = matches!(run.name.as_str(), "fig15" | "fig16");
-        files.extend(draw_case(out, run, zoom, style)?);
+    let figure_cases: Vec<&CaseRun> = outcome
+        .cases
+        .iter()
+        .filter(|c| c.name.starts_with("fig1"))
+        .collect();
+    for group in crate::compare::groups(outcome, &figure_cases) {
+        let zoom = group
+            .iter()
+            .any(|r| matches!(r.name.as_str(), "fig15" | "fig16"));
+        files.extend(draw_case(out, outcome, &group, zoom, style)?);
+    }
+    for run in outcome
+        .cases
+        .iter()
+        .filter(|c| c.name.starts_with("probe-") || c.name == "coexistence-confirmed")
+    {
+        files.extend(draw_case(out, outcome, &[run], false, style)?);
     }
     for (stem, title, names, phase) in [
         (
@@ -458,7 +511,7 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
     ] {
         let runs: Vec<&CaseRun> = names.iter().filter_map(|n| outcome.case(n)).collect();
         let sections: Vec<Vec<[f64; 6]>> = runs.iter().map(|r| section_rows(r)).collect();
-        let charts: Vec<Column<'_>> = runs
+        let mut charts: Vec<Column<'_>> = runs
             .iter()
             .zip(&sections)
             .map(|(r, s)| Column {
@@ -467,6 +520,18 @@ fn draw(out: &Path, outcome: &StudyOutcome, style: Style) -> Result<Drawn> {
                 trajectory: &r.output.trajectory,
             })
             .collect();
+        // Below the maps at the paper's values, our maps at our matching values (a sweep
+        // point's section: no trajectory, so the phase planes have none).
+        let ours = if phase {
+            Vec::new()
+        } else {
+            crate::compare::ours_of(outcome, &names)
+        };
+        charts.extend(ours.iter().map(|(_, o)| Column {
+            caption: format!("{}, {}", o.caption, o.legend),
+            section: &o.section,
+            trajectory: &[],
+        }));
         let section = if names[0].starts_with("fig21") {
             "5.2"
         } else {

@@ -238,6 +238,7 @@ pub fn heat_map(
         png,
         svg,
         non_finite: 0,
+        tick_labels: Vec::new(),
     })
 }
 

@@ -324,6 +324,63 @@ pub struct Written {
     /// Number of input points skipped because a coordinate was NaN or infinite
     /// (peaks included; in a panel, summed over its charts).
     pub non_finite: usize,
+    /// The box of every tick label drawn, in PNG pixels, from the layout (see
+    /// [`overlapping_labels`]); empty for heat maps.
+    pub tick_labels: Vec<LabelBox>,
+}
+
+/// Which scale a tick label belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TickAxis {
+    /// The horizontal axis along the bottom.
+    X,
+    /// The vertical axis along the left.
+    Y,
+    /// The second horizontal scale along the top ([`SecondaryAxis`]).
+    Secondary,
+}
+
+/// The box a tick label takes in the PNG, in pixels (`x0 < x1`, `y0 < y1`, y down), as the
+/// layout placed it: the text size is plotters' estimate for the embedded font.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LabelBox {
+    /// Index of the chart in the figure (row by row).
+    pub chart: usize,
+    /// The scale.
+    pub axis: TickAxis,
+    /// The label's text.
+    pub text: String,
+    /// Left edge.
+    pub x0: i32,
+    /// Top edge.
+    pub y0: i32,
+    /// Right edge.
+    pub x1: i32,
+    /// Bottom edge.
+    pub y1: i32,
+}
+
+/// The pairs `(i, j)`, `i < j`, of tick labels of one axis of one chart whose boxes
+/// overlap (touching edges do not count): a figure is legible when this is empty. Labels of
+/// different axes are not compared: their offsets from the axes are plotters' own, and the
+/// boxes place them at a common gap.
+///
+/// ```
+/// use wheelrail_plot::{overlapping_labels, LabelBox, TickAxis};
+/// let b = |x0, x1| LabelBox { chart: 0, axis: TickAxis::X, text: "1.5".into(), x0, y0: 0, x1, y1: 10 };
+/// assert_eq!(overlapping_labels(&[b(0, 10), b(10, 20), b(15, 25)]), vec![(1, 2)]);
+/// ```
+pub fn overlapping_labels(labels: &[LabelBox]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for (i, a) in labels.iter().enumerate() {
+        for (j, b) in labels.iter().enumerate().skip(i + 1) {
+            let apart = a.x1 <= b.x0 || b.x1 <= a.x0 || a.y1 <= b.y0 || b.y1 <= a.y0;
+            if a.chart == b.chart && a.axis == b.axis && !apart {
+                out.push((i, j));
+            }
+        }
+    }
+    out
 }
 
 /// One chart of a [`panel`] figure; the data are borrowed.

@@ -13,7 +13,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::prepare::{Chart, Corner, Kind};
-use crate::{FONT_FAMILY, FigureSize, MIN_TEXT_PT, PALETTE, PlotError, Written, pixels_per_point};
+use crate::{
+    FONT_FAMILY, FigureSize, LabelBox, MIN_TEXT_PT, PALETTE, PlotError, TickAxis, Written,
+    pixels_per_point,
+};
 
 static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static FONT_ONCE: Once = Once::new();
@@ -83,7 +86,8 @@ pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Wr
     let png_tmp = with_suffix(stem, &format!("{tag}.png"));
     let svg_tmp = with_suffix(stem, &format!("{tag}.svg"));
 
-    let result = render_png(&png_tmp, size, layout)
+    let mut tick_labels = Vec::new();
+    let result = render_png(&png_tmp, size, layout, &mut tick_labels)
         .and_then(|()| render_svg(&svg_tmp, size, layout))
         .and_then(|()| rename(&png_tmp, &png))
         .and_then(|()| rename(&svg_tmp, &svg));
@@ -96,6 +100,7 @@ pub(crate) fn write(stem: &Path, size: FigureSize, layout: &Layout) -> Result<Wr
         png,
         svg,
         non_finite: layout.charts().iter().map(|c| c.non_finite).sum(),
+        tick_labels,
     })
 }
 
@@ -123,7 +128,12 @@ fn draw_error<E: std::error::Error + Send + Sync>(
     }
 }
 
-fn render_png(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), PlotError> {
+fn render_png(
+    path: &Path,
+    size: FigureSize,
+    layout: &Layout,
+    labels: &mut Vec<LabelBox>,
+) -> Result<(), PlotError> {
     // Creating the file first reports a missing directory or lacking
     // permission as a plain I/O error rather than an opaque encoder error.
     std::fs::File::create(path).map_err(|source| PlotError::Io {
@@ -131,18 +141,31 @@ fn render_png(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), Plot
         source,
     })?;
     let root = BitMapBackend::new(path, (size.width, size.height)).into_drawing_area();
-    draw_layout(&root, layout, true).map_err(|e| draw_error(path, e))?;
+    draw_layout(&root, layout, true, Some(labels)).map_err(|e| draw_error(path, e))?;
     root.present().map_err(|e| draw_error(path, e))
 }
+
+/// The SVG is drawn this many times the figure's size and shown at the figure's size (its
+/// `width` and `height`, the `viewBox` keeping the drawn size), so that its coordinates,
+/// whole numbers in plotters' backends, resolve a quarter pixel: curves such as phase
+/// planes are not faceted to the pixel grid. Every size in the layout follows the width
+/// ([`pixels_per_point`]), so the figure is the same.
+pub(crate) const SVG_SUBPIXELS: u32 = 4;
 
 fn render_svg(path: &Path, size: FigureSize, layout: &Layout) -> Result<(), PlotError> {
     // Drawing into memory keeps file I/O (and its errors) in our hands.
     let mut doc = String::new();
+    let drawn = (size.width * SVG_SUBPIXELS, size.height * SVG_SUBPIXELS);
     {
-        let root = SVGBackend::with_string(&mut doc, (size.width, size.height)).into_drawing_area();
-        draw_layout(&root, layout, false).map_err(|e| draw_error(path, e))?;
+        let root = SVGBackend::with_string(&mut doc, drawn).into_drawing_area();
+        draw_layout(&root, layout, false, None).map_err(|e| draw_error(path, e))?;
         root.present().map_err(|e| draw_error(path, e))?;
     }
+    let doc = doc.replacen(
+        &format!("width=\"{}\" height=\"{}\"", drawn.0, drawn.1),
+        &format!("width=\"{}\" height=\"{}\"", size.width, size.height),
+        1,
+    );
     std::fs::write(path, doc).map_err(|source| PlotError::Io {
         path: path.to_path_buf(),
         source,
@@ -178,19 +201,26 @@ pub(crate) mod pt {
 }
 
 /// `raster` selects our own line rasteriser (bitmaps) over backend paths (SVG).
+/// `labels`, when given, receives the box of every tick label drawn.
 fn draw_layout<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     layout: &Layout,
     raster: bool,
+    mut labels: Option<&mut Vec<LabelBox>>,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     // Points to pixels for the whole figure printed at the print width.
     let k = pixels_per_point(root.dim_in_pixel().0);
     match layout {
-        Layout::Single(chart) => draw_chart(root, chart, raster, k),
+        Layout::Single(chart) => draw_chart(root, chart, raster, k, (0, labels)),
         Layout::Row(charts) => {
-            for (area, chart) in root.split_evenly((1, charts.len())).iter().zip(charts) {
-                draw_chart(area, chart, raster, k)?;
+            for (i, (area, chart)) in root
+                .split_evenly((1, charts.len()))
+                .iter()
+                .zip(charts)
+                .enumerate()
+            {
+                draw_chart(area, chart, raster, k, (i, labels.as_deref_mut()))?;
             }
             Ok(())
         }
@@ -208,8 +238,13 @@ fn draw_layout<DB: DrawingBackend>(
                 root.margin(top, 0, 0, 0)
                     .titled(title, font(pt::TITLE * k))?
             };
-            for (cell, chart) in area.split_evenly((*rows, *cols)).iter().zip(charts) {
-                draw_chart(cell, chart, raster, k)?;
+            for (i, (cell, chart)) in area
+                .split_evenly((*rows, *cols))
+                .iter()
+                .zip(charts)
+                .enumerate()
+            {
+                draw_chart(cell, chart, raster, k, (i, labels.as_deref_mut()))?;
             }
             Ok(())
         }
@@ -279,12 +314,13 @@ fn log_ticks((lo, hi): (f64, f64), max: usize) -> Vec<f64> {
 }
 
 /// Smallest number of decimals (at most `max`) that writes `v` exactly
-/// enough (relative 10⁻⁶).
+/// enough (relative 10⁻⁶). A non-zero `v` needs at least its first significant digit (a
+/// step of 2e-7 is not "0": the ticks of a narrow range would all read the same).
 fn decimals_for(v: f64, max: usize) -> usize {
     (0..=max)
         .find(|&d| {
             let s = v * 10f64.powi(d as i32);
-            (s - s.round()).abs() <= 1e-6 * s.abs().max(1.0)
+            (v == 0.0 || s.abs() >= 0.5) && (s - s.round()).abs() <= 1e-6 * s.abs().max(1.0)
         })
         .unwrap_or(max)
 }
@@ -369,11 +405,13 @@ fn legend_position(corner: Corner) -> SeriesLabelPosition {
     }
 }
 
+/// Draws chart `index` of a figure; `labels`, when given, receives its tick label boxes.
 fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &Chart,
     raster: bool,
     k: f64,
+    (index, labels): (usize, Option<&mut Vec<LabelBox>>),
 ) -> DrawResult<DB> {
     let (w, h) = area.dim_in_pixel();
     let px = |v: f64| (v * k).round().max(1.0) as u32;
@@ -419,17 +457,25 @@ fn draw_chart<DB: DrawingBackend>(
             _ => c.x_range.1 - c.x_range.0,
         };
         let spacing = plot_width * step / (c.x_range.1 - c.x_range.0);
-        let fits = f64::from(widest) + 5.0 * k <= spacing;
+        let needed = f64::from(widest) + 5.0 * k;
         if ticks.len() >= 2 {
-            if fits && fitting.is_none() {
+            if needed <= spacing && fitting.is_none() {
                 fitting = Some((ticks.clone(), format));
             }
-            coarsest_two = Some((ticks, format));
+            coarsest_two = Some((ticks, format, needed / spacing));
         } else if fitting.is_none() && coarsest_two.is_none() && max == 1 {
             fitting = Some((ticks, format));
         }
     }
-    let (x_ticks, xf) = fitting.or(coarsest_two).unwrap_or_else(|| {
+    // Where no set of two or more fits (long labels on a narrow range, such as 1.582 …
+    // 1.588 in half a column), every m-th tick of the coarsest set, m the least that fits:
+    // labels never overlap.
+    let thinned = coarsest_two.map(|(ticks, format, ratio)| {
+        let m = ratio.ceil().max(1.0) as usize;
+        let kept = ticks.into_iter().step_by(m).collect::<Vec<f64>>();
+        (kept, format)
+    });
+    let (x_ticks, xf) = fitting.or(thinned).unwrap_or_else(|| {
         let t = nice_ticks(c.x_range, nx);
         let f = TickFormat::new(&t, c.x_range);
         (t, f)
@@ -474,6 +520,7 @@ fn draw_chart<DB: DrawingBackend>(
         .margin_right(px(8.0))
         .x_label_area_size((tick_size + desc_size + 5.0 * k).round() as u32)
         .y_label_area_size(y_tick_width + (desc_size + 5.0 * k).round() as u32);
+    let (x_tick_values, y_tick_values) = (x_ticks.clone(), y_ticks.clone());
     let mut chart = builder.build_cartesian_2d(
         TickedAxis::new(c.x_range, x_ticks, xf),
         TickedAxis::new(c.y_range, y_ticks, yf),
@@ -487,6 +534,49 @@ fn draw_chart<DB: DrawingBackend>(
         .bold_line_style(GRID_COLOR)
         .axis_style(BLACK)
         .draw()?;
+
+    if let Some(labels) = labels {
+        // The tick labels as plotters places them: centred under their tick below the
+        // plot, right-aligned left of it, and the secondary scale's centred above the top
+        // edge; the gap to the axis is the same for all labels of an axis, so it does not
+        // change which labels overlap.
+        let style = TextStyle::from(tick_font.clone());
+        let (left, bottom) = chart.backend_coord(&(c.x_range.0, c.y_range.0));
+        let (_, top) = chart.backend_coord(&(c.x_range.0, c.y_range.1));
+        let gap = px(1.5) as i32;
+        let mut push = |axis, text: String, (x, y): (i32, i32)| -> DrawResult<DB> {
+            let (w, h) = area.estimate_text_size(&text, &style)?;
+            let (w, h) = (w as i32, h as i32);
+            let (x0, y0) = match axis {
+                TickAxis::X => (x - w / 2, bottom + gap),
+                TickAxis::Y => (left - gap - w, y - h / 2),
+                TickAxis::Secondary => (x - w / 2, top - gap - h),
+            };
+            labels.push(LabelBox {
+                chart: index,
+                axis,
+                text,
+                x0,
+                y0,
+                x1: x0 + w,
+                y1: y0 + h,
+            });
+            Ok(())
+        };
+        for v in &x_tick_values {
+            push(TickAxis::X, xf.format(*v), chart.backend_coord(&(*v, c.y_range.0)))?;
+        }
+        for v in &y_tick_values {
+            push(TickAxis::Y, yf.format(*v), chart.backend_coord(&(c.x_range.0, *v)))?;
+        }
+        for (x, text) in secondary.iter().flat_map(|s| &s.0) {
+            push(
+                TickAxis::Secondary,
+                text.clone(),
+                chart.backend_coord(&(*x, c.y_range.1)),
+            )?;
+        }
+    }
 
     match c.kind {
         Kind::Scatter => draw_scatter(&mut chart, c, k)?,

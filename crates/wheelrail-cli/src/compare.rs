@@ -26,7 +26,11 @@ pub fn symbol_value(param: Param, value: f64) -> String {
 
 /// The symbol of the study's varied parameters: ω, or μₖ₂₂ for the others.
 pub fn symbol(param: Param) -> &'static str {
-    if param == Param::Omega { "ω" } else { "μₖ₂₂" }
+    if param == Param::Omega {
+        "ω"
+    } else {
+        "μₖ₂₂"
+    }
 }
 
 /// `value` with at most 6 decimals, trailing zeros and point dropped.
@@ -52,11 +56,7 @@ pub fn ours_of(outcome: &StudyOutcome, cases: &[&str]) -> Vec<(Matching, Ours)> 
         let Some(c) = claim_of(outcome, case) else {
             continue;
         };
-        let Some(m) = matching(
-            &c.claim,
-            &c.judgement.verdict,
-            c.evidence.sweep.as_ref(),
-        ) else {
+        let Some(m) = matching(&c.claim, &c.judgement.verdict, c.evidence.sweep.as_ref()) else {
             continue;
         };
         if out

@@ -245,7 +245,6 @@ fn state_of(run: &CaseRun) -> String {
     }
 }
 
-
 /// Draws the 2×2 panel of a case, or of a group of cases that show one motion (their
 /// Poincaré maps overlaid, the first case's other panels, the file named after every
 /// case: `fig11+fig13`), with our motion at our matching values below it where the claims

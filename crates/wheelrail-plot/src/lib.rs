@@ -34,6 +34,11 @@
 //! and renamed into place only when both are complete; on error the temporary
 //! files are removed. Missing parent directories are not created.
 //!
+//! The SVG is drawn at four times the figure's size and shown at the figure's size (its
+//! `viewBox` keeps the drawn size), so that its coordinates resolve a quarter pixel and
+//! curves are not faceted. [`Written::tick_labels`] holds the box of every tick label the
+//! layout placed; [`overlapping_labels`] finds those that overlap.
+//!
 //! # Fonts
 //!
 //! The DejaVu Sans font is embedded (see `assets/DejaVuSans-LICENSE.txt`) and

@@ -564,10 +564,18 @@ fn draw_chart<DB: DrawingBackend>(
             Ok(())
         };
         for v in &x_tick_values {
-            push(TickAxis::X, xf.format(*v), chart.backend_coord(&(*v, c.y_range.0)))?;
+            push(
+                TickAxis::X,
+                xf.format(*v),
+                chart.backend_coord(&(*v, c.y_range.0)),
+            )?;
         }
         for v in &y_tick_values {
-            push(TickAxis::Y, yf.format(*v), chart.backend_coord(&(c.x_range.0, *v)))?;
+            push(
+                TickAxis::Y,
+                yf.format(*v),
+                chart.backend_coord(&(c.x_range.0, *v)),
+            )?;
         }
         for (x, text) in secondary.iter().flat_map(|s| &s.0) {
             push(

@@ -48,7 +48,10 @@ fn assert_legible(what: &str, w: &Written) {
     let pairs = overlapping_labels(&w.tick_labels);
     if let Some(&(i, j)) = pairs.first() {
         let (a, b) = (&w.tick_labels[i], &w.tick_labels[j]);
-        panic!("{what}: tick labels overlap: {a:?} and {b:?} ({} pairs)", pairs.len());
+        panic!(
+            "{what}: tick labels overlap: {a:?} and {b:?} ({} pairs)",
+            pairs.len()
+        );
     }
     for (i, a) in w.tick_labels.iter().enumerate() {
         for b in &w.tick_labels[i + 1..] {
@@ -76,11 +79,18 @@ fn x_labels(w: &Written, chart: usize) -> Vec<&LabelBox> {
 fn bifurcation_diagram_with_a_speed_scale() {
     let dir = TestDir::new("bif");
     let omega: Vec<f64> = (0..=700).map(|i| 1.08 + 1e-4 * i as f64).collect();
-    let v: Vec<f64> = omega.iter().map(|w| 1.1 + (w * 40.0).sin() * 0.05).collect();
+    let v: Vec<f64> = omega
+        .iter()
+        .map(|w| 1.1 + (w * 40.0).sin() * 0.05)
+        .collect();
     let s = [Series::new("", omega.clone(), v.clone())];
     let branch = [Branch {
         label: "1/1 orbit by continuation".into(),
-        points: omega.iter().zip(&v).map(|(w, y)| (*w, *y, *w > 1.12)).collect(),
+        points: omega
+            .iter()
+            .zip(&v)
+            .map(|(w, y)| (*w, *y, *w > 1.12))
+            .collect(),
         marks: vec![(1.1223, 1.15, "NS".into()), (1.1224, 1.151, "NS".into())],
     }];
     let axes = |t: &str| {
@@ -129,7 +139,11 @@ fn bifurcation_diagram_with_a_speed_scale() {
 #[test]
 fn case_figure_with_our_panel() {
     let dir = TestDir::new("case");
-    let fixed = [Series::new("", vec![1.58682, 1.58701], vec![1.1704, 1.1744])];
+    let fixed = [Series::new(
+        "",
+        vec![1.58682, 1.58701],
+        vec![1.1704, 1.1744],
+    )];
     let omega: Vec<f64> = (0..2000).map(|i| i as f64 * 0.004).collect();
     let amp: Vec<f64> = omega
         .iter()

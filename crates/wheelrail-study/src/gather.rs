@@ -142,6 +142,11 @@ pub struct StudySettings {
     pub lyapunov: u64,
     /// Periods at the end of a case drawn in its time history and phase plane.
     pub plot_periods: u64,
+    /// Section points drawn for an aperiodic figure case: its run is continued from its
+    /// final state, for the figure only, until its section holds this many (the evidence
+    /// is measured on the record before). 0 for none.
+    #[serde(default)]
+    pub figure_section_points: usize,
 }
 
 impl StudySettings {
@@ -162,6 +167,7 @@ impl StudySettings {
             probe_transient: 100,
             lyapunov: 300,
             plot_periods: 30,
+            figure_section_points: 10_000,
         }
     }
 
@@ -182,6 +188,7 @@ impl StudySettings {
             probe_transient: 50,
             lyapunov: 80,
             plot_periods: 30,
+            figure_section_points: 2_000,
         }
     }
 
@@ -538,7 +545,8 @@ fn section_states(points: &[SectionPoint<4>]) -> Vec<[f64; 4]> {
     points.iter().map(|p| p.state).collect()
 }
 
-fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
+fn run_task(task: &Task, s: &StudySettings) -> (CaseEvidence, Option<CaseRun>) {
+    let plot_periods = s.plot_periods;
     let evidence = |outcome| CaseEvidence {
         name: task.name.clone(),
         param: task.param,
@@ -601,6 +609,10 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
             .unwrap_or_default(),
     };
     let ev = evidence(Ok(measure));
+    let mut out = out;
+    if task.keep && aperiodic && !task.name.starts_with("probe-") {
+        extend_section(&task.spec, &mut out, s.figure_section_points);
+    }
     let run = task.keep.then(|| CaseRun {
         name: task.name.clone(),
         description: task.description.clone(),
@@ -612,6 +624,34 @@ fn run_task(task: &Task, plot_periods: u64) -> (CaseEvidence, Option<CaseRun>) {
         evidence: ev.clone(),
     });
     (ev, run)
+}
+
+/// Continues a run from its final state until its section holds `points` points (at most
+/// 50 000 periods more), for a figure of aperiodic motion: a record long enough for the
+/// measures holds a few hundred section points, too few to show an attractor's structure.
+/// The continuation's points are appended to `out.section`; a failed continuation leaves
+/// the section as it was (the figure then shows what the record has).
+fn extend_section(spec: &RunSpec, out: &mut RunOutput, points: usize) {
+    let missing = points.saturating_sub(out.section.len());
+    if missing == 0 || out.final_time <= 0.0 {
+        return;
+    }
+    // Section points per forcing period over the record, at least one in a hundred.
+    let rate = (out.section.len() as f64 / spec.record_periods.max(1) as f64).max(0.01);
+    let mut more = *spec;
+    more.initial = out.final_state;
+    more.transient_periods = 0;
+    more.record_periods = ((missing as f64 / rate).ceil() as u64).clamp(1, 50_000);
+    more.sample_dt = None;
+    if let Ok(next) = simulate(&more) {
+        // The continuation starts at t = 0 on the forcing phase where the run ended (it
+        // ended on a whole period), so its times are shifted to follow the record.
+        let shift = out.final_time;
+        out.section.extend(next.section.into_iter().map(|mut q| {
+            q.t += shift;
+            q
+        }));
+    }
 }
 
 /// A value with at most 5 decimals, for run names.
@@ -829,7 +869,7 @@ fn scan(
     let results: Vec<CaseEvidence> = tasks
         .par_iter()
         .map(|(_, t)| {
-            let r = run_task(t, s.plot_periods).0;
+            let r = run_task(t, s).0;
             hooks.progress(1);
             r
         })
@@ -1137,7 +1177,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     let results: Vec<(CaseEvidence, Option<CaseRun>)> = tasks
         .par_iter()
         .map(|t| {
-            let r = run_task(t, s.plot_periods);
+            let r = run_task(t, s);
             hooks.progress(1);
             r
         })
@@ -1176,7 +1216,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             lyapunov_periods: 0,
             keep: true,
         };
-        let r = run_task(&task, s.plot_periods);
+        let r = run_task(&task, s);
         hooks.progress(1);
         Some(r)
     });

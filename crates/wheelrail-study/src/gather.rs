@@ -641,7 +641,9 @@ fn extend_section(spec: &RunSpec, out: &mut RunOutput, points: usize) {
     let mut more = *spec;
     more.initial = out.final_state;
     more.transient_periods = 0;
-    more.record_periods = ((missing as f64 / rate).ceil() as u64).clamp(1, 50_000);
+    // A tenth more periods than the record's rate asks, since an aperiodic motion's rate
+    // varies.
+    more.record_periods = ((1.1 * missing as f64 / rate).ceil() as u64).clamp(1, 50_000);
     more.sample_dt = None;
     if let Ok(next) = simulate(&more) {
         // The continuation starts at t = 0 on the forcing phase where the run ended (it

@@ -44,6 +44,71 @@ fn claim_rows(report: &str) -> HashMap<String, String> {
         .collect()
 }
 
+/// The figure file that draws case `stem`: `stem.ext`, or the one group file whose name
+/// (cases joined by `+`) holds it. Panics when there is none or more than one.
+fn figure_file(dir: &Path, stem: &str, ext: &str) -> PathBuf {
+    let found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .filter(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().to_string();
+            name.split('+').any(|part| part == stem)
+        })
+        .collect();
+    assert_eq!(found.len(), 1, "{stem}.{ext}: {found:?}");
+    found[0].clone()
+}
+
+/// `ω = 1.122` or `μₖ₂₂ = 875`, as the figures write our matching value.
+fn value_text(param: wheelrail::Param, v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    let symbol = if param == wheelrail::Param::Omega {
+        "ω"
+    } else {
+        "μₖ₂₂"
+    };
+    format!("{symbol} = {s}")
+}
+
+/// Item 6 of issue 15: every figure of a claim that is not reproduced shows our motion at
+/// the matching value the library finds in the written evidence (`view::matching`), and a
+/// reproduced one shows none; cases showing one periodic motion share one file; an
+/// aperiodic figure case's section holds the figure's points.
+fn check_figures_show_the_verdicts(dir: &Path, report: &StudyReport) {
+    use wheelrail_study::gather::case_name;
+    use wheelrail_study::view::matching;
+    for c in &report.claims {
+        let case = case_name(&c.claim);
+        let stem = match case.as_str() {
+            s if s.starts_with("fig1") => s.to_string(),
+            s if s.starts_with("fig21") => "fig21_poincare".to_string(),
+            s if s.starts_with("fig24") => "fig24_poincare".to_string(),
+            _ => continue,
+        };
+        let svg = read(&figure_file(dir, &stem, "svg"));
+        let m = matching(&c.claim, &c.judgement.verdict, c.evidence.sweep.as_ref());
+        match m {
+            Some(m) => {
+                let text = format!("ours: {}", value_text(c.claim.param, m.value));
+                assert!(svg.contains(&text), "{}: {stem}.svg lacks {text:?}", c.claim.id);
+            }
+            None if stem.starts_with("fig1") && c.judgement.verdict == Verdict::Reproduced => {
+                assert!(!svg.contains("ours:"), "{}: {stem}.svg", c.claim.id);
+            }
+            None => {}
+        }
+    }
+    let points = wheelrail_study::StudySettings::quick().figure_section_points;
+    for case in report.cases.iter().filter(|c| c.name.starts_with("fig")) {
+        if case.class().is_ok_and(|k| !k.is_periodic()) {
+            let rows = read(&dir.join(&case.name).join("section.csv")).lines().count() - 1;
+            assert!(rows >= points, "{}: {rows} section points", case.name);
+        }
+    }
+}
+
 #[test]
 fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
     let dir = temp_dir("quick");
@@ -69,7 +134,7 @@ fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
     ]);
     for s in &stems {
         for ext in ["png", "svg"] {
-            let f = dir.join(format!("{s}.{ext}"));
+            let f = figure_file(&dir, s, ext);
             assert!(
                 std::fs::metadata(&f).is_ok_and(|m| m.len() > 1000),
                 "{}",
@@ -99,6 +164,7 @@ fn reproduce_quick_verdicts_follow_from_the_evidence_it_wrote() {
 
     // The written evidence, judged again, gives the written verdicts.
     let report: StudyReport = serde_json::from_str(&read(&dir.join("evidence.json"))).unwrap();
+    check_figures_show_the_verdicts(&dir, &report);
     assert_eq!(report.claims.len(), wheelrail_study::paper_claims().len());
     for (id, again) in report.rejudge(&Rules::default()) {
         let written = report.claims.iter().find(|c| c.claim.id == id).unwrap();

@@ -317,6 +317,9 @@ pub struct CaseData<'a> {
     pub omega_max: f64,
     /// A logarithmic amplitude axis (where sidebands matter).
     pub log_spectrum: bool,
+    /// Hz per unit of angular frequency, for a second scale in Hz along the spectrum's top
+    /// (`PhysicalInputs::hertz_per_omega`); none without physical inputs.
+    pub hertz_per_omega: Option<f64>,
 }
 
 /// Two series (free, contact) of the case's motion in state coordinates `x`, `y` (4 = t).
@@ -412,6 +415,9 @@ pub fn case_figure(
     .with_x_range(-0.02 * data.omega_max, data.omega_max);
     if data.log_spectrum {
         ax_s = ax_s.with_y_log();
+    }
+    if let Some(hz) = data.hertz_per_omega {
+        ax_s = ax_s.with_x_secondary("f (Hz)", hz, 0.0);
     }
     let time = motion(data, 4, 0);
     let ax_t = Axes::new(style.caption("(c)", "time history"), "t", "x₁");

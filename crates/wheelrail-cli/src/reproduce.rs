@@ -338,6 +338,7 @@ fn draw_case(
             resolution: frequencies.map(|f| f.d_omega),
             omega_max,
             log_spectrum: true,
+            hertz_per_omega: Some(PhysicalInputs::default().hertz_per_omega()),
         },
         (&figs, &members),
         (px, py),

@@ -520,6 +520,7 @@ fn draw(
                 resolution: frequencies.map(|f| f.d_omega),
                 omega_max,
                 log_spectrum: true,
+                hertz_per_omega: None,
             },
             px,
             py,

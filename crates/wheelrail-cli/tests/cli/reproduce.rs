@@ -92,7 +92,11 @@ fn check_figures_show_the_verdicts(dir: &Path, report: &StudyReport) {
         match m {
             Some(m) => {
                 let text = format!("ours: {}", value_text(c.claim.param, m.value));
-                assert!(svg.contains(&text), "{}: {stem}.svg lacks {text:?}", c.claim.id);
+                assert!(
+                    svg.contains(&text),
+                    "{}: {stem}.svg lacks {text:?}",
+                    c.claim.id
+                );
             }
             None if stem.starts_with("fig1") && c.judgement.verdict == Verdict::Reproduced => {
                 assert!(!svg.contains("ours:"), "{}: {stem}.svg", c.claim.id);
@@ -100,10 +104,15 @@ fn check_figures_show_the_verdicts(dir: &Path, report: &StudyReport) {
             None => {}
         }
     }
+    // Hz beside the angular frequency of the spectra (item 4).
+    assert!(read(&dir.join("fig10.svg")).contains("f (Hz)"), "fig10.svg");
     let points = wheelrail_study::StudySettings::quick().figure_section_points;
     for case in report.cases.iter().filter(|c| c.name.starts_with("fig")) {
         if case.class().is_ok_and(|k| !k.is_periodic()) {
-            let rows = read(&dir.join(&case.name).join("section.csv")).lines().count() - 1;
+            let rows = read(&dir.join(&case.name).join("section.csv"))
+                .lines()
+                .count()
+                - 1;
             assert!(rows >= points, "{}: {rows} section points", case.name);
         }
     }

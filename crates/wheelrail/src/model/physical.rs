@@ -163,6 +163,22 @@ pub struct Derivation {
 }
 
 impl PhysicalInputs {
+    /// Hertz per unit of dimensionless angular frequency: Eq 8's time is t = T·√(K1/M1)
+    /// (Eq 9 made dimensionally consistent; the paper prints √(M1/K1)), so an angular
+    /// frequency ω in dimensionless time is ω·√(K1/M1) rad/s, that is ω·√(K1/M1)/2π Hz. It
+    /// labels the spectra in Hz beside ω; the speed axis keeps the paper's empirical
+    /// mapping ([`super::SpeedMapping`]), which Eq 9 does not give.
+    ///
+    /// ```
+    /// use wheelrail::model::PhysicalInputs;
+    /// // Table 2: M1 = 950 kg, K1 = 2.4 MN/m, √(K1/M1) = 50.26 rad/s: 8.00 Hz per unit.
+    /// let hz = PhysicalInputs::default().hertz_per_omega();
+    /// assert!((hz - 7.9995).abs() < 1e-3, "{hz}");
+    /// ```
+    pub fn hertz_per_omega(&self) -> f64 {
+        (self.k1 / self.m1).sqrt() / std::f64::consts::TAU
+    }
+
     /// Checks every input: masses, stiffnesses, the rail inputs and depths must be > 0,
     /// dampings >= 0.
     pub fn validate(&self) -> Result<(), ParamError> {

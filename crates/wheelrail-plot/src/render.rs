@@ -587,7 +587,7 @@ fn draw_chart<DB: DrawingBackend>(
     }
 
     match c.kind {
-        Kind::Scatter => draw_scatter(&mut chart, c, k)?,
+        Kind::Scatter => draw_scatter(&mut chart, c, k, raster)?,
         Kind::Line => draw_lines(&mut chart, c, k, raster)?,
     }
     draw_branches(&mut chart, c, k, raster)?;
@@ -938,10 +938,19 @@ impl ValueFormatter<f64> for TickedAxis {
     }
 }
 
+/// The figure pixel of a backend position: the SVG is drawn at [`SVG_SUBPIXELS`] times
+/// the figure's size, so the de-duplication of points on one pixel (see the crate docs)
+/// keys on the figure's pixels in both backends and the SVG stays as small as before.
+fn figure_pixel((x, y): BackendPixel, raster: bool) -> BackendPixel {
+    let s = if raster { 1 } else { SVG_SUBPIXELS as i32 };
+    (x.div_euclid(s), y.div_euclid(s))
+}
+
 fn draw_scatter<DB: DrawingBackend>(
     chart: &mut Chart2d<'_, DB>,
     c: &Chart,
     k: f64,
+    raster: bool,
 ) -> DrawResult<DB> {
     // Keep the first point per output pixel and series (see the crate docs).
     let kept: Vec<Vec<(f64, f64)>> = c
@@ -953,7 +962,7 @@ fn draw_scatter<DB: DrawingBackend>(
                 .runs
                 .iter()
                 .flatten()
-                .filter(|p| seen.insert(chart.backend_coord(p)))
+                .filter(|p| seen.insert(figure_pixel(chart.backend_coord(p), raster)))
                 .copied()
                 .collect()
         })
@@ -1007,7 +1016,7 @@ fn draw_lines<DB: DrawingBackend>(
             // Consecutive points on one pixel add nothing to the drawn line.
             let mut path: Vec<((f64, f64), BackendPixel)> = Vec::with_capacity(run.len());
             for p in run {
-                let pixel = chart.backend_coord(p);
+                let pixel = figure_pixel(chart.backend_coord(p), raster);
                 if path.last().is_none_or(|last| last.1 != pixel) {
                     path.push((*p, pixel));
                 }

@@ -14,9 +14,8 @@ use wheelrail::error::format_number as num;
 use wheelrail::model::WheelRail;
 use wheelrail::options::OptionsGiven;
 use wheelrail::stability::{
-    Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchSpec, ContinuationOptions,
-    CurveKind, CurveSpec, Direction, continue_bifurcation, continue_orbit,
-    switch_at_period_doubling,
+    Bifurcation, BifurcationCurve, BifurcationKind, Branch, ContinuationOptions, ContinueSpec,
+    CurveKind, CurveSpec, Direction, continue_bifurcation, continue_from_orbit,
 };
 
 /// Options of `wheelrail continue`.
@@ -240,6 +239,7 @@ pub fn describe_end(end: &wheelrail::stability::BranchEnd) -> String {
             "the corrector failed at {} even at the smallest step ({error})",
             num(*param)
         ),
+        BranchEnd::Stopped { param } => format!("stopped by the user at {}", num(*param)),
     }
 }
 
@@ -274,31 +274,21 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
     let activity = crate::progress::activity("wheelrail continue");
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
     let sys = WheelRail::new(resolved.spec.params, resolved.spec.contact)?;
-    let spec = BranchSpec {
+    let continue_spec = ContinueSpec {
         param,
         from: args.from,
         to: args.to,
-        phase: orbit.phase,
-        periods: orbit.periods,
+        options: opts,
+        map,
+        switch: args.switch,
     };
-    let main = continue_orbit(&sys, orbit.state, &spec, &opts, &map)
+    let continued = continue_from_orbit(&resolved.spec, &orbit, &continue_spec, &|_| true)
         .context("the continuation failed to start")?;
-    let mut doubled: Vec<(String, Branch<4>)> = Vec::new();
-    if args.switch {
-        let pds = main
-            .bifurcations
-            .iter()
-            .filter(|b| b.kind == BifurcationKind::PeriodDoubling);
-        for (k, pd) in pds.enumerate() {
-            match switch_at_period_doubling(&sys, pd, &spec, &opts, &map) {
-                Ok(b) => doubled.push((format!("doubled-{}", k + 1), b)),
-                Err(e) => eprintln!(
-                    "warning: no switch at the period doubling at {}: {e}",
-                    pd.param
-                ),
-            }
-        }
+    for (at, e) in &continued.switch_failures {
+        eprintln!("warning: no switch at the period doubling at {at}: {e}");
     }
+    let spec = continued.spec;
+    let main = &continued.branches[0].branch;
     let mut curves = Vec::new();
     if let Some((second, lo, hi)) = second {
         for b in &main.bifurcations {
@@ -325,8 +315,11 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
     }
     let elapsed = started.elapsed().as_secs_f64();
     let name = param.name();
-    let mut branches: Vec<(String, &Branch<4>)> = vec![("main".to_string(), &main)];
-    branches.extend(doubled.iter().map(|(n, b)| (n.clone(), b)));
+    let branches: Vec<(String, &Branch<4>)> = continued
+        .branches
+        .iter()
+        .map(|b| (b.name.clone(), &b.branch))
+        .collect();
     write_branches(&args.out.join("branch.csv"), name, &branches)?;
     let bifs: Vec<(String, &Bifurcation<4>)> = branches
         .iter()

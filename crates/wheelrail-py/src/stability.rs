@@ -482,6 +482,10 @@ fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>>
             d.set_item("param", *param)?;
             d.set_item("error", error.as_str())?;
         }
+        BranchEnd::Stopped { param } => {
+            d.set_item("reason", "stopped")?;
+            d.set_item("param", *param)?;
+        }
     }
     Ok(d)
 }

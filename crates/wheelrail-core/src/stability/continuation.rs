@@ -263,6 +263,11 @@ pub enum BranchEnd {
         /// The error of the last failure.
         error: String,
     },
+    /// The caller's watch asked it to stop (the explorer's Stop button).
+    Stopped {
+        /// The last parameter value reached.
+        param: f64,
+    },
 }
 
 /// A continued branch.
@@ -438,8 +443,14 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         sign: f64,
         points: &mut Vec<BranchPoint<N>>,
         bifurcations: &mut Vec<Bifurcation<N>>,
+        watch: &dyn Fn(&BranchPoint<N>) -> bool,
     ) -> BranchEnd {
         points.push(self.point(&start, &v0, sign, 0.0));
+        if let Some(first) = points.last()
+            && !watch(first)
+        {
+            return BranchEnd::Stopped { param: first.param };
+        }
         let mut s = 0.0;
         let steps = Steps {
             first: self.opts.step,
@@ -467,6 +478,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                         let he = h * (bound - a.point.p) / (p - a.point.p);
                         self.detect(a, va, &e, &ve, he, index, sign, bifurcations);
                         points.push(self.point(&e, &ve, sign, s + he));
+                        // The watch sees this last point too (the branch ends here anyway).
+                        if let Some(point) = points.last() {
+                            watch(point);
+                        }
                     }
                     return Next::Stop(BranchEnd::Bound { value: bound });
                 }
@@ -474,7 +489,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 s += h;
                 points.push(self.point(b, vb, sign, s));
                 last_p.set(p);
-                Next::Continue
+                match points.last() {
+                    Some(point) if !watch(point) => Next::Stop(BranchEnd::Stopped { param: p }),
+                    _ => Next::Continue,
+                }
             },
         );
         match result {
@@ -831,6 +849,36 @@ pub fn continue_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: 
     opts: &ContinuationOptions,
     map: &MapOptions,
 ) -> Result<Branch<N>, StabilityError> {
+    continue_orbit_watched(sys, start, spec, opts, map, &|_| true)
+}
+
+/// [`continue_orbit`] with a watch: `watch` sees every point as it is added (for progress)
+/// and stops the continuation by returning `false`, which ends the branch being traced with
+/// [`BranchEnd::Stopped`] (under [`Direction::Both`], at most one more point starts the
+/// other way before the watch stops that too). Otherwise the result is the same, bit for bit.
+///
+/// ```
+/// use wheelrail_core::reference::{BouncingBall, BouncingBallParam};
+/// use wheelrail_core::stability::*;
+/// let ball = BouncingBall { gamma: 1.2, restitution: 0.5 };
+/// let phi = ball.period1_phase().unwrap();
+/// let pi = std::f64::consts::PI;
+/// let spec = BranchSpec { param: BouncingBallParam::Gamma, from: 1.2, to: 1.7, phase: phi + 1.0, periods: 1 };
+/// let (opts, map) = (ContinuationOptions::default(), MapOptions::default());
+/// let seen = std::cell::Cell::new(0);
+/// let branch = continue_orbit_watched(&ball, [ball.table(phi) + pi - 0.5, pi - 1.0], &spec, &opts, &map,
+///     &|_| { seen.set(seen.get() + 1); seen.get() < 3 }).unwrap();
+/// assert_eq!(branch.points.len(), 3);
+/// assert!(matches!(branch.end, BranchEnd::Stopped { .. }));
+/// ```
+pub fn continue_orbit_watched<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    start: [f64; N],
+    spec: &BranchSpec<S::Param>,
+    opts: &ContinuationOptions,
+    map: &MapOptions,
+    watch: &dyn Fn(&BranchPoint<N>) -> bool,
+) -> Result<Branch<N>, StabilityError> {
     let tracer: Tracer<'_, S, N, M> = tracer(sys, spec, opts, map)?;
     let p0 = sys.param(spec.param);
     if !(tracer.lo..=tracer.hi).contains(&p0) {
@@ -869,7 +917,7 @@ pub fn continue_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: 
          -> Result<(Vec<BranchPoint<N>>, Vec<Bifurcation<N>>, BranchEnd), StabilityError> {
             let start = tracer.evaluate_at(orbit.state, p0)?;
             let (mut points, mut bifurcations) = (Vec::new(), Vec::new());
-            let end = tracer.trace_branch(start, v0, sign, &mut points, &mut bifurcations);
+            let end = tracer.trace_branch(start, v0, sign, &mut points, &mut bifurcations, watch);
             Ok((points, bifurcations, end))
         };
     match opts.direction {
@@ -999,6 +1047,13 @@ pub fn switch_at_period_doubling<
         spec.phase,
         tracer.sigma,
     );
-    branch.end = tracer.trace_branch(first, v, 1.0, &mut branch.points, &mut branch.bifurcations);
+    branch.end = tracer.trace_branch(
+        first,
+        v,
+        1.0,
+        &mut branch.points,
+        &mut branch.bifurcations,
+        &|_| true,
+    );
     Ok(branch)
 }

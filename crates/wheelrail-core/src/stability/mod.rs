@@ -21,7 +21,7 @@ mod two_param;
 
 pub use continuation::{
     Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSpec, ContinuationOptions,
-    Direction, TestFunctions, continue_orbit, switch_at_period_doubling,
+    Direction, TestFunctions, continue_orbit, continue_orbit_watched, switch_at_period_doubling,
 };
 pub use floquet::{Floquet, Multiplier, MultiplierKind, REAL_TOL, floquet_multipliers};
 pub use map::{

@@ -7,6 +7,7 @@ mod bouncing_ball;
 mod classify;
 mod common;
 mod continuation;
+mod continuation_watch;
 mod convergence;
 mod crisis;
 mod events;

@@ -7,7 +7,8 @@
 //  2. a Poincaré frame of 10^6 points (stroboscopic section, 10^6 recorded periods): compute,
 //     transfer and draw time;
 //  3. a 200-point sweep (up, 8 blocks, default periods) streamed: time to the first point and
-//     to the last.
+//     to the last;
+//  4. a continuation of the default orbit from ω = 1.15 down to 0.98, streamed: the same.
 // Usage: node scripts/explorer_latency.mjs [--skip-million]
 import { spawn } from 'node:child_process';
 import path from 'node:path';
@@ -88,6 +89,21 @@ await page.waitForFunction(() => window.__explorer.sweep.points.length >= 1, nul
 const first = Date.now() - t0;
 await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished === 200, null, { timeout: 600000 });
 result.sweep200 = { first_point_ms: first, all_points_ms: Date.now() - t0 };
+
+// 4. A continuation of the default run's orbit (ω = 1.15) down to 0.98, streamed.
+await page.fill('#box-omega', '1.15');
+await page.dispatchEvent('#box-omega', 'change');
+await page.waitForFunction(() => window.__explorer.frame.params.omega === 1.15 && !window.__explorer.busy, null, { timeout: 600000 });
+await page.fill('#sw-from', '0.98');
+await page.selectOption('#ct-end', 'from');
+const c0 = Date.now();
+await page.click('#ct-start');
+await page.waitForFunction(() => window.__explorer.cont.points.length >= 1, null, { timeout: 600000 });
+const cFirst = Date.now() - c0;
+await page.waitForFunction(() => window.__explorer.cont.done !== null, null, { timeout: 600000 });
+const cont = await page.evaluate(() => window.__explorer.cont.done);
+result.continuation = { first_point_ms: cFirst, all_points_ms: Date.now() - c0,
+  points: cont.branches.reduce((a, b) => a + b.points.length, 0), located: cont.bifurcations.length };
 
 console.log(JSON.stringify(result, null, 2));
 await browser.close();

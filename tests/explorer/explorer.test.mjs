@@ -281,10 +281,14 @@ test('a click on the strip loads the parameter of the pixel and that point\'s st
   noProblems(page);
 });
 
-test('the view of docs/img/explorer.png: a sweep up and down at the default periods, a click at ω = 1.15', { timeout: TIMEOUT }, async (t) => {
+test('the view of docs/img/explorer.png: a continuation and a sweep up and down at the default periods, a click at ω = 1.15', { timeout: TIMEOUT }, async (t) => {
   const page = await open(t);
   await page.fill('#sw-from', '1.0');
   await page.fill('#sw-to', '1.3');
+  await page.selectOption('#ct-end', 'from');
+  await page.click('#ct-start');
+  await page.waitForFunction(() => window.__explorer.cont.done !== null, null, { timeout: TIMEOUT });
+  assert.ok((await state(page)).cont.done.bifurcations.length >= 1);
   await page.fill('#sw-points', '61');
   await page.selectOption('#sw-dir', 'both');
   await page.click('#sw-start');
@@ -300,5 +304,134 @@ test('the view of docs/img/explorer.png: a sweep up and down at the default peri
   assert.equal(s1.frame.params.omega, target.value);
   await page.waitForFunction((g) => window.__explorer.orbitGen === g, s1.shown, { timeout: TIMEOUT });
   await shot(page, 'explorer-docs');
+  noProblems(page);
+});
+
+// Continuations from the default run's 2/2 orbit at ω = 1.15 down to the strip's `from`:
+// to 0.98 the branch passes period doublings, folds and Neimark-Sacker points (82 points,
+// 9 located, measured with `wheelrail continue --param omega --from 1.15 --to 0.98`); to 0.9
+// it runs for 241 points, long enough to be stopped.
+const CONT = { from: 0.98, to: 1.2, end: 'from' };
+const CONT_LONG = { from: 0.9, to: 1.2, end: 'from' };
+
+// The rows of a CSV file as strings (bifurcations.csv has text columns).
+function csvText(file) {
+  const [head, ...rows] = readFileSync(file, 'utf8').trim().split('\n');
+  return { cols: head.split(','), rows: rows.map((r) => r.split(',')) };
+}
+
+test('a continuation from the current orbit equals `wheelrail continue`, and Tab jumps between its located points', { timeout: TIMEOUT }, async (t) => {
+  const page = await open(t);
+  await page.fill('#sw-from', String(CONT.from));
+  await page.fill('#sw-to', String(CONT.to));
+  await page.selectOption('#ct-end', CONT.end);
+  const s0 = await state(page);
+  await page.click('#ct-start');
+  await page.waitForFunction(() => window.__explorer.cont.done !== null, null, { timeout: TIMEOUT });
+  const s = await state(page);
+  assert.equal(s.cont.done.error, undefined, s.cont.done.error);
+  assert.equal(s.cont.done.stopped, false);
+  const main = s.cont.done.branches[0];
+  assert.equal(main.name, 'main');
+  assert.ok(main.points.length > 5, `${main.points.length} points`);
+  // The streamed points are the branch's, and the progress never falls.
+  assert.equal(s.cont.points.length, main.points.length);
+  s.cont.progress.forEach((f, i) => assert.ok(i === 0 || f >= s.cont.progress[i - 1], `progress ${i}`));
+  assert.equal(main.end.reason, 'bound');
+  assert.equal(s.cont.progress.at(-1), 1, 'the progress reaches the end of the range');
+  // The command the page states is the one that computes the same branch.
+  const argv = words(s.cont.answer.command);
+  assert.deepEqual(argv.slice(0, 2), ['wheelrail', 'continue']);
+  assert.equal(s.cont.answer.from, s0.frame.params.omega, 'it starts at the current value');
+  const out = mkdtempSync(path.join(tmpdir(), 'explorer-continue-'));
+  t.after(() => rmSync(out, { recursive: true, force: true }));
+  execFileSync(BIN, [...argv.slice(1), '--out', out], { stdio: 'ignore' });
+  const branch = csvText(path.join(out, 'branch.csv'));
+  const col = (name) => branch.cols.indexOf(name);
+  const rows = branch.rows.filter((r) => r[0] === 'main');
+  assert.equal(rows.length, main.points.length, 'as many points as the CLI');
+  rows.forEach((r, k) => {
+    const p = main.points[k];
+    assert.ok(Object.is(Number(r[col('omega')]), p.param), `ω at point ${k}`);
+    ['x1', 'v1', 'x2', 'v2'].forEach((c, i) => assert.ok(Object.is(Number(r[col(c)]), p.state[i]), `${c} at point ${k}`));
+    assert.equal(Number(r[col('stable')]) === 1, p.stable, `stability at point ${k}`);
+  });
+  const bifs = csvText(path.join(out, 'bifurcations.csv'));
+  assert.equal(bifs.rows.length, s.cont.done.bifurcations.length, 'as many located points as the CLI');
+  assert.ok(bifs.rows.length >= 2, `the range holds located points (${bifs.rows.length})`);
+  bifs.rows.forEach((r, k) => {
+    const b = s.cont.done.bifurcations[k];
+    assert.equal(r[1], b.kind, `kind of point ${k}`);
+    assert.ok(Object.is(Number(r[2]), b.param), `parameter of point ${k}`);
+  });
+  await shot(page, '6-continued');
+  // Tab on the strip moves the parameter to the next located point, Shift+Tab back.
+  const sorted = s.cont.done.bifurcations.map((b) => b.param).sort((a, b) => a - b);
+  await page.focus('#strip');
+  const w0 = (await state(page)).params.omega;
+  await page.keyboard.press('Tab');
+  const w1 = (await state(page)).params.omega;
+  assert.equal(w1, sorted.find((v) => v > w0) ?? sorted[0]);
+  await page.keyboard.press('Tab');
+  const w2 = (await state(page)).params.omega;
+  assert.equal(w2, sorted.find((v) => v > w1) ?? sorted[0]);
+  await page.keyboard.press('Shift+Tab');
+  assert.equal((await state(page)).params.omega, w1);
+  noProblems(page);
+});
+
+test('Stop ends a continuation within one point', { timeout: TIMEOUT }, async (t) => {
+  const page = await open(t);
+  await page.fill('#sw-from', String(CONT_LONG.from));
+  await page.fill('#sw-to', String(CONT_LONG.to));
+  await page.selectOption('#ct-end', CONT_LONG.end);
+  await page.click('#ct-start');
+  await page.waitForFunction(() => window.__explorer.cont.points.length >= 2, null, { timeout: TIMEOUT });
+  await page.click('#ct-stop');
+  const atStop = (await state(page)).cont.points.length;
+  await page.waitForFunction(() => window.__explorer.cont.done !== null, null, { timeout: TIMEOUT });
+  const s = await state(page);
+  assert.equal(s.cont.done.stopped, true);
+  assert.equal(s.cont.done.branches[0].end.reason, 'stopped');
+  assert.ok(s.cont.done.branches[0].points.length - atStop <= 1, `${s.cont.done.branches[0].points.length} points, ${atStop} at Stop`);
+  noProblems(page);
+});
+
+test('dragging a rectangle on the strip sweeps its range again at the same number of points, with back and forward', { timeout: TIMEOUT }, async (t) => {
+  const page = await open(t);
+  await runSweep(page, { from: 1.0, to: 1.2, points: 11 });
+  await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished === 11, null, { timeout: TIMEOUT });
+  const s0 = await state(page);
+  const { x0, x1, left, top, width, height } = s0.strip;
+  const px = (v) => Math.round(((v - x0) / (x1 - x0)) * width);
+  const [pa, pb] = [px(1.031), px(1.089)];
+  await page.mouse.move(left + pa, top + 8);
+  await page.mouse.down();
+  await page.mouse.move(left + pb, top + height - 8, { steps: 6 });
+  await page.mouse.up();
+  await page.waitForFunction(() => window.__explorer.zoom.at === 1 && !window.__explorer.sweep.running && window.__explorer.sweep.finished === 11, null, { timeout: TIMEOUT });
+  const s1 = await state(page);
+  const perPixel = (x1 - x0) / width;
+  const { from, to } = s1.sweep.request;
+  assert.ok(Math.abs(from - (x0 + pa * perPixel)) <= perPixel, `from ${from} is the left edge's value`);
+  assert.ok(Math.abs(to - (x0 + pb * perPixel)) <= perPixel, `to ${to} is the right edge's value`);
+  assert.equal(s1.sweep.request.points, 11, 'the same number of points');
+  const values = [...new Set(s1.sweep.points.map((p) => p.value))];
+  assert.equal(values.length, 11);
+  values.forEach((v) => assert.ok(v >= from && v <= to, `${v} in the zoomed range`));
+  // Recomputed, not rescaled: the old grid had at most 2 values there, the new one has 11.
+  const old = new Set(s0.sweep.points.map((p) => p.value));
+  assert.ok(values.filter((v) => !old.has(v)).length >= 9, 'new grid values');
+  assert.equal(s1.strip.x0, from); assert.equal(s1.strip.x1, to);
+  await shot(page, '7-zoomed');
+  await page.click('#strip-back');
+  const s2 = await state(page);
+  assert.equal(s2.zoom.at, 0);
+  assert.deepEqual(s2.sweep.points.map((p) => p.value), s0.sweep.points.map((p) => p.value), 'back restores the first sweep');
+  await page.waitForFunction((a) => window.__explorer.strip.x0 === a, x0, { timeout: TIMEOUT });
+  await page.click('#strip-forward');
+  const s3 = await state(page);
+  assert.equal(s3.zoom.at, 1);
+  assert.deepEqual(s3.sweep.points.map((p) => p.value), s1.sweep.points.map((p) => p.value), 'forward restores the zoomed sweep');
   noProblems(page);
 });

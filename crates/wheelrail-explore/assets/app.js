@@ -13,6 +13,9 @@ const ex = (window.__explorer = {
   views: {}, lastError: null, errors: [], requests: 0, stale: 0, command: '',
   sweep: { running: false, done: 0, total: 0, points: [], progress: [], stopped: null, finished: null },
   strip: null, loaded: null, orbit: null, orbitGen: 0, frame: null,
+  cont: { running: false, points: [], progress: [], done: null, request: null, answer: null },
+  // The strip's zoom levels: each a range with its own sweep (back/forward restore them).
+  zoom: { levels: [], at: -1 }, jump: null,
 });
 
 const PARAMS = [
@@ -132,8 +135,12 @@ function buildControls() {
   });
   $('download-json').addEventListener('click', () => download('json'));
   $('download-csv').addEventListener('click', () => download('csv'));
-  $('sw-start').addEventListener('click', startSweep);
+  $('sw-start').addEventListener('click', () => startSweep());
   $('sw-stop').addEventListener('click', stopSweep);
+  $('ct-start').addEventListener('click', startContinuation);
+  $('ct-stop').addEventListener('click', stopContinuation);
+  $('strip-back').addEventListener('click', () => zoomHistory(-1));
+  $('strip-forward').addEventListener('click', () => zoomHistory(1));
   document.addEventListener('keydown', (e) => {
     const t = e.target;
     if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT')) return;
@@ -143,7 +150,7 @@ function buildControls() {
       setParam('omega', +w.toFixed(6));
       e.preventDefault();
     } else if (e.key === 'Tab' && t === $('strip')) {
-      if (jumpRegime(e.shiftKey ? -1 : 1)) e.preventDefault();
+      if (jumpBifurcation(e.shiftKey ? -1 : 1) || jumpRegime(e.shiftKey ? -1 : 1)) e.preventDefault();
     }
   });
   window.addEventListener('popstate', () => { fromHash(location.hash); syncControls(); request(false); });
@@ -303,8 +310,9 @@ function ticks(u, vals, axis, space, incr) {
   return vals.map((v) => (v == null ? '' : Math.abs(v) >= 1e5 ? v.toExponential(3) : v.toFixed(d)));
 }
 
-function scatterPlot(id, xlabel, ylabel, onDraw, zoomable) {
+function scatterPlot(id, xlabel, ylabel, onDraw, zoomable, onSelect) {
   const el = $(id);
+  const select = zoomable ? [(u) => zoomTo(id, u)] : onSelect ? [onSelect] : [];
   const opts = {
     ...plotSize(el, 0.6),
     legend: { show: false },
@@ -313,8 +321,8 @@ function scatterPlot(id, xlabel, ylabel, onDraw, zoomable) {
     axes: [{ label: xlabel, size: 36, labelSize: 18, values: ticks },
       { label: ylabel, size: 80, labelSize: 18, values: ticks }],
     series: [{}, { show: false }],
-    cursor: { drag: { x: zoomable, y: zoomable, setScale: false }, points: { show: false } },
-    hooks: { draw: [(u) => onDraw(u)], setSelect: zoomable ? [(u) => zoomTo(id, u)] : [] },
+    cursor: { drag: { x: !!select.length, y: !!select.length, setScale: false }, points: { show: false } },
+    hooks: { draw: [(u) => onDraw(u)], setSelect: select },
   };
   const u = new uPlot(opts, [[0, 1], [null, null]], el);
   if (zoomable) u.over.addEventListener('dblclick', () => { delete view.windows[id]; schedule(); });
@@ -344,7 +352,7 @@ function makePlots() {
   const lineOpts = (id, extra) => ({ ...plotSize($(id), 0.6), legend: { show: false }, cursor: { points: { show: false } }, ...extra });
   plots.time = new uPlot(lineOpts('time', {
     scales: { x: { time: false } },
-    axes: [{ label: 't (last 10 periods; drag to zoom, double-click: whole record)', size: 36, labelSize: 18 }, { label: 'displacement', size: 56, labelSize: 18 }],
+    axes: [{ label: 't', size: 36, labelSize: 18 }, { label: 'displacement', size: 56, labelSize: 18 }],
     series: [{}, { stroke: '#1f5fbf', width: 1 }, { stroke: '#2e9d57', width: 1 }],
   }), [[], [], []], $('time'));
   plots.spectrum = new uPlot(lineOpts('spectrum', {
@@ -354,7 +362,7 @@ function makePlots() {
     series: [{}, { stroke: '#7a3fb0', width: 1 }],
     hooks: { draw: [(u) => drawPeaks(u)] },
   }), [[], []], $('spectrum'));
-  plots.strip = scatterPlot('strip', 'ω', 'x1′ at impact', (u) => drawStrip(u), false);
+  plots.strip = scatterPlot('strip', 'ω', 'x1′ at impact', (u) => drawStrip(u), false, (u) => zoomStrip(u));
   plots.strip.setSize({ width: plotSize($('strip'), 0.2).width, height: 220 });
   stripEvents(plots.strip);
   // For the tests: the strip's y pixel (CSS, from the plot area's top) of an ordinate.
@@ -503,7 +511,8 @@ function drawStrip(u) {
     const x = u.valToPos(p.value, 'x', true);
     for (const y of p.ys) ctx.fillRect(x - s / 2 + (p.dir === 'down' ? s : 0), u.valToPos(y, 'y', true) - s / 2, s, s);
   }
-  if (!pts.length) {
+  drawBranches(u, ctx);
+  if (!pts.length && !ex.cont.points.length) {
     ctx.fillStyle = '#5b6575'; ctx.font = `${13 * devicePixelRatio}px system-ui`; ctx.textAlign = 'center';
     ctx.fillText('Start a sweep: its points stream in here, coloured by period; click one to load its stored end state',
       b.left + b.width / 2, b.top + b.height / 2);
@@ -525,11 +534,14 @@ function drawStrip(u) {
 
 function stripWindow() {
   const pts = ex.sweep.points;
+  const level = ex.zoom.levels[ex.zoom.at];
+  if (level && level.window) return level.window.slice();
   const from = Number($('sw-from').value), to = Number($('sw-to').value);
   let lo = Math.min(from, to), hi = Math.max(from, to);
   if (!(hi > lo)) { lo = 0; hi = 1; }
   let ylo = Infinity, yhi = -Infinity;
   for (const p of pts) for (const y of p.ys) { if (y < ylo) ylo = y; if (y > yhi) yhi = y; }
+  for (const b of branchesShown()) for (const p of b.points) for (const y of p.ys) { if (y < ylo) ylo = y; if (y > yhi) yhi = y; }
   if (!(yhi > ylo)) { ylo = 0; yhi = 1; }
   const pad = 0.04 * (yhi - ylo);
   return [lo, hi, ylo - pad, yhi + pad];
@@ -554,6 +566,8 @@ function stripEvents(u) {
     const x = u.valToPos(view.params[sp], 'x');
     down = { x: e.offsetX, y: e.offsetY };
     drag = Math.abs(e.offsetX - x) <= 5;
+    // Kept until the next press: uPlot's selection may end after this mouseup.
+    u._lineDrag = drag;
   });
   u.over.addEventListener('mousemove', (e) => {
     if (!drag || !(e.buttons & 1)) return;
@@ -613,6 +627,8 @@ function jumpRegime(dirStep) {
 }
 
 let events = null, eventsOpen = null;
+// Settles when the running sweep's `done` event arrives.
+let sweepFinished = Promise.resolve(), sweepSettle = () => {};
 // The stream must be open before a sweep starts: the server subscribes a stream before it
 // answers with headers, so after `open` no event of a sweep started later is lost.
 function openEvents() {
@@ -622,6 +638,7 @@ function openEvents() {
     if (events.readyState === EventSource.OPEN) resolve();
     events.addEventListener('open', () => resolve(), { once: true });
   });
+  continuationEvents(events);
   events.addEventListener('point', (e) => {
     const p = JSON.parse(e.data);
     ex.sweep.points.push(p);
@@ -639,6 +656,8 @@ function openEvents() {
     $('sw-start').disabled = false; $('sw-stop').disabled = true;
     $('sw-eta').textContent = `${d.finished}/${d.total} ${d.stopped ? 'stopped' : 'done'}`;
     updateLegend();
+    updateZoomButtons();
+    sweepSettle();
   });
 }
 
@@ -650,12 +669,15 @@ function updateLegend() {
   }
   $('strip-legend').innerHTML = [...seen].map(([k, c]) => `<i data-c="${c}"></i>${k}`).join('') +
     (ex.sweep.points.some((p) => p.dir === 'down') ? ' · down points drawn offset right' : '') +
+    (branchesShown().length ? ' · continued: stable solid, unstable dashed; LP fold, BP branch point, PD, NS, G grazing' : '') +
     ' · click a point to load its stored end state';
   $('strip-legend').querySelectorAll('i').forEach((i) => { i.style.background = i.dataset.c; });
 }
 
-async function startSweep() {
+async function startSweep({ zoomed = false } = {}) {
   await openEvents();
+  // A sweep started by hand begins a new zoom history; a zoom adds a level.
+  if (!zoomed) ex.zoom = { levels: [], at: -1 };
   const body = {
     settings: { ...settings(), initial: undefined },
     param: $('sw-param').value,
@@ -666,24 +688,204 @@ async function startSweep() {
   document.querySelector('[data-error-for="sweep"]').textContent = '';
   // Reset before the request: the stream's first points and progress can arrive before its
   // answer does, and must not be discarded.
-  ex.sweep = { running: false, done: 0, total: 0, points: [], progress: [], stopped: null, finished: null, request: body, plans: [] };
+  ex.sweep = { ...emptySweep(), request: body };
+  sweepFinished = new Promise((r) => { sweepSettle = r; });
   const res = await fetch('/api/sweep/start', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
   const j = await res.json();
   if (!res.ok) {
     document.querySelector('[data-error-for="sweep"]').textContent = j.error;
     ex.lastError = { field: j.field, error: j.error };
+    sweepSettle();
     return;
   }
   ex.sweepParam = body.param;
   Object.assign(ex.sweep, { running: ex.sweep.finished === null, total: j.total, plans: j.plans });
   plots.strip.axes[0].label = LABEL[body.param] || body.param;
   if (ex.sweep.running) { $('sw-start').disabled = true; $('sw-stop').disabled = false; }
+  updateZoomButtons();
   $('sw-progress').max = j.total; $('sw-progress').value = ex.sweep.done;
   redrawStrip();
 }
 
 async function stopSweep() {
   await fetch('/api/sweep/stop', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+}
+
+// ---- zoom on the strip: a rectangle sweeps its range again ----
+// Dragging a rectangle (not the cursor line) takes the rectangle's parameter range and runs
+// a new sweep there with the same number of points and settings: a recomputation at a finer
+// grid, not a rescale (as DynamicalSystems.jl's orbit diagram does). Each range is a level
+// of the strip's history; ◀ zoom / zoom ▶ restore a level's range and its sweep's points.
+const emptySweep = () => ({ running: false, done: 0, total: 0, points: [], progress: [], stopped: null, finished: null, plans: [] });
+
+function zoomStrip(u) {
+  const sel = { ...u.select };
+  u.setSelect({ left: 0, top: 0, width: 0, height: 0 }, false);
+  if (u._lineDrag || sel.width < 8 || sel.height < 4) return;
+  const x0 = u.posToVal(sel.left, 'x'), x1 = u.posToVal(sel.left + sel.width, 'x');
+  const y0 = u.posToVal(sel.top + sel.height, 'y'), y1 = u.posToVal(sel.top, 'y');
+  // Rounded to half a pixel's value or finer, so the boxes stay short.
+  const d = Math.max(0, Math.ceil(-Math.log10((u._win[1] - u._win[0]) / u.bbox.width * devicePixelRatio)));
+  const from = +x0.toFixed(d), to = +x1.toFixed(d);
+  if (!(to > from)) return;
+  ex.zoomAsked = { from, to, x0, x1 };
+  if (ex.zoom.at < 0) {
+    ex.zoom.levels = [{ from: $('sw-from').value, to: $('sw-to').value, window: null, sweep: ex.sweep }];
+    ex.zoom.at = 0;
+  } else ex.zoom.levels[ex.zoom.at].sweep = ex.sweep;
+  ex.zoom.levels.splice(ex.zoom.at + 1);
+  ex.zoom.levels.push({ from: String(from), to: String(to), window: [from, to, y0, y1], sweep: null });
+  ex.zoom.at++;
+  $('sw-from').value = from; $('sw-to').value = to;
+  const go = () => startSweep({ zoomed: true });
+  if (ex.sweep.running) { stopSweep(); sweepFinished.then(go); } else go();
+}
+
+function zoomHistory(step) {
+  const at = ex.zoom.at + step;
+  if (ex.sweep.running || at < 0 || at >= ex.zoom.levels.length) return;
+  ex.zoom.levels[ex.zoom.at].sweep = ex.sweep;
+  ex.zoom.at = at;
+  const level = ex.zoom.levels[at];
+  $('sw-from').value = level.from; $('sw-to').value = level.to;
+  ex.sweep = level.sweep || emptySweep();
+  updateZoomButtons();
+  updateLegend();
+  redrawStrip();
+}
+
+function updateZoomButtons() {
+  $('strip-back').disabled = ex.sweep.running || ex.zoom.at <= 0;
+  $('strip-forward').disabled = ex.sweep.running || ex.zoom.at >= ex.zoom.levels.length - 1;
+}
+
+// ---- continuation of the current orbit ----
+// The server finds the current run's orbit and continues it with the library function
+// `wheelrail continue` calls; the points stream in, then the branches and the located
+// bifurcations. Stable parts are drawn solid, unstable dashed, the points marked LP (fold),
+// BP (branch point), PD, NS and G (grazing).
+const MARK = { fold: 'LP', 'branch-point': 'BP', 'period-doubling': 'PD', 'neimark-sacker': 'NS', grazing: 'G' };
+
+function branchesShown() {
+  if (ex.cont.done && ex.cont.done.branches) return ex.cont.done.branches;
+  return ex.cont.points.length ? [{ name: 'main', points: ex.cont.points }] : [];
+}
+
+function drawBranches(u, ctx) {
+  const X = (v) => u.valToPos(v, 'x', true), Y = (v) => u.valToPos(v, 'y', true);
+  const dash = [6 * devicePixelRatio, 4 * devicePixelRatio];
+  ctx.lineWidth = 1.6 * devicePixelRatio;
+  for (const b of branchesShown()) {
+    ctx.strokeStyle = b.name === 'main' ? '#111' : '#6b4c9a';
+    const pts = b.points;
+    // Runs of segments with the same impact count and style, one polyline per impact: a
+    // segment is solid when both its ends are stable, dashed otherwise.
+    let i = 0;
+    while (i < pts.length - 1) {
+      const n = pts[i].ys.length;
+      if (pts[i + 1].ys.length !== n) { i++; continue; }
+      const solid = pts[i].stable && pts[i + 1].stable;
+      let j = i + 1;
+      while (j + 1 < pts.length && pts[j + 1].ys.length === n && (pts[j].stable && pts[j + 1].stable) === solid) j++;
+      ctx.setLineDash(solid ? [] : dash);
+      ctx.beginPath();
+      for (let k = 0; k < n; k++) {
+        ctx.moveTo(X(pts[i].param), Y(pts[i].ys[k]));
+        for (let m = i + 1; m <= j; m++) ctx.lineTo(X(pts[m].param), Y(pts[m].ys[k]));
+      }
+      ctx.stroke();
+      i = j;
+    }
+  }
+  ctx.setLineDash([]);
+  const bifs = (ex.cont.done && ex.cont.done.bifurcations) || [];
+  ctx.font = `bold ${11 * devicePixelRatio}px system-ui`; ctx.textAlign = 'center';
+  for (const m of bifs) {
+    const x = X(m.param), y = m.ys.length ? Y(m.ys[0]) : u.bbox.top + 16 * devicePixelRatio;
+    ctx.fillStyle = '#d0021b';
+    ctx.beginPath(); ctx.arc(x, y, 4 * devicePixelRatio, 0, 2 * Math.PI); ctx.fill();
+    ctx.fillStyle = '#000';
+    ctx.fillText(MARK[m.kind] || m.kind, x, y - 7 * devicePixelRatio);
+  }
+}
+
+async function startContinuation() {
+  await openEvents();
+  const end = $('ct-end').value === 'from' ? $('sw-from').value : $('sw-to').value;
+  const body = { settings: settings(), param: $('sw-param').value, to: Number(end), switch: $('ct-switch').checked, ordinate: 'v1' };
+  const slot = document.querySelector('[data-error-for="continue"]');
+  slot.textContent = '';
+  // Reset before the request: the stream's first points can arrive before its answer.
+  ex.cont = { running: true, points: [], progress: [], done: null, request: body, answer: null, started: null };
+  $('ct-start').disabled = true; $('ct-stop').disabled = false;
+  $('ct-progress').value = 0; $('ct-eta').textContent = 'finding the orbit…';
+  const res = await fetch('/api/continue/start', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+  const j = await res.json();
+  if (!res.ok) {
+    slot.textContent = j.error;
+    ex.lastError = { field: j.field, error: j.error };
+    ex.cont.running = false;
+    $('ct-start').disabled = false; $('ct-stop').disabled = true; $('ct-eta').textContent = '';
+    return;
+  }
+  ex.cont.answer = j;
+  $('ct-command').textContent = j.command;
+  plots.strip.axes[0].label = LABEL[body.param] || body.param;
+}
+
+async function stopContinuation() {
+  await fetch('/api/continue/stop', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+}
+
+function continuationEvents(events) {
+  events.addEventListener('cont-start', (e) => {
+    const d = JSON.parse(e.data);
+    ex.cont.started = d;
+    $('ct-eta').textContent = `orbit ${d.q} found; continuing…`;
+  });
+  events.addEventListener('cont-point', (e) => {
+    ex.cont.points.push(JSON.parse(e.data).point);
+    redrawStrip();
+  });
+  events.addEventListener('cont-progress', (e) => {
+    const p = JSON.parse(e.data);
+    ex.cont.progress.push(p.fraction);
+    $('ct-progress').value = p.fraction;
+    $('ct-eta').textContent = `${p.points} points · ${(100 * p.fraction).toFixed(0)} % of the range · ETA ${p.eta_s === null ? '–' : p.eta_s.toFixed(1) + ' s'}`;
+  });
+  events.addEventListener('cont-done', (e) => {
+    const d = JSON.parse(e.data);
+    ex.cont.done = d; ex.cont.running = false;
+    $('ct-start').disabled = false; $('ct-stop').disabled = true;
+    if (d.error) {
+      document.querySelector('[data-error-for="continue"]').textContent = d.error;
+      ex.lastError = { field: 'continue', error: d.error };
+      $('ct-eta').textContent = '';
+    } else {
+      const n = d.branches.reduce((a, b) => a + b.points.length, 0);
+      // Counts by kind, so the line stays short; Tab visits each point.
+      const counts = new Map();
+      for (const b of d.bifurcations) counts.set(MARK[b.kind] || b.kind, (counts.get(MARK[b.kind] || b.kind) || 0) + 1);
+      const marks = [...counts].map(([k, c]) => `${c} ${k}`).join(', ');
+      $('ct-eta').textContent = `${n} points ${d.stopped ? 'stopped' : 'done'}${marks ? ' · ' + marks + ' (Tab on the strip)' : ''}`;
+    }
+    updateLegend();
+    redrawStrip();
+  });
+}
+
+// Tab on the strip after a continuation: the next located bifurcation point in parameter
+// order (Shift+Tab: the one before); the parameter moves there.
+function jumpBifurcation(step) {
+  const bifs = ((ex.cont.done && ex.cont.done.bifurcations) || []).slice().sort((a, b) => a.param - b.param);
+  if (!bifs.length) return false;
+  const sp = ex.cont.request.param, w = view.params[sp];
+  const next = step > 0 ? bifs.find((b) => b.param > w + 1e-12) || bifs[0]
+    : [...bifs].reverse().find((b) => b.param < w - 1e-12) || bifs[bifs.length - 1];
+  ex.jump = { kind: next.kind, param: next.param, branch: next.branch };
+  setParam(sp, next.param);
+  redrawStrip();
+  return true;
 }
 
 // ---- downloads ----

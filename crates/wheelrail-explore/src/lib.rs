@@ -8,6 +8,7 @@
 //! - [`security`]: the loopback Host, Origin, Sec-Fetch-Site and token checks;
 //! - [`api`]: request bodies to checked run specifications, results to binary frames;
 //! - [`sweep`]: sweeps streamed as server-sent events ([`events`]), with Stop;
+//! - [`continuation`]: continuations of the current orbit, streamed the same way;
 //! - [`server`]: the listener, the connection threads and the route table;
 //! - [`assets`]: the embedded page.
 //!
@@ -24,6 +25,7 @@
 
 pub mod api;
 pub mod assets;
+pub mod continuation;
 pub mod events;
 pub mod http;
 pub mod security;

@@ -5,6 +5,7 @@
 
 use crate::api::{self, ApiError, OrbitRequest, RunRequest};
 use crate::assets;
+use crate::continuation::{self, ContinueRequest, ContinueSlot};
 use crate::events::Hub;
 use crate::http::{HttpError, Method, Request, Response, read_request};
 use crate::security::{self, Token};
@@ -72,6 +73,7 @@ struct State {
     generations: Mutex<BTreeMap<(String, &'static str), Arc<AtomicU64>>>,
     hub: Arc<Hub>,
     sweep: Arc<SweepSlot>,
+    continuation: Arc<ContinueSlot>,
     /// Computations stopped because a newer generation of their view arrived.
     superseded: AtomicU64,
 }
@@ -129,6 +131,7 @@ impl Explorer {
             generations: Mutex::new(BTreeMap::new()),
             hub: Arc::new(Hub::default()),
             sweep: Arc::new(SweepSlot::default()),
+            continuation: Arc::new(ContinueSlot::default()),
             superseded: AtomicU64::new(0),
         };
         Ok(Explorer {
@@ -178,7 +181,10 @@ impl Explorer {
                     while !state.shutdown.load(Ordering::SeqCst) {
                         std::thread::sleep(Duration::from_millis(500));
                         let last = *state.last_request.lock().unwrap_or_else(|e| e.into_inner());
-                        if last.elapsed() >= idle && !state.sweep.running() {
+                        if last.elapsed() >= idle
+                            && !state.sweep.running()
+                            && !state.continuation.running()
+                        {
                             stopper.stop();
                         }
                     }
@@ -208,6 +214,7 @@ impl Explorer {
             }
         }
         self.state.sweep.stop();
+        self.state.continuation.stop();
         Ok(())
     }
 }
@@ -318,6 +325,10 @@ fn route(state: &State, req: &Request) -> Response {
         "/api/orbit",
         "/api/sweep/start",
         "/api/sweep/stop",
+        "/api/continue/start",
+        "/api/continue/stop",
+        #[cfg(test)]
+        "/api/test/panic",
     ];
     if post_routes.contains(&req.path.as_str()) {
         if req.method != Method::Post {
@@ -330,6 +341,15 @@ fn route(state: &State, req: &Request) -> Response {
             "/api/run" => run(state, &req.body),
             "/api/orbit" => orbit(state, &req.body),
             "/api/sweep/start" => sweep_start(state, &req.body),
+            "/api/continue/start" => continue_start(state, &req.body),
+            "/api/continue/stop" => {
+                let was = state.continuation.stop();
+                Response::json(200, &json!({ "stopping": was }))
+            }
+            // A computation that panics, for the test that the panic becomes a JSON 500 and
+            // the server keeps answering (compiled into the unit tests only).
+            #[cfg(test)]
+            "/api/test/panic" => panic!("a test panic in a computation"),
             _ => {
                 let was = state.sweep.stop();
                 Response::json(200, &json!({ "stopping": was }))
@@ -502,6 +522,26 @@ fn sweep_start(state: &State, body: &[u8]) -> Response {
     }
 }
 
+fn continue_start(state: &State, body: &[u8]) -> Response {
+    let req: ContinueRequest = match parse(body) {
+        Ok(r) => r,
+        Err(e) => return error(e),
+    };
+    let plan = match continuation::plan(&req, &state.options.base, &state.options.model_args) {
+        Ok(p) => p,
+        Err(e) => return error(e),
+    };
+    let answer = json!({"from": plan.spec.from, "to": plan.spec.to,
+                        "param": plan.spec.param.name(), "command": plan.command});
+    match state
+        .continuation
+        .start(plan, Arc::clone(&state.hub), Arc::clone(&state.shutdown))
+    {
+        Ok(()) => Response::json(200, &answer),
+        Err(e) => error(e),
+    }
+}
+
 fn config(state: &State) -> Response {
     let base = &state.options.base;
     Response::json(
@@ -537,4 +577,64 @@ fn serve_events(state: &State, mut stream: TcpStream) {
     }
     let _ = stream.set_write_timeout(Some(READ_TIMEOUT));
     crate::events::Hub::pump(&rx, &mut stream, &|| state.shutdown.load(Ordering::SeqCst));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn exchange(addr: SocketAddr, head: &str) -> (u16, String) {
+        let mut c = TcpStream::connect(addr).unwrap();
+        c.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+        c.write_all(head.as_bytes()).unwrap();
+        let mut out = String::new();
+        c.read_to_string(&mut out).unwrap();
+        let status = out[9..12].parse().unwrap();
+        let body = out.split("\r\n\r\n").nth(1).unwrap_or("").to_string();
+        (status, body)
+    }
+
+    /// A panic inside a computation (the test-only route panics) is answered as a JSON 500
+    /// naming it, and the server goes on answering: a server that let the connection thread
+    /// die would send no response, one that died would refuse the next request.
+    #[test]
+    fn a_panic_in_a_computation_is_a_json_500_and_the_server_goes_on() {
+        let explorer = Explorer::bind(Options {
+            base: RunSpec {
+                transient_periods: 10,
+                record_periods: 5,
+                ..RunSpec::default()
+            },
+            preset: "paper".into(),
+            model_args: vec![],
+            port: 0,
+            idle_exit: None,
+        })
+        .unwrap();
+        let (addr, token, stopper) = (explorer.addr(), explorer.token().hex(), explorer.stopper());
+        let serving = std::thread::spawn(move || explorer.serve());
+        let auth = format!("Host: 127.0.0.1\r\nAuthorization: token {token}\r\n");
+        let (status, body) = exchange(
+            addr,
+            &format!(
+                "POST /api/test/panic HTTP/1.1\r\n{auth}Content-Type: application/json\r\n\
+                 Content-Length: 2\r\n\r\n{{}}"
+            ),
+        );
+        assert_eq!(status, 500, "{body}");
+        let v: serde_json::Value = serde_json::from_str(&body).unwrap();
+        assert!(
+            v["error"]
+                .as_str()
+                .unwrap()
+                .contains("a test panic in a computation"),
+            "{v}"
+        );
+        for _ in 0..2 {
+            let (status, body) = exchange(addr, &format!("GET /api/config HTTP/1.1\r\n{auth}\r\n"));
+            assert_eq!(status, 200, "{body}");
+        }
+        stopper.stop();
+        serving.join().unwrap().unwrap();
+    }
 }

@@ -611,7 +611,11 @@ mod tests {
             idle_exit: None,
         })
         .unwrap();
-        let (addr, token, stopper) = (explorer.addr(), explorer.token().hex(), explorer.stopper());
+        let (addr, token, stopper) = (
+            explorer.addr(),
+            explorer.token().hex().to_string(),
+            explorer.stopper(),
+        );
         let serving = std::thread::spawn(move || explorer.serve());
         let auth = format!("Host: 127.0.0.1\r\nAuthorization: token {token}\r\n");
         let (status, body) = exchange(

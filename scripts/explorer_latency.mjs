@@ -71,10 +71,16 @@ if (!skipMillion) {
   const before = await page.evaluate(() => window.__explorer.shown);
   await page.fill('#record', '1000000');
   await page.dispatchEvent('#record', 'change');
-  await page.waitForFunction((g) => window.__explorer.shown > g && !window.__explorer.busy, before, { timeout: 600000 });
+  // Ends with the frame, or with the server's error (past the 120 s per-request limit on a
+  // loaded machine), which is then reported instead of waiting on.
+  const t0m = Date.now();
+  await page.waitForFunction((g) => (window.__explorer.shown > g && !window.__explorer.busy) || (window.__explorer.lastError && window.__explorer.lastError.gen > g),
+    before, { timeout: 600000 });
   const t = await page.evaluate(() => window.__explorer.timing);
-  result.million = { points: t.points, bytes: t.bytes, server_compute_ms: t.compute_ms,
-    transfer_ms: t.request_ms - t.compute_ms, draw_ms: t.draw_ms, edit_to_draw_ms: t.edit_to_draw_ms };
+  const err = await page.evaluate(() => window.__explorer.lastError);
+  result.million = err && err.gen > before ? { error: err.error, after_ms: Date.now() - t0m }
+    : { points: t.points, bytes: t.bytes, server_compute_ms: t.compute_ms,
+      transfer_ms: t.request_ms - t.compute_ms, draw_ms: t.draw_ms, edit_to_draw_ms: t.edit_to_draw_ms };
   await page.click('#reset');
   await page.waitForFunction(() => window.__explorer.frame.record === 100 && !window.__explorer.busy, null, { timeout: 600000 });
 }

@@ -18,6 +18,7 @@ pub mod judge;
 pub mod locate;
 pub mod render;
 pub mod sensitivity;
+pub mod view;
 
 pub use claims::{
     BifurcationKind, Claim, ClaimKind, ClaimedState, Direction, Location, PaperSection,

@@ -30,10 +30,17 @@
 //! tightened ×1/100, and its uncertainty is the larger of the shift between the two values
 //! and the bracket (the rule and its cost are stated in `relocate.rs`,
 //! [`crate::stability::TIGHTENING`]): the bracket alone says nothing of the map's error.
+//! A sign change of the first three that happens only across a grazing, or that its locator
+//! places where the orbit touches the surface, is the multipliers' jump there, reported as
+//! the grazing (with the multipliers on either side), never as a fold, period doubling or
+//! Neimark-Sacker point (the rule of [`crate::stability::sign_change_cause`]).
 
 use super::StabilityError;
 use super::arclength::{Equations, Evaluated, Next, Steps, correct, inf_norm, tangent, trace};
 use super::floquet::{Floquet, MultiplierKind, floquet_multipliers};
+use super::grazing::{
+    GRAZING_TOUCH, MultiplierJump, SignChangeCause, sign_change_cause, touches_surface,
+};
 use super::linalg::{bialternate_square, det_shifted, dmatrix, null_vector};
 use super::map::{MapImage, MapOptions, stroboscopic_map};
 use super::orbit::{NewtonOptions, find_orbit};
@@ -253,6 +260,10 @@ pub struct Bifurcation<const N: usize> {
     pub between: (usize, usize),
     /// The unit tangent there (scaled coordinates).
     pub tangent: Vec<f64>,
+    /// At a grazing located between two branch points: the multipliers on either side,
+    /// where they jump (see [`crate::stability::sign_change_cause`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jump: Option<MultiplierJump>,
 }
 
 /// Why a branch ended.
@@ -272,6 +283,11 @@ pub enum BranchEnd {
         param: f64,
         /// The error of the last failure.
         error: String,
+    },
+    /// The caller's watch asked it to stop (the explorer's Stop button).
+    Stopped {
+        /// The last parameter value reached.
+        param: f64,
     },
 }
 
@@ -327,6 +343,16 @@ pub(crate) struct OrbitData<S: Forced<N>, const N: usize> {
 }
 
 type Eval<S, const N: usize> = Evaluated<OrbitData<S, N>>;
+
+/// A located point between two branch points: its arclength from the first, its kind, the
+/// corrected point, the parameter bracket's width and, at a grazing, the multipliers' jump.
+type Found<S, const N: usize> = (
+    f64,
+    BifurcationKind,
+    Eval<S, N>,
+    f64,
+    Option<MultiplierJump>,
+);
 
 /// The equations `F(x, p/σ) = Pⁿ(x, p) − x` of a branch, and its range.
 pub(crate) struct Tracer<'a, S: Forced<N>, const N: usize, const M: usize> {
@@ -448,8 +474,14 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         sign: f64,
         points: &mut Vec<BranchPoint<N>>,
         bifurcations: &mut Vec<Bifurcation<N>>,
+        watch: &dyn Fn(&BranchPoint<N>) -> bool,
     ) -> BranchEnd {
         points.push(self.point(&start, &v0, sign, 0.0));
+        if let Some(first) = points.last()
+            && !watch(first)
+        {
+            return BranchEnd::Stopped { param: first.param };
+        }
         let mut s = 0.0;
         let steps = Steps {
             first: self.opts.step,
@@ -477,6 +509,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                         let he = h * (bound - a.point.p) / (p - a.point.p);
                         self.detect(a, va, &e, &ve, he, index, sign, bifurcations);
                         points.push(self.point(&e, &ve, sign, s + he));
+                        // The watch sees this last point too (the branch ends here anyway).
+                        if let Some(point) = points.last() {
+                            watch(point);
+                        }
                     }
                     return Next::Stop(BranchEnd::Bound { value: bound });
                 }
@@ -484,7 +520,10 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 s += h;
                 points.push(self.point(b, vb, sign, s));
                 last_p.set(p);
-                Next::Continue
+                match points.last() {
+                    Some(point) if !watch(point) => Next::Stop(BranchEnd::Stopped { param: p }),
+                    _ => Next::Continue,
+                }
             },
         );
         match result {
@@ -520,8 +559,21 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             return;
         }
         let (ta, tb) = (&a.point.test, &b.point.test);
-        let changes = |f: fn(&TestFunctions) -> f64| f(ta).signum() * f(tb).signum() < 0.0;
-        let mut found: Vec<(f64, BifurcationKind, Eval<S, N>, f64)> = Vec::new();
+        // A change of the impact count first: a smooth test function's sign change across
+        // its bracket is the multipliers' jump, not a bifurcation of its own (the rule of
+        // `sign_change_cause`).
+        let (before, after) = (a.point.image.impacts, b.point.image.impacts);
+        let grazing = if before != after {
+            self.locate_count(a, va, h, before)
+        } else {
+            None
+        };
+        let bracket = grazing.as_ref().map(|(e, _, _, lo)| (lo.0, e.point.test));
+        let changes = |f: fn(&TestFunctions) -> f64| {
+            sign_change_cause(f(ta), bracket.map(|(lo, hi)| (f(&lo), f(&hi))), f(tb))
+                == SignChangeCause::Smooth
+        };
+        let mut found: Vec<Found<S, N>> = Vec::new();
         if changes(|t| t.fold)
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.fold)
         {
@@ -531,12 +583,12 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             } else {
                 BifurcationKind::BranchPoint
             };
-            found.push((s, kind, e, width));
+            found.push((s, kind, e, width, None));
         }
         if changes(|t| t.period_doubling)
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.period_doubling)
         {
-            found.push((s, BifurcationKind::PeriodDoubling, e, width));
+            found.push((s, BifurcationKind::PeriodDoubling, e, width, None));
         }
         // A sign change without a change of the complex multipliers outside the unit
         // circle is a neutral saddle (a real pair with μ1 μ2 = 1), not a bifurcation.
@@ -549,20 +601,23 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 argument,
                 rotation_number: argument / std::f64::consts::TAU,
             };
-            found.push((s, kind, e, width));
+            found.push((s, kind, e, width, None));
         }
-        let (before, after) = (a.point.image.impacts, b.point.image.impacts);
-        if before != after
-            && let Some((e, width, s)) = self.locate_count(a, va, h, before)
-        {
+        // A smooth point located where the orbit touches the surface is the grazing's.
+        found.retain(|(_, _, e, _, _)| !touches_surface(e.point.test.grazing));
+        if let Some((e, width, s, (_, floquet_before))) = grazing {
             let kind = BifurcationKind::Grazing {
                 impacts_before: before,
                 impacts_after: Some(after),
             };
-            found.push((s, kind, e, width));
+            let jump = MultiplierJump {
+                before: floquet_before,
+                after: e.point.floquet.clone(),
+            };
+            found.push((s, kind, e, width, Some(jump)));
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (_, kind, e, bracket) in found {
+        for (_, kind, e, bracket, jump) in found {
             let t = tangent(&e, va);
             let uncertainty = self.uncertainty(a, va, h, &kind, e.point.p, bracket);
             out.push(Bifurcation {
@@ -574,6 +629,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
                 floquet: e.point.floquet.clone(),
                 between: (ia, ia + 1),
                 tangent: t.iter().map(|x| sign * x).collect(),
+                jump,
             });
         }
     }
@@ -631,16 +687,21 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
         Some((best, (p_hi - p_lo).abs(), lo))
     }
 
-    /// Bisection along the arclength in (0, h) for the change of the impact count.
+    /// Bisection along the arclength in (0, h) for the change of the impact count. Returns
+    /// the first located point with another count, the width of the parameter bracket, the
+    /// arclength, and the test functions and multipliers at the bracket's other end (the
+    /// last point with the count `before`).
+    #[allow(clippy::type_complexity)]
     pub(super) fn locate_count(
         &self,
         a: &Eval<S, N>,
         va: &[f64],
         h: f64,
         before: usize,
-    ) -> Option<(Eval<S, N>, f64, f64)> {
+    ) -> Option<(Eval<S, N>, f64, f64, (TestFunctions, Floquet))> {
         let (mut lo, mut hi) = (0.0, h);
         let mut p_lo = a.point.p;
+        let mut lo_side = (a.point.test, a.point.floquet.clone());
         let mut changed: Option<Eval<S, N>> = None;
         for _ in 0..100 {
             if hi - lo <= self.opts.locate_tol {
@@ -651,6 +712,7 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             if e.point.image.impacts == before {
                 lo = s;
                 p_lo = e.point.p;
+                lo_side = (e.point.test, e.point.floquet.clone());
             } else {
                 hi = s;
                 changed = Some(e);
@@ -661,13 +723,9 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             None => self.at_arclength(a, va, hi)?,
         };
         let width = (e.point.p - p_lo).abs();
-        Some((e, width, lo))
+        Some((e, width, lo, lo_side))
     }
 }
-
-/// Distance to the impact surface below which a branch that stops is taken to end at a
-/// grazing.
-const GRAZING_TOUCH: f64 = 1e-6;
 
 /// A grazing at which a branch ended: the extremum of the impact surface function nearest
 /// to zero reached [`GRAZING_TOUCH`] at the last point and the corrector could not go on.
@@ -695,6 +753,7 @@ fn grazing_end<const N: usize>(points: &[BranchPoint<N>]) -> Option<Bifurcation<
         floquet: b.floquet.clone(),
         between: (points.len() - 2, points.len() - 1),
         tangent: b.tangent.clone(),
+        jump: None,
     })
 }
 
@@ -853,6 +912,36 @@ pub fn continue_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: 
     opts: &ContinuationOptions,
     map: &MapOptions,
 ) -> Result<Branch<N>, StabilityError> {
+    continue_orbit_watched(sys, start, spec, opts, map, &|_| true)
+}
+
+/// [`continue_orbit`] with a watch: `watch` sees every point as it is added (for progress)
+/// and stops the continuation by returning `false`, which ends the branch being traced with
+/// [`BranchEnd::Stopped`] (under [`Direction::Both`], at most one more point starts the
+/// other way before the watch stops that too). Otherwise the result is the same, bit for bit.
+///
+/// ```
+/// use wheelrail_core::reference::{BouncingBall, BouncingBallParam};
+/// use wheelrail_core::stability::*;
+/// let ball = BouncingBall { gamma: 1.2, restitution: 0.5 };
+/// let phi = ball.period1_phase().unwrap();
+/// let pi = std::f64::consts::PI;
+/// let spec = BranchSpec { param: BouncingBallParam::Gamma, from: 1.2, to: 1.7, phase: phi + 1.0, periods: 1 };
+/// let (opts, map) = (ContinuationOptions::default(), MapOptions::default());
+/// let seen = std::cell::Cell::new(0);
+/// let branch = continue_orbit_watched(&ball, [ball.table(phi) + pi - 0.5, pi - 1.0], &spec, &opts, &map,
+///     &|_| { seen.set(seen.get() + 1); seen.get() < 3 }).unwrap();
+/// assert_eq!(branch.points.len(), 3);
+/// assert!(matches!(branch.end, BranchEnd::Stopped { .. }));
+/// ```
+pub fn continue_orbit_watched<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    start: [f64; N],
+    spec: &BranchSpec<S::Param>,
+    opts: &ContinuationOptions,
+    map: &MapOptions,
+    watch: &dyn Fn(&BranchPoint<N>) -> bool,
+) -> Result<Branch<N>, StabilityError> {
     let tracer: Tracer<'_, S, N, M> = tracer(sys, spec, opts, map)?;
     let p0 = sys.param(spec.param);
     if !(tracer.lo..=tracer.hi).contains(&p0) {
@@ -891,7 +980,7 @@ pub fn continue_orbit<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: 
          -> Result<(Vec<BranchPoint<N>>, Vec<Bifurcation<N>>, BranchEnd), StabilityError> {
             let start = tracer.evaluate_at(orbit.state, p0)?;
             let (mut points, mut bifurcations) = (Vec::new(), Vec::new());
-            let end = tracer.trace_branch(start, v0, sign, &mut points, &mut bifurcations);
+            let end = tracer.trace_branch(start, v0, sign, &mut points, &mut bifurcations, watch);
             Ok((points, bifurcations, end))
         };
     match opts.direction {
@@ -1021,6 +1110,13 @@ pub fn switch_at_period_doubling<
         spec.phase,
         tracer.sigma,
     );
-    branch.end = tracer.trace_branch(first, v, 1.0, &mut branch.points, &mut branch.bifurcations);
+    branch.end = tracer.trace_branch(
+        first,
+        v,
+        1.0,
+        &mut branch.points,
+        &mut branch.bifurcations,
+        &|_| true,
+    );
     Ok(branch)
 }

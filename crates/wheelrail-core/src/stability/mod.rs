@@ -14,6 +14,7 @@
 mod arclength;
 mod continuation;
 mod floquet;
+mod grazing;
 mod linalg;
 mod map;
 mod orbit;
@@ -22,9 +23,12 @@ mod two_param;
 
 pub use continuation::{
     Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSpec, ContinuationOptions,
-    Direction, TestFunctions, continue_orbit, switch_at_period_doubling,
+    Direction, TestFunctions, continue_orbit, continue_orbit_watched, switch_at_period_doubling,
 };
 pub use floquet::{Floquet, Multiplier, MultiplierKind, REAL_TOL, floquet_multipliers};
+pub use grazing::{
+    GRAZING_TOUCH, MultiplierJump, SignChangeCause, sign_change_cause, touches_surface,
+};
 pub use map::{
     ImpactPoint, ImpactSection, MapImage, MapOptions, eliminated_component, impact_coords,
     impact_map, stroboscopic_map,

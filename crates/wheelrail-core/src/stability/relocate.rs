@@ -91,9 +91,9 @@ impl<'a, S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer
             BifurcationKind::NeimarkSacker { .. } => {
                 tight.locate(a, va, h, |e| e.point.test.neimark_sacker)
             }
-            BifurcationKind::Grazing { impacts_before, .. } => {
-                tight.locate_count(a, va, h, impacts_before)
-            }
+            BifurcationKind::Grazing { impacts_before, .. } => tight
+                .locate_count(a, va, h, impacts_before)
+                .map(|(e, width, s, _)| (e, width, s)),
         }?;
         let shift = SAFETY * (relocated.0.point.p - param).abs();
         shift.is_finite().then_some(shift.max(bracket))

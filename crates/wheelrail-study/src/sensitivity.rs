@@ -21,7 +21,7 @@
 //! with `--quick` settings every variant runs on them too.
 //!
 //! **The rule**, stated once ([`compare`]): a claim's verdict *changes* under a variant when
-//! its verdict label there ([`Verdict::label`]: reproduced, reproduced at a shifted value,
+//! its verdict label there ([`Verdict::label`](crate::Verdict::label): reproduced, reproduced at a shifted value,
 //! not reproduced, could not be judged) differs from the base's; a claim the variant's study
 //! does not hold counts as changed. A shift that moves within "reproduced at a shifted
 //! value" is not a change of verdict. A variant whose study fails as a whole changes

@@ -82,6 +82,9 @@ impl Variant {
     pub fn apply(&self, base: &StudyOptions) -> StudyOptions {
         let mut o = *base;
         match *self {
+            // The base's own rtol keeps the base's atol: rtol × 1e-3 is 1.0000000000000001e-12
+            // for 1e-9, and one ulp of atol moves a chaotic case's trajectory (and its label).
+            Variant::Rtol { rtol } if rtol == base.model.tol.rtol => {}
             Variant::Rtol { rtol } => {
                 o.model.tol = Tolerances {
                     rtol,

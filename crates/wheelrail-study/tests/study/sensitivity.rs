@@ -125,6 +125,9 @@ fn the_study_marks_the_changed_row_and_only_it() {
     let same = Variant::Rtol {
         rtol: options.model.tol.rtol,
     };
+    // Equal to the base bit for bit: atol too (rtol × 1e-3 is one ulp off 1e-12, and that ulp
+    // flipped the chaotic Fig 17 case's label in this test).
+    assert!(same.apply(&options) == options);
     let looser = Variant::Rtol { rtol: 1e-7 };
     let r = run_sensitivity(&options, &base, 1.0, &[same, looser], &InMemory, &|_| {});
     let id0 = base.claims[0].claim.id.clone();

@@ -4,7 +4,7 @@ use crate::config::{ModelArgs, Resolved, RunArgs, resolve_with};
 use crate::output::{prepare_dir, write_csv, write_json};
 use anyhow::{Context, Result, bail};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::analysis::classify::{MotionClass, classify};
 use wheelrail::analysis::frequency::FrequencyContent;
@@ -583,22 +583,7 @@ fn write_outputs(
     let lyap = stability.lyapunov.as_ref();
     let class = stability.class;
     let dir = &args.out;
-    write_csv(
-        &dir.join("impacts.csv"),
-        SECTION_HEADER,
-        section_rows(&out.impacts),
-    )?;
-    write_csv(
-        &dir.join("section.csv"),
-        SECTION_HEADER,
-        section_rows(&out.section),
-    )?;
-    let p = &resolved.spec.params;
-    write_csv(
-        &dir.join("timeseries.csv"),
-        TIMESERIES_HEADER,
-        timeseries_rows(out, p.omega, p.tau),
-    )?;
+    write_trajectory_files(dir, resolved, out)?;
     let mut files = vec!["impacts.csv", "section.csv", "timeseries.csv", "run.json"];
     let mut record = run_record(resolved, out, elapsed);
     record["sample_dt"] = json!(dt);
@@ -669,7 +654,17 @@ fn write_partial(
     elapsed: f64,
     error: &wheelrail::IntegrationError,
 ) -> Result<()> {
-    let dir = &args.out;
+    write_trajectory_files(&args.out, resolved, out)?;
+    let mut record = run_record(resolved, out, elapsed);
+    record["sample_dt"] = json!(dt);
+    record["partial"] = json!(true);
+    record["error"] = json!({"message": error.to_string(), "error": error});
+    record["files"] = json!(["impacts.csv", "section.csv", "timeseries.csv", "run.json"]);
+    write_json(&args.out.join("run.json"), &record)
+}
+
+/// The impacts, section and time series of a run (finished or partial) in `dir`.
+fn write_trajectory_files(dir: &Path, resolved: &Resolved, out: &RunOutput) -> Result<()> {
     let p = &resolved.spec.params;
     write_csv(
         &dir.join("impacts.csv"),
@@ -685,13 +680,7 @@ fn write_partial(
         &dir.join("timeseries.csv"),
         TIMESERIES_HEADER,
         timeseries_rows(out, p.omega, p.tau),
-    )?;
-    let mut record = run_record(resolved, out, elapsed);
-    record["sample_dt"] = json!(dt);
-    record["partial"] = json!(true);
-    record["error"] = json!({"message": error.to_string(), "error": error});
-    record["files"] = json!(["impacts.csv", "section.csv", "timeseries.csv", "run.json"]);
-    write_json(&dir.join("run.json"), &record)
+    )
 }
 
 /// The run description common to `simulate` and `sweep` points: every parameter, the

@@ -75,6 +75,13 @@ async function setBox(page, name, value) {
   await page.dispatchEvent(`#box-${name}`, 'change');
 }
 
+// Waits until the view shows the latest request's frame: a state read before an edit must not
+// have a frame of an earlier edit still in flight, or `nextFrame` would return that frame.
+async function settled(page) {
+  await page.waitForFunction(() => !window.__explorer.busy && window.__explorer.shown === window.__explorer.gen, null, { timeout: TIMEOUT });
+  return state(page);
+}
+
 async function nextFrame(page, after) {
   await page.waitForFunction((g) => window.__explorer.shown > g && !window.__explorer.busy, after, { timeout: TIMEOUT });
   return state(page);
@@ -214,6 +221,12 @@ async function runSweep(page, { from, to, points, dir = 'up', blocks = 8 }) {
 
 test('a sweep streams its progress to the total, and its points equal `wheelrail sweep`', { timeout: TIMEOUT }, async (t) => {
   const page = await open(t);
+  // The event stream's request is held back 1.5 s: a page that posts its sweep before the
+  // stream is open loses the first points and progress every time, not only under load.
+  await page.route('**/api/events', async (route) => {
+    await new Promise((r) => setTimeout(r, 1500));
+    await route.continue();
+  });
   await runSweep(page, { from: 1.0, to: 1.2, points: 21 });
   await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished !== null, null, { timeout: TIMEOUT });
   const s = await state(page);
@@ -258,7 +271,7 @@ test('a click on the strip loads the parameter of the pixel and that point\'s st
   const page = await open(t);
   await runSweep(page, { from: 1.05, to: 1.15, points: 11, dir: 'both' });
   await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished === 22, null, { timeout: TIMEOUT });
-  const s0 = await state(page);
+  const s0 = await settled(page);
   const { x0, x1, left, top, width } = s0.strip;
   // A pixel a little off the point at 1.08, on the ordinate of its first section point.
   const target = s0.sweep.points.find((p) => p.dir === 'up' && Math.abs(p.value - 1.08) < 1e-9 && p.ys.length);
@@ -293,7 +306,7 @@ test('the view of docs/img/explorer.png: a continuation and a sweep up and down 
   await page.selectOption('#sw-dir', 'both');
   await page.click('#sw-start');
   await page.waitForFunction(() => !window.__explorer.sweep.running && window.__explorer.sweep.finished === 122, null, { timeout: TIMEOUT });
-  const s0 = await state(page);
+  const s0 = await settled(page);
   const { x0, x1, left, top, width } = s0.strip;
   const target = s0.sweep.points.find((p) => p.dir === 'down' && Math.abs(p.value - 1.15) < 1e-9 && p.ys.length);
   assert.ok(target);

@@ -659,6 +659,7 @@ function openEvents() {
     updateZoomButtons();
     sweepSettle();
   });
+  return eventsOpen;
 }
 
 function updateLegend() {

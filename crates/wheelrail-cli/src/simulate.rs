@@ -120,7 +120,7 @@ pub struct SimulateArgs {
 pub const LYAPUNOV_D0: f64 = 1e-6;
 
 /// Parses `--spectrum-error-control` by the library's names.
-fn parse_error_control(name: &str) -> Result<TangentErrorControl, String> {
+pub fn parse_error_control(name: &str) -> Result<TangentErrorControl, String> {
     TangentErrorControl::parse(name).ok_or_else(|| {
         let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
         format!(
@@ -270,6 +270,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         zero_one: args.zero_one,
         lyapunov: Some(args.lyapunov),
         lyapunov_d0: args.lyapunov_d0,
+        lyapunov_spectrum: Some(args.lyapunov_spectrum),
+        spectrum_error_control: args.spectrum_error_control.is_some(),
         ..OptionsGiven::default()
     };
     let mut resolved = resolve_with(&args.model, &args.run, given)?;

@@ -71,6 +71,11 @@ pub struct SweepArgs {
     /// periods: columns lambda1..lambda4 and lambda1_bound of summary.csv, and the class.
     #[arg(long = "lyapunov-spectrum")]
     pub lyapunov_spectrum: bool,
+    /// What the step control of the spectrum's tangent dynamics watches: `full` (the state
+    /// and the tangent vectors) or `state-only` (cheaper; its exponents can be wrong once the
+    /// motion settles) [default: full].
+    #[arg(long = "spectrum-error-control", value_parser = crate::simulate::parse_error_control)]
+    pub spectrum_error_control: Option<wheelrail::tangent::TangentErrorControl>,
     /// Also run the 0-1 test on each point's stroboscopic x1 (needs --record >= 100):
     /// column zero_one_k of summary.csv.
     #[arg(long = "zero-one")]
@@ -128,6 +133,8 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
     let given = OptionsGiven {
         swept: Some(param),
         zero_one: args.zero_one,
+        lyapunov_spectrum: Some(args.lyapunov_spectrum),
+        spectrum_error_control: args.spectrum_error_control.is_some(),
         points: Some(points),
         blocks: args.blocks,
         ..OptionsGiven::default()
@@ -146,6 +153,7 @@ pub fn plans(args: &SweepArgs) -> Result<(Vec<Plan>, crate::config::Resolved)> {
         blocks,
         analyses: wheelrail::analysis::sweep::PointAnalyses {
             lyapunov_spectrum: args.lyapunov_spectrum,
+            spectrum_error_control: args.spectrum_error_control,
             zero_one: args.zero_one,
             convergence_gate: args
                 .gate

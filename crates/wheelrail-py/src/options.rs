@@ -70,6 +70,8 @@ pub fn check_options(given: &Bound<'_, PyDict>) -> PyResult<Vec<String>> {
         zero_one: get(given, "zero_one")?.unwrap_or(false),
         lyapunov: get(given, "lyapunov")?,
         lyapunov_d0: get(given, "lyapunov_d0")?,
+        lyapunov_spectrum: None,
+        spectrum_error_control: false,
         points: get(given, "points")?,
         blocks: get(given, "blocks")?,
         along: None,

@@ -113,6 +113,10 @@ pub struct OptionsGiven {
     pub lyapunov: Option<bool>,
     /// Its separation `d0`, if given.
     pub lyapunov_d0: Option<f64>,
+    /// The Lyapunov spectrum asked for (`Some(false)`: the command has it, off).
+    pub lyapunov_spectrum: Option<bool>,
+    /// `spectrum_error_control` given.
+    pub spectrum_error_control: bool,
     /// Points of a sweep.
     pub points: Option<usize>,
     /// Continuation blocks of a sweep, if given.
@@ -222,6 +226,12 @@ pub enum OptionWarning {
         "`lyapunov_d0` (`--lyapunov-d0`) applies only with `lyapunov` (`--lyapunov`); it is ignored"
     )]
     LyapunovD0Unused,
+    /// `spectrum_error_control` without the Lyapunov spectrum.
+    #[error(
+        "`spectrum_error_control` (`--spectrum-error-control`) applies only with \
+         `lyapunov_spectrum` (`--lyapunov-spectrum`); it is ignored"
+    )]
+    SpectrumErrorControlUnused,
     /// `speed_map` without `speed`.
     #[error("`speed_map` (`--speed-map`) applies only with `speed` (`--speed`); it is ignored")]
     SpeedMapUnused,
@@ -241,7 +251,8 @@ pub enum OptionWarning {
 /// 7. `lyapunov_d0` in [[`LYAPUNOV_D0_MIN`], [`LYAPUNOV_D0_MAX`]];
 ///
 /// and the warnings: `restitution` set or swept with a law other than rigid; `lyapunov_d0`
-/// without `lyapunov`; `speed_map` without `speed`.
+/// without `lyapunov`; `spectrum_error_control` without `lyapunov_spectrum`; `speed_map`
+/// without `speed`.
 pub fn check(given: &OptionsGiven) -> Result<Vec<OptionWarning>, OptionError> {
     if let Some(section) = given.section {
         let options = [
@@ -311,6 +322,9 @@ pub fn check(given: &OptionsGiven) -> Result<Vec<OptionWarning>, OptionError> {
     }
     if given.lyapunov == Some(false) && given.lyapunov_d0.is_some() {
         warnings.push(OptionWarning::LyapunovD0Unused);
+    }
+    if given.lyapunov_spectrum == Some(false) && given.spectrum_error_control {
+        warnings.push(OptionWarning::SpectrumErrorControlUnused);
     }
     if given.speed_map && !given.speed {
         warnings.push(OptionWarning::SpeedMapUnused);
@@ -422,6 +436,18 @@ mod tests {
         assert!(
             w(with(
                 |g| (g.lyapunov, g.lyapunov_d0) = (Some(true), Some(1e-7))
+            ))
+            .is_empty()
+        );
+        assert_eq!(
+            w(with(
+                |g| (g.lyapunov_spectrum, g.spectrum_error_control) = (Some(false), true)
+            )),
+            [OptionWarning::SpectrumErrorControlUnused]
+        );
+        assert!(
+            w(with(
+                |g| (g.lyapunov_spectrum, g.spectrum_error_control) = (Some(true), true)
             ))
             .is_empty()
         );

@@ -315,6 +315,8 @@ fn options_of_another_section_are_refused_or_warned() {
         "1e-7",
         "--speed-map",
         "eq9-printed",
+        "--spectrum-error-control",
+        "state-only",
         "--transient",
         "1",
         "--record",
@@ -326,9 +328,37 @@ fn options_of_another_section_are_refused_or_warned() {
         "`restitution` applies only",
         "(`--lyapunov-d0`) applies only",
         "(`--speed-map`) applies only",
+        "(`--spectrum-error-control`) applies only",
     ] {
         assert!(err.contains(needle), "`{needle}` not in {err}");
     }
+    // The sweep has the spectrum's switch too, and warns the same way without the spectrum;
+    // with it, the switch is taken silently.
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "--param",
+            "omega",
+            "--from",
+            "1.1",
+            "--to",
+            "1.11",
+            "--points",
+            "2",
+            "--transient",
+            "1",
+            "--record",
+            "2",
+            "--spectrum-error-control",
+            "state-only",
+            "--out",
+        ];
+        args.push(path(&dir));
+        args.extend_from_slice(extra);
+        succeeds(&args).1
+    };
+    assert!(sweep(&[]).contains("(`--spectrum-error-control`) applies only"));
+    assert!(!sweep(&["--lyapunov-spectrum"]).contains("applies only"));
 }
 
 #[test]

@@ -18,7 +18,8 @@ use crate::analysis::Periodicity;
 use crate::analysis::classify::{ExponentEvidence, MotionClass, classify};
 use crate::analysis::convergence::{GateCounts, GateEvidence, GateVerdict};
 use crate::analysis::gate_run::{GateOptions, gate_evidence, gate_run};
-use crate::analysis::run_summary::{lyapunov_spectrum_after_run, zero_one_of_run};
+use crate::analysis::lyapunov_spectrum::SPECTRUM_ERROR_CONTROL;
+use crate::analysis::run_summary::{lyapunov_spectrum_after_run_with, zero_one_of_run};
 use crate::analysis::shard::Shard;
 use crate::error::{IntegrationError, ParamError, check_finite};
 use crate::integrate::Stats;
@@ -70,8 +71,12 @@ pub struct SweepSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct PointAnalyses {
     /// The Lyapunov spectrum over the recorded periods
-    /// ([`crate::analysis::run_summary::lyapunov_spectrum_after_run`]).
+    /// ([`crate::analysis::run_summary::lyapunov_spectrum_after_run_with`]).
     pub lyapunov_spectrum: bool,
+    /// What the step control of the spectrum's tangent dynamics watches; `None` is the
+    /// library's default ([`crate::analysis::lyapunov_spectrum::SPECTRUM_ERROR_CONTROL`]).
+    #[serde(default)]
+    pub spectrum_error_control: Option<crate::tangent::TangentErrorControl>,
     /// The 0-1 test on the stroboscopic x1 of the recorded window
     /// ([`crate::analysis::run_summary::zero_one_of_run`]; needs at least 100 recorded
     /// periods).
@@ -329,7 +334,8 @@ impl SweepSpec {
         };
         let mut errors = Vec::new();
         if a.lyapunov_spectrum {
-            match lyapunov_spectrum_after_run(spec, out, spec.record_periods) {
+            let control = a.spectrum_error_control.unwrap_or(SPECTRUM_ERROR_CONTROL);
+            match lyapunov_spectrum_after_run_with(spec, out, spec.record_periods, control) {
                 Ok(s) => {
                     result.lambda1 = s.evidence.first().copied();
                     result.exponents = Some(s.exponents);

@@ -43,6 +43,7 @@ use super::grazing::{
 };
 use super::linalg::{bialternate_square, det_shifted, dmatrix, null_vector};
 use super::map::{MapImage, MapOptions, stroboscopic_map};
+use super::neimark_sacker::neimark_sacker_argument;
 use super::orbit::{NewtonOptions, find_orbit};
 use crate::error::{ParamError, check_finite, check_positive};
 use crate::system::Forced;
@@ -591,12 +592,14 @@ impl<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'_,
             found.push((s, BifurcationKind::PeriodDoubling, e, width, None));
         }
         // A sign change without a change of the complex multipliers outside the unit
-        // circle is a neutral saddle (a real pair with μ1 μ2 = 1), not a bifurcation.
+        // circle is a neutral saddle (a real pair with μ1 μ2 = 1), not a bifurcation; so is
+        // a root where the pair with product 1 is real (`neimark_sacker_argument`), as when a
+        // complex pair outside meets the real axis while a real pair passes μ1 μ2 = 1.
         if changes(|t| t.neimark_sacker)
             && a.point.floquet.complex_outside != b.point.floquet.complex_outside
             && let Some((e, width, s)) = self.locate(a, va, h, |e| e.point.test.neimark_sacker)
+            && let Some(argument) = neimark_sacker_argument(&e.point.floquet)
         {
-            let argument = critical_argument(&e.point.floquet);
             let kind = BifurcationKind::NeimarkSacker {
                 argument,
                 rotation_number: argument / std::f64::consts::TAU,

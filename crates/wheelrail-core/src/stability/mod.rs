@@ -17,6 +17,7 @@ mod floquet;
 mod grazing;
 mod linalg;
 mod map;
+mod neimark_sacker;
 mod orbit;
 mod relocate;
 mod two_param;
@@ -33,6 +34,7 @@ pub use map::{
     ImpactPoint, ImpactSection, MapImage, MapOptions, eliminated_component, impact_coords,
     impact_map, stroboscopic_map,
 };
+pub use neimark_sacker::neimark_sacker_argument;
 pub use orbit::{NewtonOptions, PeriodicOrbit, find_orbit};
 pub use relocate::{GRAZING_END_POINTS, MIN_RTOL, SAFETY, TIGHTENING};
 pub use two_param::{BifurcationCurve, CurveKind, CurvePoint, CurveSpec, continue_bifurcation};

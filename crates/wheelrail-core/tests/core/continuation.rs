@@ -319,3 +319,46 @@ fn both_directions_from_an_end_of_the_range_do_not_repeat_the_start() {
     assert!(branch.points.windows(2).all(|w| w[1].param > w[0].param));
     assert_eq!(branch.points.last().unwrap().param, 1.4);
 }
+
+/// The Neimark-Sacker test function det(M ⊙ M − I) also vanishes at a real reciprocal pair
+/// (a neutral saddle; Kuznetsov, *Elements of Applied Bifurcation Theory*, §10.2). The rule
+/// of `neimark_sacker_argument` takes the pair with product nearest 1: the multipliers that
+/// `wheelrail continue` once reported as a Neimark-Sacker point with argument NaN on the
+/// 2/2 branch at ω = 1.03494 (2.32785, 1.39891, 0.429581, 0.353204: 2.32785 × 0.429581 =
+/// 1.0000) are a neutral saddle; a pair on the unit circle beside a real reciprocal pair
+/// that misses 1 is a Neimark-Sacker point, whatever the order of the multipliers.
+#[test]
+fn a_real_reciprocal_pair_is_a_neutral_saddle_not_a_neimark_sacker_point() {
+    use wheelrail_core::stability::{floquet_multipliers, neimark_sacker_argument};
+    let diag = |d: [f64; 4]| {
+        let mut m = [[0.0; 4]; 4];
+        for k in 0..4 {
+            m[k][k] = d[k];
+        }
+        m
+    };
+    let saddle = floquet_multipliers(&diag([
+        2.327848466685143,
+        1.3989146198449223,
+        0.42958122676769095,
+        0.35320380875489615,
+    ]))
+    .unwrap();
+    assert_eq!(neimark_sacker_argument(&saddle), None);
+    // A rotation by 1.1 rad at modulus 1 + 1e-9 and a real pair (3, 0.3) with product 0.9.
+    let (r, a) = (1.0 + 1e-9, 1.1f64);
+    let mut m = diag([r * a.cos(), r * a.cos(), 3.0, 0.3]);
+    m[0][1] = -r * a.sin();
+    m[1][0] = r * a.sin();
+    let ns = floquet_multipliers(&m).unwrap();
+    let arg = neimark_sacker_argument(&ns).expect("a Neimark-Sacker pair");
+    assert!((arg - a).abs() < 1e-12, "{arg}");
+    // The same real pair moved to product 1 + 1e-12, nearer 1 than the complex pair's
+    // |μ|² = 1 + 2e-9: now the root is the neutral saddle's.
+    let mut m2 = m;
+    m2[3][3] = (1.0 + 1e-12) / 3.0;
+    assert_eq!(
+        neimark_sacker_argument(&floquet_multipliers(&m2).unwrap()),
+        None
+    );
+}

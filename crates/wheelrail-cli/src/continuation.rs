@@ -11,11 +11,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wheelrail::Param;
 use wheelrail::error::format_number as num;
-use wheelrail::model::WheelRail;
 use wheelrail::options::OptionsGiven;
 use wheelrail::stability::{
     Bifurcation, BifurcationCurve, BifurcationKind, Branch, ContinuationOptions, ContinueSpec,
-    CurveKind, CurveSpec, Direction, continue_bifurcation, continue_from_orbit,
+    Direction, continue_from_orbit,
 };
 
 /// Options of `wheelrail continue`.
@@ -289,7 +288,6 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
     let started = Instant::now();
     let activity = crate::progress::activity("wheelrail continue");
     let (orbit, start_q) = start_orbit(&resolved, &args.orbit)?;
-    let sys = WheelRail::new(resolved.spec.params, resolved.spec.contact)?;
     let continue_spec = ContinueSpec {
         param,
         from: args.from,
@@ -297,38 +295,23 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         options: opts,
         map,
         switch: args.switch,
+        second,
     };
     let continued = continue_from_orbit(&resolved.spec, &orbit, &continue_spec, &|_| true)
         .context("the continuation failed to start")?;
     for (at, e) in &continued.switch_failures {
         eprintln!("warning: no switch at the period doubling at {at}: {e}");
     }
-    let spec = continued.spec;
-    let main = &continued.branches[0].branch;
-    let mut curves = Vec::new();
-    if let Some((second, lo, hi)) = second {
-        for b in &main.bifurcations {
-            if CurveKind::of(&b.kind).is_none() {
-                continue;
-            }
-            let curve_spec = CurveSpec {
-                first: param,
-                first_range: (args.from, args.to),
-                second,
-                second_range: (lo, hi),
-                phase: spec.phase,
-                periods: spec.periods,
-            };
-            match continue_bifurcation(&sys, b, &curve_spec, &opts, &map) {
-                Ok(c) => curves.push(c),
-                Err(e) => eprintln!(
-                    "warning: the {} curve from {} failed: {e}",
-                    b.kind.name(),
-                    b.param
-                ),
-            }
-        }
+    for f in &continued.curve_failures {
+        eprintln!(
+            "warning: the {} curve from {} failed: {}",
+            f.kind.name(),
+            f.param,
+            f.error
+        );
     }
+    let spec = continued.spec;
+    let curves = &continued.curves;
     let elapsed = started.elapsed().as_secs_f64();
     let name = param.name();
     let branches: Vec<(String, &Branch<4>)> = continued
@@ -343,7 +326,7 @@ pub fn run(args: &ContinueArgs) -> Result<()> {
         .collect();
     write_bifurcations(&args.out.join("bifurcations.csv"), name, &bifs)?;
     if let Some((second, _, _)) = second {
-        write_curves(&args.out.join("curves.csv"), name, second.name(), &curves)?;
+        write_curves(&args.out.join("curves.csv"), name, second.name(), curves)?;
     }
     write_json(
         &args.out.join("run.json"),

@@ -133,6 +133,7 @@ pub fn plan(
             options,
             map: stability_map_options(),
             switch: req.switch,
+            second: None,
         },
         ordinate,
         command,

@@ -16,11 +16,11 @@ use std::time::Instant;
 use wheelrail::model::{ContactMode, WheelRail};
 use wheelrail::run::RunSpec;
 use wheelrail::stability::{
-    Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchEnd, BranchSpec,
-    ContinuationOptions, CurveKind, CurveSpec, Direction, Floquet, ImpactPoint, ImpactSection,
-    MapImage, MapOptions, MultiplierKind, NewtonOptions, PeriodicOrbit, StabilityError,
-    continue_bifurcation, continue_orbit, eliminated_component, find_orbit, impact_map,
-    orbit_from_run, stability_map_options, stroboscopic_map, switch_at_period_doubling,
+    Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchEnd, ContinuationOptions,
+    ContinueSpec, CurveSpec, Direction, Floquet, ImpactPoint, ImpactSection, MapImage, MapOptions,
+    MultiplierKind, NewtonOptions, PeriodicOrbit, StabilityError, continue_bifurcation,
+    continue_from_orbit, eliminated_component, find_orbit, impact_map, orbit_from_run,
+    stability_map_options, stroboscopic_map,
 };
 use wheelrail::system::{CrossingDirection, Forced};
 use wheelrail::{Param, Tolerances};
@@ -642,63 +642,39 @@ pub fn continuation_raw<'py>(
             let started = Instant::now();
             let (orbit, start_q) = start_orbit(&spec, start_state, period, &newton, &map)
                 .map_err(|e| stability_error_in("no periodic orbit found at the start", e))?;
-            let sys = WheelRail::new(spec.params, spec.contact).map_err(param_error)?;
-            let branch_spec = BranchSpec {
+            let continue_spec = ContinueSpec {
                 param,
                 from: start,
                 to: end,
-                phase: orbit.phase,
-                periods: orbit.periods,
+                options: opts,
+                map,
+                switch,
+                second,
             };
-            let main = continue_orbit(&sys, orbit.state, &branch_spec, &opts, &map)
+            let done = continue_from_orbit(&spec, &orbit, &continue_spec, &|_| true)
                 .map_err(|e| stability_error_in("the continuation failed to start", e))?;
-            let mut warnings = Vec::new();
-            let mut branches = Vec::new();
-            if switch {
-                let pds = main
-                    .bifurcations
-                    .iter()
-                    .filter(|b| b.kind == BifurcationKind::PeriodDoubling);
-                for (k, pd) in pds.enumerate() {
-                    match switch_at_period_doubling(&sys, pd, &branch_spec, &opts, &map) {
-                        Ok(b) => branches.push((format!("doubled-{}", k + 1), b)),
-                        Err(e) => warnings.push(format!(
-                            "no switch at the period doubling at {}: {e}",
-                            pd.param
-                        )),
-                    }
-                }
-            }
-            let mut curves = Vec::new();
-            if let Some((second, lo, hi)) = second {
-                for b in &main.bifurcations {
-                    if CurveKind::of(&b.kind).is_none() {
-                        continue;
-                    }
-                    let curve_spec = CurveSpec {
-                        first: param,
-                        first_range: (start, end),
-                        second,
-                        second_range: (lo, hi),
-                        phase: branch_spec.phase,
-                        periods: branch_spec.periods,
-                    };
-                    match continue_bifurcation(&sys, b, &curve_spec, &opts, &map) {
-                        Ok(c) => curves.push(c),
-                        Err(e) => warnings.push(format!(
-                            "the {} curve from {} failed: {e}",
-                            b.kind.name(),
-                            b.param
-                        )),
-                    }
-                }
-            }
-            branches.insert(0, ("main".to_string(), main));
+            let mut warnings: Vec<String> = done
+                .switch_failures
+                .iter()
+                .map(|(at, e)| format!("no switch at the period doubling at {at}: {e}"))
+                .collect();
+            warnings.extend(done.curve_failures.iter().map(|f| {
+                format!(
+                    "the {} curve from {} failed: {}",
+                    f.kind.name(),
+                    f.param,
+                    f.error
+                )
+            }));
             Ok(Continued {
                 orbit,
                 start_q,
-                branches,
-                curves,
+                branches: done
+                    .branches
+                    .into_iter()
+                    .map(|b| (b.name, b.branch))
+                    .collect(),
+                curves: done.curves,
                 warnings,
                 elapsed: started.elapsed().as_secs_f64(),
             })

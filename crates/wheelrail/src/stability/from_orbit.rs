@@ -1,10 +1,13 @@
-//! The one-parameter continuation of `wheelrail continue` as one typed function, so that the
-//! command and the browser explorer run the same code: the branch of a periodic orbit, and
-//! optionally the branches of twice the period switched onto at its period doublings.
+//! The continuation of `wheelrail continue` as one typed function, so that the command, the
+//! Python package and the browser explorer run the same code: the branch of a periodic
+//! orbit, optionally the branches of twice the period switched onto at its period doublings,
+//! and optionally the two-parameter curves of its located folds, period doublings and
+//! Neimark-Sacker points.
 
 use super::{
-    Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSpec, ContinuationOptions,
-    MapOptions, PeriodicOrbit, StabilityError, continue_orbit_watched, switch_at_period_doubling,
+    Bifurcation, BifurcationCurve, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSpec,
+    ContinuationOptions, CurveKind, CurveSpec, MapOptions, PeriodicOrbit, StabilityError,
+    continue_bifurcation, continue_orbit_watched, switch_at_period_doubling,
 };
 use crate::model::{ContactMode, Param, WheelRail};
 use crate::run::RunSpec;
@@ -25,6 +28,20 @@ pub struct ContinueSpec {
     /// Switch at every period doubling of the main branch onto the branch of twice the
     /// period, and continue that too.
     pub switch: bool,
+    /// The second parameter and its range `(second, from, to)`: continue the curve of every
+    /// fold, period doubling and Neimark-Sacker point of the main branch in both parameters.
+    pub second: Option<(Param, f64, f64)>,
+}
+
+/// A two-parameter curve that could not be continued.
+#[derive(Debug, Clone)]
+pub struct CurveFailure {
+    /// The kind of the located point the curve was to start from.
+    pub kind: BifurcationKind,
+    /// Its value of the first parameter.
+    pub param: f64,
+    /// Why the curve failed.
+    pub error: StabilityError,
 }
 
 /// A continued branch and its name (`main`, `doubled-1`, …, as in branch.csv).
@@ -45,6 +62,11 @@ pub struct Continued {
     pub branches: Vec<NamedBranch>,
     /// The period doublings where the switch failed, and why.
     pub switch_failures: Vec<(f64, StabilityError)>,
+    /// The two-parameter curves (with [`ContinueSpec::second`]), in the order of their start
+    /// points on the main branch.
+    pub curves: Vec<BifurcationCurve>,
+    /// The located points whose curve failed, and why.
+    pub curve_failures: Vec<CurveFailure>,
 }
 
 impl Continued {
@@ -65,9 +87,10 @@ impl Continued {
 /// Continues `orbit`, a periodic orbit of `run`'s model (found by
 /// [`orbit_from_run`](super::orbit_from_run) or [`find_orbit`](super::find_orbit) at
 /// `spec.from`), in `spec.param` toward `spec.to`, and with `spec.switch` the branches of
-/// twice the period at its period doublings. `watch` sees every point of the main branch as
-/// it is added; returning `false` stops the continuation ([`BranchEnd::Stopped`]) and skips
-/// the switches.
+/// twice the period at its period doublings, and with `spec.second` the two-parameter curves
+/// of the main branch's folds, period doublings and Neimark-Sacker points. `watch` sees every
+/// point of the main branch as it is added; returning `false` stops the continuation
+/// ([`BranchEnd::Stopped`]) and skips the switches and the curves.
 ///
 /// ```
 /// use wheelrail::run::RunSpec;
@@ -80,7 +103,7 @@ impl Continued {
 /// let map = stability_map_options();
 /// let (orbit, _) = orbit_from_run(&run, None, &NewtonOptions::default(), &map).unwrap();
 /// let spec = ContinueSpec { param: Param::Omega, from: 1.15, to: 1.08,
-///     options: ContinuationOptions::default(), map, switch: false };
+///     options: ContinuationOptions::default(), map, switch: false, second: None };
 /// let done = continue_from_orbit(&run, &orbit, &spec, &|_| true).unwrap();
 /// let (branch, ns) = done.bifurcations()[0];
 /// assert_eq!(branch, "main");
@@ -126,6 +149,32 @@ pub fn continue_from_orbit(
             }
         }
     }
+    let mut curves = Vec::new();
+    let mut curve_failures = Vec::new();
+    if let Some((second, lo, hi)) = spec.second.filter(|_| !stopped) {
+        let curve_spec = CurveSpec {
+            first: spec.param,
+            first_range: (spec.from, spec.to),
+            second,
+            second_range: (lo, hi),
+            phase: branch_spec.phase,
+            periods: branch_spec.periods,
+        };
+        for b in main
+            .bifurcations
+            .iter()
+            .filter(|b| CurveKind::of(&b.kind).is_some())
+        {
+            match continue_bifurcation(&sys, b, &curve_spec, &spec.options, &spec.map) {
+                Ok(c) => curves.push(c),
+                Err(error) => curve_failures.push(CurveFailure {
+                    kind: b.kind,
+                    param: b.param,
+                    error,
+                }),
+            }
+        }
+    }
     branches.insert(
         0,
         NamedBranch {
@@ -137,5 +186,7 @@ pub fn continue_from_orbit(
         spec: branch_spec,
         branches,
         switch_failures,
+        curves,
+        curve_failures,
     })
 }

@@ -45,5 +45,5 @@ pub use wheelrail_core::stability::*;
 mod from_orbit;
 mod from_run;
 
-pub use from_orbit::{ContinueSpec, Continued, NamedBranch, continue_from_orbit};
+pub use from_orbit::{ContinueSpec, Continued, CurveFailure, NamedBranch, continue_from_orbit};
 pub use from_run::{orbit_from_run, stability_map_options};

@@ -236,24 +236,44 @@ pub fn up_down_bifurcation(
     .map_err(|e| anyhow!("{e}"))
 }
 
-/// Writes `<param>,q_up,q_down,differ` for a sweep run both ways. Point i of the up sweep
-/// and point n−1−i of the down sweep share a value.
+/// Writes `<param>,q_up,q_down,differ` for a sweep run both ways, paired by the library's
+/// rule ([`wheelrail::analysis::hysteresis::compare_directions`]).
 pub fn write_hysteresis(
     path: &Path,
     param: Param,
     up: &[PointResult],
     down: &[PointResult],
 ) -> Result<()> {
-    let q = |r: &PointResult| match &r.outcome {
-        Ok(d) => d.periodicity.q(),
-        Err(_) => "failed".to_string(),
+    let q = |rs: &[PointResult]| -> Vec<(f64, String)> {
+        rs.iter()
+            .map(|r| {
+                let q = match &r.outcome {
+                    Ok(d) => d.periodicity.q(),
+                    Err(_) => "failed".to_string(),
+                };
+                (r.value, q)
+            })
+            .collect()
     };
+    let pairs =
+        wheelrail::analysis::hysteresis::compare_directions(&q(up), &q(down)).ok_or_else(|| {
+            anyhow!(
+                "the up sweep has {} points and the down sweep {}: not one grid run both ways",
+                up.len(),
+                down.len()
+            )
+        })?;
     write_atomic(path, |w| {
         writeln!(w, "{param},q_up,q_down,differ")?;
-        for (i, u) in up.iter().enumerate() {
-            let d = &down[down.len() - 1 - i];
-            let (qu, qd) = (q(u), q(d));
-            writeln!(w, "{},{},{},{}", u.value, qu, qd, u8::from(qu != qd))?;
+        for p in &pairs {
+            writeln!(
+                w,
+                "{},{},{},{}",
+                p.value,
+                p.q_up,
+                p.q_down,
+                u8::from(p.differ())
+            )?;
         }
         Ok(())
     })

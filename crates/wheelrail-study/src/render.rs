@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
 use wheelrail::analysis::crisis::CrisisVerdict;
 use wheelrail::analysis::frequency::FrequencyContent;
+use wheelrail::analysis::hysteresis::{compare_directions, differing_ranges};
 use wheelrail::error::IntegrationError;
 use wheelrail::model::physical::PhysicalInputs;
 use wheelrail::model::speed::{PAPER_SPEED_PAIRS, SpeedMapping, empirical_fit};
@@ -1108,18 +1109,17 @@ fn scans(r: &StudyReport, out: &mut String) {
 }
 
 fn hysteresis(up: &SweepEvidence, down: &SweepEvidence) -> String {
-    let mut ranges: Vec<(f64, f64)> = Vec::new();
-    for (k, u) in up.points.iter().enumerate() {
-        let Some(d) = down.points.get(down.points.len().wrapping_sub(1 + k)) else {
-            continue;
-        };
-        if point_q(u) != point_q(d) {
-            match ranges.last_mut() {
-                Some(r) if (u.value - r.1).abs() <= 1.5 * up.step => r.1 = u.value,
-                _ => ranges.push((u.value, u.value)),
-            }
-        }
-    }
+    let q = |s: &SweepEvidence| -> Vec<(f64, String)> {
+        s.points.iter().map(|p| (p.value, point_q(p))).collect()
+    };
+    let Some(pairs) = compare_directions(&q(up), &q(down)) else {
+        return format!(
+            "not compared: {} points up, {} down",
+            up.points.len(),
+            down.points.len()
+        );
+    };
+    let ranges = differing_ranges(&pairs, up.step);
     if ranges.is_empty() {
         "the two directions give the same q at every point".into()
     } else {

@@ -8,6 +8,7 @@ pub use wheelrail_core::analysis::*;
 
 pub mod basins;
 pub mod gate_run;
+pub mod hysteresis;
 pub mod map2d;
 pub mod run_summary;
 pub mod sweep;

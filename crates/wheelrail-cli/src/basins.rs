@@ -3,7 +3,6 @@
 //! shardable like `map`.
 
 use crate::config::{ModelArgs, RunArgs, resolve_with};
-use crate::journal::Journal;
 use crate::output::{prepare_dir, write_atomic, write_json};
 use crate::sweep::{progress_bar, worker_pool};
 use anyhow::{Context, Result, anyhow, bail};
@@ -137,7 +136,7 @@ pub fn journal_spec(spec: &BasinSpec) -> serde_json::Value {
     })
 }
 
-fn check_chunk(spec: &BasinSpec) -> impl Fn(usize, &BasinChunk) -> Result<()> + '_ {
+fn check_chunk(spec: &BasinSpec) -> impl Fn(usize, &BasinChunk) -> Result<(), String> + '_ {
     let ranges = spec.chunks();
     move |k, c| {
         crate::journal::check_chunk_points(
@@ -152,13 +151,13 @@ fn check_chunk(spec: &BasinSpec) -> impl Fn(usize, &BasinChunk) -> Result<()> + 
 
 /// Reads the chunks journalled in `dir/chunks` (for `wheelrail merge`).
 pub fn read_chunks(dir: &Path, spec: &BasinSpec) -> Result<Vec<Option<BasinChunk>>> {
-    crate::journal::read(
+    Ok(crate::journal::read(
         &dir.join("chunks"),
         &journal_spec(spec),
         spec.chunks().len(),
         "basins",
         &check_chunk(spec),
-    )
+    )?)
 }
 
 /// Runs the command.
@@ -226,7 +225,7 @@ fn run_grid(
     if shard != Shard::WHOLE {
         crate::shard::write_manifest(&dir, "basins", shard, false, 0.0, threads)?;
     }
-    let (journal, done) = Journal::open(
+    let (journal, done) = crate::journal::open(
         &dir.join("chunks"),
         &journal_spec(spec),
         ranges.len(),

@@ -6,7 +6,6 @@
 //! run, into `DIR/shard-I-of-N`, and `wheelrail merge DIR` writes the map.
 
 use crate::config::{ModelArgs, RunArgs, resolve_with};
-use crate::journal::Journal;
 use crate::output::{prepare_dir, warn, write_atomic, write_json};
 use crate::sweep::{progress_bar, worker_pool};
 use anyhow::{Context, Result, anyhow, bail};
@@ -153,7 +152,7 @@ pub fn journal_spec(spec: &MapSpec) -> serde_json::Value {
     })
 }
 
-fn check_chunk(spec: &MapSpec) -> impl Fn(usize, &MapChunk) -> Result<()> + '_ {
+fn check_chunk(spec: &MapSpec) -> impl Fn(usize, &MapChunk) -> Result<(), String> + '_ {
     let ranges = spec.chunks();
     move |k, c| {
         crate::journal::check_chunk_points(
@@ -168,13 +167,13 @@ fn check_chunk(spec: &MapSpec) -> impl Fn(usize, &MapChunk) -> Result<()> + '_ {
 
 /// Reads the chunks journalled in `dir/chunks` (for `wheelrail merge`).
 pub fn read_chunks(dir: &Path, spec: &MapSpec) -> Result<Vec<Option<MapChunk>>> {
-    crate::journal::read(
+    Ok(crate::journal::read(
         &dir.join("chunks"),
         &journal_spec(spec),
         spec.chunks().len(),
         "map",
         &check_chunk(spec),
-    )
+    )?)
 }
 
 /// Runs the command.
@@ -209,7 +208,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
     if shard != Shard::WHOLE {
         crate::shard::write_manifest(&dir, "map", shard, false, 0.0, threads)?;
     }
-    let (journal, done) = Journal::open(
+    let (journal, done) = crate::journal::open(
         &dir.join("chunks"),
         &journal_spec(&spec),
         n_chunks,

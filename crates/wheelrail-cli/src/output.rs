@@ -1,10 +1,10 @@
 //! Output files: written atomically (a file is either complete or absent), CSV with a
 //! header line, and JSON.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use std::fs::{self, File};
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Creates `dir` (and parents) and checks that it is writable.
 pub fn prepare_dir(dir: &Path) -> Result<()> {
@@ -22,78 +22,20 @@ pub fn warn(message: impl std::fmt::Display) {
     eprintln!("warning: {message}");
 }
 
-/// Writes `path` through `fill`: into `<path>.tmp` first, renamed over `path` only when
-/// `fill` and the flush succeeded. On failure the temporary file is removed. Errors name
-/// `path`, the file the user asked for, not the temporary one.
-///
-/// A path that exists and is not a regular file (a symbolic link, a FIFO, a device, a
-/// folder) is refused before anything is written: the rename would replace it, so that
-/// `--out /dev/stdout` would put a CSV file where the link was.
+/// Writes `path` through `fill` atomically, by the library's rule
+/// ([`wheelrail::output::write_atomic`]): into `<path>.tmp` first, renamed over `path` only
+/// when `fill` and the flush succeeded; a path that exists and is not a regular file (a
+/// symbolic link, a FIFO, a device, a folder) is refused before anything is written, so that
+/// `--out /dev/stdout` never puts a CSV file where the link was.
 pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    check_replaceable(path)?;
-    let tmp = tmp_path(path);
-    let result = (|| -> Result<()> {
-        let file = File::create(&tmp)?;
-        let mut w = BufWriter::new(file);
-        fill(&mut w)?;
-        w.flush()?;
-        w.get_ref().sync_all()?;
-        fs::rename(&tmp, path)?;
-        Ok(())
-    })()
-    .with_context(|| format!("cannot write `{}`", path.display()));
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    wheelrail::output::write_atomic(path, |w| fill(w).map_err(Into::into))?;
+    Ok(())
 }
 
 /// Fails when `path` exists and is not a regular file, naming what it is.
 pub fn check_replaceable(path: &Path) -> Result<()> {
-    let Ok(meta) = fs::symlink_metadata(path) else {
-        return Ok(());
-    };
-    let kind = meta.file_type();
-    if kind.is_file() {
-        return Ok(());
-    }
-    let what = if kind.is_symlink() {
-        "a symbolic link"
-    } else if kind.is_dir() {
-        "a folder"
-    } else {
-        special_kind(&kind)
-    };
-    bail!(
-        "cannot write `{}`: it is {what}, not a regular file; output files are written to a \
-         temporary file renamed into place, which would replace it: give the path of a \
-         regular file{}",
-        path.display(),
-        if kind.is_dir() {
-            ""
-        } else {
-            " (or `-` for standard output, where the command writes a single file)"
-        }
-    )
-}
-
-#[cfg(unix)]
-fn special_kind(kind: &fs::FileType) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    if kind.is_fifo() {
-        "a FIFO (named pipe)"
-    } else if kind.is_char_device() || kind.is_block_device() {
-        "a device"
-    } else if kind.is_socket() {
-        "a socket"
-    } else {
-        "a special file"
-    }
-}
-
-#[cfg(not(unix))]
-fn special_kind(_: &fs::FileType) -> &'static str {
-    "a special file"
+    wheelrail::output::check_replaceable(path)?;
+    Ok(())
 }
 
 /// Writes a CSV file as [`write_csv`] does, or to standard output when `path` is `-`.
@@ -113,12 +55,6 @@ where
     }
     w.flush()?;
     Ok(())
-}
-
-fn tmp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".tmp");
-    path.with_file_name(name)
 }
 
 /// Writes a CSV file: `header` (comma-separated names), then one line per row.

@@ -6,7 +6,6 @@
 //! specification, and computes only the missing points.
 
 use crate::config::{ModelArgs, RunArgs, resolve_with};
-use crate::journal::Journal;
 use crate::output::{prepare_dir, warn, write_atomic, write_json, write_row};
 use anyhow::{Result, anyhow, bail};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -209,16 +208,15 @@ fn journal_dir(dir: &Path) -> PathBuf {
 }
 
 /// Checks that a journalled point is point `i` of `values`.
-fn check_point(values: &[f64], i: usize, r: &PointResult) -> Result<()> {
+fn check_point(values: &[f64], i: usize, r: &PointResult) -> Result<(), String> {
     if r.index != i {
-        bail!("it holds point {} instead of {i}", r.index);
+        return Err(format!("it holds point {} instead of {i}", r.index));
     }
     if r.value.to_bits() != values[i].to_bits() {
-        bail!(
+        return Err(format!(
             "it holds the value {} for point {i}, but the sweep has {} there",
-            r.value,
-            values[i]
-        );
+            r.value, values[i]
+        ));
     }
     Ok(())
 }
@@ -237,13 +235,13 @@ pub fn journal_spec(plan: &Plan) -> serde_json::Value {
 /// (for `wheelrail merge`).
 pub fn read_points(dir: &Path, plan: &Plan) -> Result<Vec<Option<PointResult>>> {
     let values = plan.spec.values();
-    crate::journal::read(
+    Ok(crate::journal::read(
         &journal_dir(dir),
         &journal_spec(plan),
         values.len(),
         "sweep",
         &|i, r| check_point(&values, i, r),
-    )
+    )?)
 }
 
 /// Runs one planned direction: journal, compute, assemble. Returns the points.
@@ -279,7 +277,7 @@ pub fn compute_plan(
 ) -> Result<(Vec<PointResult>, usize)> {
     prepare_dir(&plan.dir)?;
     let values = plan.spec.values();
-    let (journal, done) = Journal::open(
+    let (journal, done) = crate::journal::open(
         &journal_dir(&plan.dir),
         &journal_spec(plan),
         values.len(),

@@ -228,27 +228,14 @@ pub fn map_chunk(py: Python<'_>, spec: &str, k: usize) -> PyResult<String> {
     py.detach(|| to_json(&spec.run_chunk(k)))
 }
 
-/// Writes `fill` to `path` atomically (a temporary name, then a rename).
+/// Writes `fill` to `path` by the library's atomic rule (a temporary name, synced, then a
+/// rename; a path that is a link, a FIFO or a folder is refused), as the CLI does.
 fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> PyResult<()> {
-    let tmp = path.with_extension("tmp");
-    let result = (|| {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        fill(&mut w)?;
-        w.flush()?;
-        drop(w);
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(PyOSError::new_err(format!(
-            "cannot write `{}`: {e}",
-            path.display()
-        )));
-    }
-    Ok(())
+    wheelrail::output::write_atomic(path, |w| fill(w).map_err(Into::into))
+        .map_err(|e| PyOSError::new_err(e.to_string()))
 }
 
 /// A record as the CLI writes run.json: pretty JSON with `execution` added, and a newline.

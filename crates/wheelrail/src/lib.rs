@@ -41,8 +41,10 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod journal;
 pub mod model;
 pub mod options;
+pub mod output;
 pub mod run;
 pub mod stability;
 mod tangent_dims;

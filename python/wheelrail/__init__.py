@@ -9,7 +9,9 @@ output) behind a numpy interface:
   q = p/n, the motion class and λ1 (a :class:`Simulation`);
 - :func:`sweep`: bifurcation sweeps, independent or continuation (a :class:`Sweep`);
 - :class:`System`: your own piecewise-smooth system (an impact oscillator, say) integrated
-  by the same engine, from Python callables or compiled C functions (numba ``cfunc``);
+  by the same engine, from Python callables or compiled C functions (numba ``cfunc``), and
+  through the same analyses (:meth:`System.orbit`, :meth:`System.continuation`,
+  :meth:`System.lyapunov_spectrum`);
 - :mod:`wheelrail.distributed`: sweeps, two-parameter maps and basins of attraction on a
   Dask cluster, bit for bit the single-process results;
 - :func:`orbit`: a periodic orbit by shooting, with its monodromy matrix and Floquet
@@ -62,7 +64,15 @@ from ._simulate import (
     simulate,
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
-from ._system import RHS_SIGNATURE, SURFACE_SIGNATURE, Plane, System, Trajectory
+from ._system import (
+    ANALYSIS_DIMS,
+    JACOBIAN_SIGNATURE,
+    RHS_SIGNATURE,
+    SURFACE_SIGNATURE,
+    Plane,
+    System,
+    Trajectory,
+)
 from ._stability import (
     STABILITY_DEFAULTS,
     Bifurcation,
@@ -123,6 +133,8 @@ __all__ = [
     "sweep",
     "RHS_SIGNATURE",
     "SURFACE_SIGNATURE",
+    "JACOBIAN_SIGNATURE",
+    "ANALYSIS_DIMS",
     "Plane",
     "System",
     "Trajectory",

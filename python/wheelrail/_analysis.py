@@ -69,6 +69,11 @@ class LyapunovSpectrum:
     q: Optional[str]
     error_control: str = "full"
     rhs_evals: int = 0
+    #: Which ∂f/∂y the tangent dynamics used (a user :class:`System`: ``"user"`` or the
+    #: central-difference rule); ``None`` for the model (its closed form).
+    jacobian: Optional[str] = None
+    #: The re-orthonormalisation interval (a forcing period unless given).
+    interval: Optional[float] = None
 
     @property
     def liouville_error(self) -> float:

@@ -47,9 +47,9 @@ _CROSSING_COLUMNS = ("t", "surface", "direction", "det_saltation") + _STATE + tu
 )
 
 
-def _branch_columns(param: str) -> Tuple[str, ...]:
-    cols = [param, *_STATE, "periods", "impacts", "stable", "unstable"]
-    for i in range(1, 5):
+def _branch_columns(param: str, names: Tuple[str, ...] = _STATE) -> Tuple[str, ...]:
+    cols = [param, *names, "periods", "impacts", "stable", "unstable"]
+    for i in range(1, len(names) + 1):
         cols += [f"mu{i}_re", f"mu{i}_im", f"mu{i}_abs"]
     return tuple(cols + ["test_fold", "test_pd", "test_ns", "test_grazing", "arclength"])
 
@@ -132,9 +132,14 @@ class Orbit:
     ('1/1', True, (4,), dtype('float64'))
     """
 
-    def __init__(self, raw: Dict[str, Any], model: Model, options: Dict[str, Any]) -> None:
+    def __init__(self, raw: Dict[str, Any], model: Any, options: Dict[str, Any],
+                 names: Tuple[str, ...] = _STATE) -> None:
         self.model = model
         self.options = options
+        self.names = names
+        #: Which ∂f/∂y the tangent dynamics used (a user :class:`System`: ``"user"`` or
+        #: the central-difference rule); ``None`` for the model (its closed form).
+        self.jacobian: Optional[str] = raw.get("jacobian")
         self.state: np.ndarray = raw["state"]
         self.phase: float = raw["phase"]
         self.periods: int = raw["periods"]
@@ -148,8 +153,8 @@ class Orbit:
         self.liouville: Dict[str, float] = dict(raw["liouville"])
         self.impact_states = Table(
             np.column_stack([raw["impact_times"], raw["impact_states"]])
-            if len(raw["impact_states"]) else np.empty((0, 5)),
-            ("t",) + _STATE,
+            if len(raw["impact_states"]) else np.empty((0, 1 + len(names))),
+            ("t",) + names,
         )
         self.start: str = raw["start"]
         self.start_q: Optional[str] = raw["start_q"]
@@ -181,7 +186,7 @@ class Orbit:
 
     def __repr__(self) -> str:
         return (
-            f"<Orbit q = {self.q} at ω = {self.model.omega}, "
+            f"<Orbit q = {self.q} at ω = {getattr(self.model, 'omega', None)}, "
             f"{'stable' if self.stable else f'unstable ({self.floquet.unstable} outside)'}, "
             f"max |μ| = {self.floquet.moduli[0]:.6f}, residual {self.residual:.1e}>"
         )
@@ -293,6 +298,9 @@ class Bifurcation:
         (1, True)
         """
         ctx = self._context
+        if "model" not in ctx:
+            raise ValueError("impact_states() needs the built-in model; for a user System, "
+                             "integrate its state over the period (System.integrate)")
         stab = ctx["stability"]
         img = stroboscopic_map(
             ctx["model"].replace(**{self.param: self.value}), self.state, phase=ctx["phase"],
@@ -383,15 +391,17 @@ class Branch:
     (('omega', 'x1', 'v1', 'x2', 'v2'), True, {'reason': 'bound', 'value': 1.08})
     """
 
-    def __init__(self, raw: Dict[str, Any], context: Dict[str, Any]) -> None:
+    def __init__(self, raw: Dict[str, Any], context: Dict[str, Any],
+                 names: Tuple[str, ...] = _STATE) -> None:
         self.name: str = raw["name"]
         self.param: str = raw["param"]
         self.periods: int = raw["periods"]
         self.phase: float = raw["phase"]
         self.param_scale: float = raw["param_scale"]
-        self.points = Table(raw["table"], _branch_columns(self.param))
+        self.names = names
+        self.points = Table(raw["table"], _branch_columns(self.param, names))
         self.tangents: np.ndarray = raw["tangent"]
-        self.impact_points = Table(raw["impact_points"], ("point",) + _STATE)
+        self.impact_points = Table(raw["impact_points"], ("point",) + names)
         ctx = dict(context, phase=self.phase, periods=self.periods)
         self.bifurcations: List[Bifurcation] = [
             Bifurcation.from_raw(b, self.name, self.param, ctx) for b in raw["bifurcations"]
@@ -411,8 +421,8 @@ class Branch:
 
     @property
     def states(self) -> np.ndarray:
-        """The state on the stroboscopic section of each point, ``(k, 4)`` float64."""
-        return self.points.array[:, 1:5]
+        """The state on the stroboscopic section of each point, ``(k, n)`` float64."""
+        return self.points.array[:, 1:1 + len(self.names)]
 
     @property
     def stable(self) -> np.ndarray:
@@ -421,9 +431,9 @@ class Branch:
 
     @property
     def multipliers(self) -> np.ndarray:
-        """The multipliers of each point, ``(k, 4)`` complex128, largest modulus first."""
-        a = self.points.array
-        return a[:, 9:21:3] + 1j * a[:, 10:21:3]
+        """The multipliers of each point, ``(k, n)`` complex128, largest modulus first."""
+        a, n = self.points.array, len(self.names)
+        return a[:, 5 + n:5 + 4 * n:3] + 1j * a[:, 6 + n:5 + 4 * n:3]
 
     def to_dataframe(self) -> Any:
         """``points`` as a pandas DataFrame (needs pandas)."""
@@ -455,15 +465,20 @@ class Continuation:
     [('neimark-sacker', 1.12233), ('neimark-sacker', 1.08917)]
     """
 
-    def __init__(self, raw: Dict[str, Any], model: Model, param: str, start: float,
-                 end: float, options: Dict[str, Any], context: Dict[str, Any]) -> None:
+    def __init__(self, raw: Dict[str, Any], model: Any, param: str, start: float,
+                 end: float, options: Dict[str, Any], context: Dict[str, Any],
+                 names: Tuple[str, ...] = _STATE) -> None:
         self.model = model
         self.param = param
         self.start = start
         self.end = end
         self.options = options
-        self.start_orbit = Orbit(raw["start_orbit"], model.replace(**{param: start}), options)
-        self.branches: List[Branch] = [Branch(b, context) for b in raw["branches"]]
+        self.names = names
+        #: As :attr:`Orbit.jacobian`.
+        self.jacobian: Optional[str] = raw.get("jacobian")
+        self.start_orbit = Orbit(raw["start_orbit"], model.replace(**{param: start}), options,
+                                 names)
+        self.branches: List[Branch] = [Branch(b, context, names) for b in raw["branches"]]
         self.curves: List[Curve] = [Curve.from_raw(c) for c in raw["curves"]]
         self.warnings: List[str] = list(raw["warnings"])
         self.elapsed_s: float = raw["elapsed_s"]
@@ -501,7 +516,7 @@ class Continuation:
         if table == "bifurcations":
             rows = [dict(branch=b.branch, type=b.kind, **{self.param: b.value},
                          uncertainty=b.uncertainty, bracket=b.bracket,
-                         **{n: v for n, v in zip(_STATE, b.state.tolist())},
+                         **{n: v for n, v in zip(self.names, b.state.tolist())},
                          argument=b.argument, rotation_number=b.rotation_number,
                          impacts_before=b.impacts_before, impacts_after=b.impacts_after,
                          max_modulus=float(b.floquet.moduli[0]))

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import ctypes
-from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+import inspect
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -11,10 +12,18 @@ from . import _wheelrail as _native
 from ._simulate import RUN_DEFAULTS as _D
 from ._table import Table
 
-__all__ = ["System", "Plane", "Trajectory", "RHS_SIGNATURE", "SURFACE_SIGNATURE"]
+__all__ = ["System", "Plane", "Trajectory", "RHS_SIGNATURE", "SURFACE_SIGNATURE",
+           "JACOBIAN_SIGNATURE", "ANALYSIS_DIMS"]
 
 #: The C signature of a compiled vector field, as numba spells it.
 RHS_SIGNATURE = "void(float64, CPointer(float64), CPointer(float64), int64, CPointer(float64))"
+#: The C signature of a compiled Jacobian ∂f/∂y, ``void jac(double t, const double *y,
+#: double *jac, int64_t mode, const double *params)`` writing dim × dim values row-major
+#: (``jac[i*dim + j] = ∂f_i/∂y_j``): the vector field's signature.
+JACOBIAN_SIGNATURE = RHS_SIGNATURE
+#: The state sizes that :meth:`System.orbit`, :meth:`System.continuation` and
+#: :meth:`System.lyapunov_spectrum` accept (one compiled instance each).
+ANALYSIS_DIMS: Tuple[int, ...] = tuple(_native.ANALYSIS_DIMS)
 #: The C signature of a compiled surface function, as numba spells it.
 SURFACE_SIGNATURE = "float64(float64, CPointer(float64), CPointer(float64))"
 
@@ -103,6 +112,19 @@ class Trajectory:
 Callback = Union[Callable[..., Any], int, Any]
 
 
+def _with_params(on_crossing: Callable[..., Any]) -> Callable[..., Any]:
+    """The crossing handler as the native layer calls it, ``(k, direction, mode, t, y,
+    params)``: a handler of five arguments is wrapped to drop ``params``."""
+    try:
+        ps = inspect.signature(on_crossing).parameters.values()
+    except (TypeError, ValueError):  # a builtin without a signature: the documented five
+        return lambda k, d, m, t, y, p: on_crossing(k, d, m, t, y)
+    positional = [p for p in ps if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    if len(positional) >= 6 or any(p.kind == p.VAR_POSITIONAL for p in ps):
+        return on_crossing
+    return lambda k, d, m, t, y, p: on_crossing(k, d, m, t, y)
+
+
 class System:
     """A piecewise-smooth system of your own — a vector field per mode, switching surfaces
     and what happens at a crossing — integrated by the same engine as the wheel-rail model
@@ -122,14 +144,28 @@ class System:
       ``double g(double t, const double *y, const double *params)``
       (:data:`SURFACE_SIGNATURE`).
     - ``on_crossing``: called at each located crossing as
-      ``on_crossing(k, direction, mode, t, y)`` with ``direction`` ``"rising"`` (g goes
+      ``on_crossing(k, direction, mode, t, y)`` (or ``on_crossing(k, direction, mode, t,
+      y, params)`` when it takes six arguments: a reset that depends on a parameter, as
+      a continuation in it needs) with ``direction`` ``"rising"`` (g goes
       from − to +) or ``"falling"``; it returns ``None`` to only record it, a mode (int)
       to switch the vector field, or ``(mode, new_state)`` to reset the state (a rigid
       impact). Without it every crossing is only recorded.
     - ``initial_mode``: an int (default 0) or ``initial_mode(t, y) -> int``.
-    - ``params``: numbers passed to every callback (as ``params``), so one compiled
-      function serves many parameter values.
+    - ``params``: numbers passed to every callback (as the tuple ``params``, in order),
+      so one compiled function serves many parameter values; a dict ``{name: value}``
+      names them (a sequence gets the names ``p0, p1, …``).
     - ``names``: names of the state components (default ``y0, y1, …``).
+    - ``forcing``: the name of the parameter that is the forcing frequency ω, and
+      ``phase`` (optional) the one that is the forcing phase τ at t = 0: the forcing
+      ω t + τ of a periodically forced system, which :meth:`orbit` and
+      :meth:`continuation` (stroboscopic sections) need.
+    - ``jacobian``: ∂f/∂y of each mode for the analyses' tangent dynamics: a Python
+      callable ``jacobian(t, y, mode, params)`` returning dim rows of dim floats, or a
+      compiled function with :data:`JACOBIAN_SIGNATURE`. Without it the analyses use the
+      core's central differences (step ε^(1/3)·max(|y_j|, 1)); every result says which
+      (``.jacobian``).
+    - ``impact_surface``: ``(k, "rising" | "falling")``, the crossings that count as
+      impacts (the p of q = p/n of an orbit).
 
     An exception raised in a callback stops the integration and is raised by
     :meth:`integrate`. A compiled function with a wrong signature or address cannot be
@@ -162,13 +198,27 @@ class System:
         surfaces: Sequence[Any] = (),
         on_crossing: Optional[Callable[..., Any]] = None,
         initial_mode: Union[int, Callable[..., int]] = 0,
-        params: Sequence[float] = (),
+        params: Union[Sequence[float], Mapping[str, float]] = (),
         names: Optional[Sequence[str]] = None,
+        forcing: Optional[str] = None,
+        phase: Optional[str] = None,
+        jacobian: Optional[Callback] = None,
+        impact_surface: Optional[Tuple[int, str]] = None,
     ) -> None:
         if isinstance(dim, bool) or not isinstance(dim, (int, np.integer)):
             raise ValueError(f"invalid value {dim!r} for `dim`: must be an integer")
         self.dim = int(dim)
-        self.params = tuple(float(v) for v in params)
+        if isinstance(params, Mapping):
+            self.param_names: Tuple[str, ...] = tuple(str(k) for k in params)
+            self.params = tuple(float(v) for v in params.values())
+        else:
+            self.params = tuple(float(v) for v in params)
+            self.param_names = tuple(f"p{i}" for i in range(len(self.params)))
+        self.forcing = forcing
+        self.phase = phase
+        self._args = dict(rhs=rhs, surfaces=tuple(surfaces), on_crossing=on_crossing,
+                          initial_mode=initial_mode, names=names, forcing=forcing,
+                          phase=phase, jacobian=jacobian, impact_surface=impact_surface)
         self.names = tuple(names) if names is not None else tuple(f"y{i}" for i in range(self.dim))
         if len(self.names) != self.dim:
             raise ValueError(f"`names` has {len(self.names)} entries; dim = {self.dim}")
@@ -182,12 +232,70 @@ class System:
             native_surfaces.append(("python", s) if a is None else ("c", a))
         if on_crossing is not None and not callable(on_crossing):
             raise TypeError("on_crossing must be callable (k, direction, mode, t, y)")
+        handler = None if on_crossing is None else _with_params(on_crossing)
+        jac = None
+        if jacobian is not None:
+            a = _address(jacobian, JACOBIAN_SIGNATURE, "jacobian")
+            jac = jacobian if a is None else a
         # Keep the Python objects alive: the native system may hold raw addresses into them.
-        self._keep = (rhs, tuple(surfaces), on_crossing)
+        self._keep = (rhs, tuple(surfaces), on_crossing, jacobian)
         self._native = _native.NativeSystem(
-            self.dim, rhs if addr is None else addr, native_surfaces, on_crossing,
-            initial_mode, list(self.params),
+            self.dim, rhs if addr is None else addr, native_surfaces, handler,
+            initial_mode, list(self.params), list(self.param_names),
+            self._param_index(forcing, "forcing"), self._param_index(phase, "phase"), jac,
+            None if impact_surface is None else (int(impact_surface[0]),
+                                                 str(impact_surface[1])),
         )
+
+    def _param_index(self, name: Optional[str], what: str) -> Optional[int]:
+        if name is None:
+            return None
+        if name not in self.param_names:
+            raise ValueError(f"unknown parameter `{name}` for `{what}`; known: "
+                             f"{', '.join(self.param_names) or '(none)'}")
+        return self.param_names.index(name)
+
+    @property
+    def param_values(self) -> Dict[str, float]:
+        """The parameters by name.
+
+        >>> import wheelrail as wr
+        >>> wr.System(1, lambda t, y, m, p: (-p[0] * y[0],), params={"k": 2.0}).param_values
+        {'k': 2.0}
+        """
+        return dict(zip(self.param_names, self.params))
+
+    @property
+    def omega(self) -> Optional[float]:
+        """The forcing frequency ω (the value of the ``forcing`` parameter), or ``None``."""
+        return None if self.forcing is None else self.param_values[self.forcing]
+
+    @property
+    def jacobian(self) -> str:
+        """Which ∂f/∂y the analyses use: ``"user"`` or the central-difference rule.
+
+        >>> import wheelrail as wr
+        >>> wr.System(1, lambda t, y, m, p: (-y[0],)).jacobian
+        'central differences, step ε^(1/3)·max(|x|,1)'
+        """
+        return str(self._native.jacobian)
+
+    def replace(self, **values: float) -> "System":
+        """A copy with the named parameters set (each checked: finite, ω > 0).
+
+        >>> import wheelrail as wr
+        >>> s = wr.System(1, lambda t, y, m, p: (-p[0] * y[0],), params={"k": 2.0})
+        >>> s.replace(k=3.0).param_values
+        {'k': 3.0}
+        >>> s.replace(c=1.0)
+        Traceback (most recent call last):
+        ValueError: unknown parameter `c`; known: k
+        """
+        for k in values:
+            if k not in self.param_names:
+                raise ValueError(f"unknown parameter `{k}`; known: {', '.join(self.param_names)}")
+        params = {n: float(values.get(n, v)) for n, v in self.param_values.items()}
+        return System(self.dim, params=params, **self._args)
 
     @property
     def compiled(self) -> bool:
@@ -244,6 +352,49 @@ class System:
             None if strobe_phase is None else float(strobe_phase),
         )
         return Trajectory(raw, self.names)
+
+    def orbit(self, y0: Sequence[float], **options: Any) -> Any:
+        """A periodic orbit by shooting (``stability::find_orbit``, as :func:`wheelrail.orbit`
+        for the model): Newton's method on Pⁿ(x) − x = 0 for the stroboscopic map at forcing
+        phase ``phase`` (default τ) from ``y0``, after ``transient`` forcing periods; an
+        :class:`Orbit` with the state, residual history, monodromy matrix, Floquet
+        multipliers, the Liouville check and ``jacobian`` (which ∂f/∂y was used). See
+        :func:`wheelrail._user.orbit` for the options.
+
+        The impact oscillator's non-impacting orbit is linear: its multipliers are
+        exp(λ± T), λ± = −c/2 ± i·sqrt(k − c²/4):
+
+        >>> import cmath, math, wheelrail as wr
+        >>> osc = wr.System(2, lambda t, y, m, p: (y[1], p[2] * math.cos(p[3] * t) - p[0] * y[1] - p[1] * y[0]),
+        ...                 params={"c": 0.3, "k": 2.0, "a": 0.2, "omega": 0.9}, forcing="omega")
+        >>> o = osc.orbit((0.1, -0.2))
+        >>> mu = cmath.exp((-0.15 + 1j * math.sqrt(2.0 - 0.0225)) * 2 * math.pi / 0.9)
+        >>> bool(abs(o.multipliers[0] - mu.conjugate()) < 1e-7 or abs(o.multipliers[0] - mu) < 1e-7)
+        True
+        """
+        from ._user import orbit
+
+        return orbit(self, y0, **options)
+
+    def continuation(self, param: str, start: float, end: float, y0: Sequence[float],
+                     **options: Any) -> Any:
+        """Pseudo-arclength continuation of the orbit through ``y0`` in ``param`` from
+        ``start`` toward ``end`` (``stability::continue_orbit``, as
+        :func:`wheelrail.continuation` for the model): folds, period doublings,
+        Neimark-Sacker points and grazings located with their uncertainty; a
+        :class:`Continuation`. See :func:`wheelrail._user.continuation` for the options."""
+        from ._user import continuation
+
+        return continuation(self, param, start, end, y0, **options)
+
+    def lyapunov_spectrum(self, y0: Sequence[float], **options: Any) -> Any:
+        """The full Lyapunov spectrum by tangent dynamics from ``y0``
+        (``analysis::lyapunov_spectrum``, as :func:`wheelrail.lyapunov_spectrum` for the
+        model), with the Liouville check; a :class:`LyapunovSpectrum`. See
+        :func:`wheelrail._user.lyapunov_spectrum` for the options."""
+        from ._user import lyapunov_spectrum
+
+        return lyapunov_spectrum(self, y0, **options)
 
     def __repr__(self) -> str:
         kind = "compiled" if self.compiled else "Python callbacks"

@@ -116,9 +116,16 @@ class NativeSystem:
         on_crossing: Optional[Callable[..., Any]],
         initial_mode: int | Callable[..., int],
         params: List[float],
+        param_names: Optional[List[str]] = None,
+        forcing: Optional[int] = None,
+        phase: Optional[int] = None,
+        jacobian: Optional[Callable[..., Any] | int] = None,
+        impact_surface: Optional[Tuple[int, str]] = None,
     ) -> None: ...
     @property
     def dim(self) -> int: ...
+    @property
+    def jacobian(self) -> str: ...
     @property
     def surface_count(self) -> int: ...
     @property
@@ -212,3 +219,38 @@ def lyapunov_spectrum_raw(
 def zero_one_raw(
     series: npt.NDArray[np.float64], frequencies: int, seed: int
 ) -> Tuple[float, float, float, int]: ...
+
+# A user system through the analyses (wrapped by wheelrail._user).
+ANALYSIS_DIMS: List[int]
+def user_orbit_raw(
+    system: NativeSystem,
+    y0: List[float],
+    phase: Optional[float],
+    periods: int,
+    transient: int,
+    stability: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def user_continuation_raw(
+    system: NativeSystem,
+    y0: List[float],
+    phase: Optional[float],
+    periods: int,
+    transient: int,
+    param: int,
+    start: float,
+    end: float,
+    continuation: Dict[str, Any],
+    stability: Dict[str, Any],
+    switch: bool,
+) -> Dict[str, Any]: ...
+def user_lyapunov_spectrum_raw(
+    system: NativeSystem,
+    y0: List[float],
+    t0: float,
+    interval: Optional[float],
+    intervals: int,
+    settle_intervals: int,
+    grazing_tol: float,
+    error_control: str,
+    options: Dict[str, Any],
+) -> Dict[str, Any]: ...

@@ -49,13 +49,7 @@ pub fn lyapunov_spectrum_raw<'py>(
     error_control: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let spec = spec_from(spec)?;
-    let control = TangentErrorControl::parse(error_control).ok_or_else(|| {
-        let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
-        PyValueError::new_err(format!(
-            "invalid value `{error_control}` for `error_control`: one of {}",
-            names.join(", ")
-        ))
-    })?;
+    let control = error_control_from(error_control)?;
     let mut opts = SpectrumOptions::new(spec.params.forcing_period(), periods, settle_periods);
     opts.tangent.grazing_tol = grazing_tol;
     opts.tangent.error_control = control;
@@ -99,7 +93,22 @@ pub fn lyapunov_spectrum_raw<'py>(
     Ok(d)
 }
 
-fn spectrum_dict<'py>(py: Python<'py>, s: &LyapunovSpectrum) -> PyResult<Bound<'py, PyDict>> {
+/// The tangent step control named `name`, or a `ValueError` listing the names.
+pub(crate) fn error_control_from(name: &str) -> PyResult<TangentErrorControl> {
+    TangentErrorControl::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = TangentErrorControl::ALL.iter().map(|c| c.name()).collect();
+        PyValueError::new_err(format!(
+            "invalid value `{name}` for `error_control`: one of {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// A spectrum as a dictionary (exponents, their evidence and the Liouville check).
+pub(crate) fn spectrum_dict<'py>(
+    py: Python<'py>,
+    s: &LyapunovSpectrum,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let e = &s.evidence;
     d.set_item("exponents", vec_array(py, s.exponents.clone()))?;

@@ -14,6 +14,7 @@ mod stability;
 mod study;
 mod sweep;
 mod user;
+mod user_analysis;
 
 use pyo3::prelude::*;
 
@@ -60,6 +61,14 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::analysis_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::lyapunov_spectrum_raw, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::zero_one_raw, m)?)?;
+    // A user system through the analyses (issue 16).
+    m.add_function(wrap_pyfunction!(user_analysis::user_orbit_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(user_analysis::user_continuation_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(
+        user_analysis::user_lyapunov_spectrum_raw,
+        m
+    )?)?;
+    m.add("ANALYSIS_DIMS", user_analysis::ANALYSIS_DIMS.to_vec())?;
     Ok(())
 }
 

@@ -23,6 +23,7 @@ use wheelrail::stability::{
     orbit_from_run, stability_map_options, stroboscopic_map, switch_at_period_doubling,
 };
 use wheelrail::system::{CrossingDirection, Forced};
+use wheelrail::tangent::TangentDim;
 use wheelrail::{Param, Tolerances};
 
 pyo3::create_exception!(
@@ -48,7 +49,7 @@ pub fn stability_error(e: StabilityError) -> PyErr {
 
 /// As [`stability_error`], with what was being done in front of a `StabilityFailed`
 /// message.
-fn stability_error_in(what: &str, e: StabilityError) -> PyErr {
+pub(crate) fn stability_error_in(what: &str, e: StabilityError) -> PyErr {
     match e {
         StabilityError::Invalid(_)
         | StabilityError::Integration(_)
@@ -80,7 +81,7 @@ pub fn stability_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> 
 }
 
 /// Map and Newton options from `{map_method, map_rtol, map_atol, newton_tol}`.
-fn stability_from(d: &Bound<'_, PyDict>) -> PyResult<(MapOptions, NewtonOptions)> {
+pub(crate) fn stability_from(d: &Bound<'_, PyDict>) -> PyResult<(MapOptions, NewtonOptions)> {
     use crate::convert::item;
     let mut map = stability_map_options();
     map.solver.method = method_from(&item::<String>(d, "map_method")?)?;
@@ -189,9 +190,11 @@ fn matrix<'py, const N: usize>(py: Python<'py>, m: &[[f64; N]; N]) -> Bound<'py,
     rows_array(py, m.iter().copied())
 }
 
-fn orbit_dict<'py>(
+/// An orbit as a dictionary (`wheelrail orbit`'s orbit.json); for the model and for user
+/// systems of any size.
+pub(crate) fn orbit_dict<'py, const N: usize, M>(
     py: Python<'py>,
-    orbit: &PeriodicOrbit<4, ContactMode>,
+    orbit: &PeriodicOrbit<N, M>,
     start_q: Option<String>,
     elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -405,7 +408,7 @@ pub fn impact_map_raw<'py>(
 }
 
 /// Continuation options from the dictionary the Python layer builds.
-fn continuation_from(
+pub(crate) fn continuation_from(
     d: &Bound<'_, PyDict>,
     newton: &NewtonOptions,
 ) -> PyResult<ContinuationOptions> {
@@ -490,7 +493,20 @@ fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
-fn bifurcation_dict<'py>(py: Python<'py>, b: &Bifurcation<4>) -> PyResult<Bound<'py, PyDict>> {
+/// What a located bifurcation keeps to be handed back to the library: the model's
+/// [`BifurcationHandle`], `None` for a user system.
+pub(crate) type HandleOf<const N: usize> = fn(Python<'_>, &Bifurcation<N>) -> PyResult<Py<PyAny>>;
+
+/// The model's [`BifurcationHandle`] of a located point.
+fn model_handle(py: Python<'_>, b: &Bifurcation<4>) -> PyResult<Py<PyAny>> {
+    Ok(Py::new(py, BifurcationHandle { inner: b.clone() })?.into_any())
+}
+
+fn bifurcation_dict<'py, const N: usize>(
+    py: Python<'py>,
+    b: &Bifurcation<N>,
+    handle: HandleOf<N>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("kind", b.kind.name())?;
     d.set_item("value", b.param)?;
@@ -529,22 +545,28 @@ fn bifurcation_dict<'py>(py: Python<'py>, b: &Bifurcation<4>) -> PyResult<Bound<
         }
         None => d.set_item("jump", py.None())?,
     }
-    d.set_item(
-        "handle",
-        Py::new(py, BifurcationHandle { inner: b.clone() })?,
-    )?;
+    d.set_item("handle", handle(py, b)?)?;
     Ok(d)
 }
 
-/// Columns of a branch table: the parameter, the state, periods, impacts, stable,
-/// unstable, (re, im, |μ|) of the four multipliers, the four test functions and the
-/// arclength (the numeric columns of the CLI's branch.csv).
-const BRANCH_WIDTH: usize = 26;
+/// Columns of a branch table of an N-component system (`Branch::row`): the parameter,
+/// the state, periods, impacts, stable, unstable, (re, im, |μ|) of the N multipliers, the
+/// four test functions and the arclength (the numeric columns of the CLI's branch.csv; 26
+/// for the model).
+const fn branch_width(n: usize) -> usize {
+    4 * n + 10
+}
 
-fn branch_dict<'py>(py: Python<'py>, name: &str, b: &Branch<4>) -> PyResult<Bound<'py, PyDict>> {
+/// A branch as a dictionary; `handle` keeps each located point for the library.
+pub(crate) fn branch_dict<'py, const N: usize>(
+    py: Python<'py>,
+    name: &str,
+    b: &Branch<N>,
+    handle: HandleOf<N>,
+) -> PyResult<Bound<'py, PyDict>> {
     let n = b.points.len();
-    let mut table = Vec::with_capacity(n * BRANCH_WIDTH);
-    let mut tangents = Vec::with_capacity(n * 5);
+    let mut table = Vec::with_capacity(n * branch_width(N));
+    let mut tangents = Vec::with_capacity(n * (N + 1));
     let mut impact_rows = Vec::new();
     for (i, p) in b.points.iter().enumerate() {
         table.extend(b.row(i));
@@ -560,12 +582,12 @@ fn branch_dict<'py>(py: Python<'py>, name: &str, b: &Branch<4>) -> PyResult<Boun
     d.set_item("periods", b.periods)?;
     d.set_item("phase", b.phase)?;
     d.set_item("param_scale", b.param_scale)?;
-    d.set_item("table", flat_array(py, table, BRANCH_WIDTH))?;
-    d.set_item("tangent", flat_array(py, tangents, 5))?;
-    d.set_item("impact_points", flat_array(py, impact_rows, 5))?;
+    d.set_item("table", flat_array(py, table, branch_width(N)))?;
+    d.set_item("tangent", flat_array(py, tangents, N + 1))?;
+    d.set_item("impact_points", flat_array(py, impact_rows, N + 1))?;
     let bifs = PyList::empty(py);
     for x in &b.bifurcations {
-        bifs.append(bifurcation_dict(py, x)?)?;
+        bifs.append(bifurcation_dict(py, x, handle)?)?;
     }
     d.set_item("bifurcations", bifs)?;
     d.set_item("end", end_dict(py, &b.end)?)?;
@@ -595,6 +617,32 @@ fn curve_dict<'py>(py: Python<'py>, c: &BifurcationCurve) -> PyResult<Bound<'py,
     d.set_item("multipliers_im", flat_array(py, im, 4))?;
     d.set_item("end", end_dict(py, &c.end)?)?;
     Ok(d)
+}
+
+/// The branches of twice the period switched onto at every period doubling of `main`
+/// (`doubled-1`, …), and a warning for each switch that failed (as `wheelrail continue`).
+pub(crate) fn switch_all<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    main: &Branch<N>,
+    spec: &BranchSpec<S::Param>,
+    opts: &ContinuationOptions,
+    map: &MapOptions,
+) -> (Vec<(String, Branch<N>)>, Vec<String>) {
+    let (mut branches, mut warnings) = (Vec::new(), Vec::new());
+    let pds = main
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind == BifurcationKind::PeriodDoubling);
+    for (k, pd) in pds.enumerate() {
+        match switch_at_period_doubling(sys, pd, spec, opts, map) {
+            Ok(b) => branches.push((format!("doubled-{}", k + 1), b)),
+            Err(e) => warnings.push(format!(
+                "no switch at the period doubling at {}: {e}",
+                pd.param
+            )),
+        }
+    }
+    (branches, warnings)
 }
 
 /// Everything a continuation produced, before conversion.
@@ -652,23 +700,11 @@ pub fn continuation_raw<'py>(
             };
             let main = continue_orbit(&sys, orbit.state, &branch_spec, &opts, &map)
                 .map_err(|e| stability_error_in("the continuation failed to start", e))?;
-            let mut warnings = Vec::new();
-            let mut branches = Vec::new();
-            if switch {
-                let pds = main
-                    .bifurcations
-                    .iter()
-                    .filter(|b| b.kind == BifurcationKind::PeriodDoubling);
-                for (k, pd) in pds.enumerate() {
-                    match switch_at_period_doubling(&sys, pd, &branch_spec, &opts, &map) {
-                        Ok(b) => branches.push((format!("doubled-{}", k + 1), b)),
-                        Err(e) => warnings.push(format!(
-                            "no switch at the period doubling at {}: {e}",
-                            pd.param
-                        )),
-                    }
-                }
-            }
+            let (mut branches, mut warnings) = if switch {
+                switch_all(&sys, &main, &branch_spec, &opts, &map)
+            } else {
+                (Vec::new(), Vec::new())
+            };
             let mut curves = Vec::new();
             if let Some((second, lo, hi)) = second {
                 for b in &main.bifurcations {
@@ -711,7 +747,7 @@ pub fn continuation_raw<'py>(
     )?;
     let branches = PyList::empty(py);
     for (name, b) in &done.branches {
-        branches.append(branch_dict(py, name, b)?)?;
+        branches.append(branch_dict(py, name, b, model_handle)?)?;
     }
     d.set_item("branches", branches)?;
     let curves = PyList::empty(py);

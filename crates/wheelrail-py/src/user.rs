@@ -17,7 +17,7 @@ use crate::run::stats_dict;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use wheelrail::integrate::{ActionKind, Crossing, Flow, Observer, Segment, SurfaceId};
 use wheelrail::reference::ImpactOscillator;
 use wheelrail::section::Recorder;
@@ -34,6 +34,14 @@ type CRhs = unsafe extern "C" fn(f64, *const f64, *mut f64, i64, *const f64);
 type CSurface = unsafe extern "C" fn(f64, *const f64, *const f64) -> f64;
 
 enum Rhs {
+    Python(Py<PyAny>),
+    C(CRhs),
+}
+
+/// A user-supplied Jacobian ∂f/∂y: a Python callable `jac(t, y, mode, params)` returning
+/// N×N numbers (rows, or flat row-major), or a C function of the vector field's signature
+/// writing N·N values row-major.
+enum Jacobian {
     Python(Py<PyAny>),
     C(CRhs),
 }
@@ -59,6 +67,14 @@ pub struct NativeSystem {
     on_crossing: Option<Py<PyAny>>,
     initial_mode: InitialMode,
     params: Vec<f64>,
+    /// The name of each parameter (for errors and results).
+    pub(crate) param_names: Vec<String>,
+    /// The parameters that are the forcing frequency ω and (optionally) its phase τ at
+    /// t = 0: what makes the system `Forced` (stroboscopic maps, shooting, continuation).
+    pub(crate) forcing: Option<(usize, Option<usize>)>,
+    jacobian: Option<Jacobian>,
+    /// The surface and direction whose crossings count as impacts (the p of q = p/n).
+    pub(crate) impact_surface: Option<(usize, CrossingDirection)>,
 }
 
 /// Reads an address given as an int (a C function pointer); `None` for anything else.
@@ -83,9 +99,12 @@ fn c_address(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
 #[pymethods]
 impl NativeSystem {
     /// Builds the system; `surfaces` is a list of `("plane", normal, offset)`,
-    /// `("python", callable)` or `("c", address)` entries.
+    /// `("python", callable)` or `("c", address)` entries; `param_names` names `params`
+    /// (default `p0, p1, …`), `forcing` and `phase` are the indices of ω and τ among them,
+    /// `jacobian` a callable or C address, `impact_surface` `(k, "rising" | "falling")`.
     #[new]
-    #[pyo3(signature = (dim, rhs, surfaces, on_crossing, initial_mode, params))]
+    #[pyo3(signature = (dim, rhs, surfaces, on_crossing, initial_mode, params, param_names = None, forcing = None, phase = None, jacobian = None, impact_surface = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         dim: usize,
         rhs: &Bound<'_, PyAny>,
@@ -93,6 +112,11 @@ impl NativeSystem {
         on_crossing: Option<Bound<'_, PyAny>>,
         initial_mode: &Bound<'_, PyAny>,
         params: Vec<f64>,
+        param_names: Option<Vec<String>>,
+        forcing: Option<usize>,
+        phase: Option<usize>,
+        jacobian: Option<Bound<'_, PyAny>>,
+        impact_surface: Option<(usize, String)>,
     ) -> PyResult<Self> {
         if !(1..=MAX_DIM).contains(&dim) {
             return Err(PyValueError::new_err(format!(
@@ -156,6 +180,65 @@ impl NativeSystem {
                 params[i]
             )));
         }
+        let param_names = match param_names {
+            Some(names) if names.len() != params.len() => {
+                return Err(PyValueError::new_err(format!(
+                    "`param_names` has {} names; there are {} parameters",
+                    names.len(),
+                    params.len()
+                )));
+            }
+            Some(names) => names,
+            None => (0..params.len()).map(|i| format!("p{i}")).collect(),
+        };
+        let index = |what: &str, i: Option<usize>| -> PyResult<Option<usize>> {
+            match i {
+                Some(i) if i >= params.len() => Err(PyValueError::new_err(format!(
+                    "invalid value {i} for `{what}`: a parameter index, must be < {}",
+                    params.len()
+                ))),
+                other => Ok(other),
+            }
+        };
+        let omega = index("forcing", forcing)?;
+        let tau = index("phase", phase)?;
+        if omega.is_none() && tau.is_some() {
+            return Err(PyValueError::new_err(
+                "`phase` needs `forcing` (the parameter that is the forcing frequency ω)",
+            ));
+        }
+        if let Some(i) = omega {
+            wheelrail::error::check_positive(&param_names[i], params[i]).map_err(param_error)?;
+        }
+        let jacobian = match jacobian {
+            None => None,
+            Some(j) => Some(match c_address(&j)? {
+                // SAFETY: as for the vector field: the Python layer checks numba signatures.
+                Some(a) => Jacobian::C(unsafe { std::mem::transmute::<usize, CRhs>(a) }),
+                None => Jacobian::Python(j.unbind()),
+            }),
+        };
+        let impact_surface = match impact_surface {
+            None => None,
+            Some((k, _)) if k >= surfs.len() => {
+                return Err(PyValueError::new_err(format!(
+                    "invalid value {k} for `impact_surface`: a surface index, must be < {}",
+                    surfs.len()
+                )));
+            }
+            Some((k, d)) => Some((
+                k,
+                match d.as_str() {
+                    "rising" => CrossingDirection::Rising,
+                    "falling" => CrossingDirection::Falling,
+                    other => {
+                        return Err(PyValueError::new_err(format!(
+                            "unknown direction `{other}` of `impact_surface`; known: rising, falling"
+                        )));
+                    }
+                },
+            )),
+        };
         Ok(NativeSystem {
             dim,
             rhs,
@@ -163,12 +246,16 @@ impl NativeSystem {
             on_crossing: on_crossing.map(Bound::unbind),
             initial_mode,
             params,
+            param_names,
+            forcing: omega.map(|w| (w, tau)),
+            jacobian,
+            impact_surface,
         })
     }
 
     /// State dimension.
     #[getter]
-    fn dim(&self) -> usize {
+    pub(crate) fn dim(&self) -> usize {
         self.dim
     }
 
@@ -176,6 +263,16 @@ impl NativeSystem {
     #[getter]
     fn surface_count(&self) -> usize {
         self.surfaces.len()
+    }
+
+    /// Which Jacobian ∂f/∂y the analyses use: `"user"` or the central differences of
+    /// `PiecewiseSmooth::jacobian`.
+    #[getter]
+    pub(crate) fn jacobian(&self) -> &'static str {
+        match self.jacobian {
+            Some(_) => "user",
+            None => CENTRAL_DIFFERENCES,
+        }
     }
 
     /// Whether every evaluation in the step loop is compiled (no Python call per step).
@@ -215,12 +312,10 @@ impl NativeSystem {
             ($($n:literal)*) => {
                 match self.dim {
                     $($n => {
-                        let bridge = Bridge::<$n> { sys: self, error: Mutex::new(None) };
+                        let bridge = Bridge::<$n>::new(self);
                         let y: [f64; $n] = y0.as_slice().try_into().expect("checked length");
                         let out = py.detach(|| no_panic(|| job.run(&bridge, y)));
-                        if let Some(e) = bridge.error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-                            return Err(e);
-                        }
+                        bridge.raise()?;
                         out?.into_dict(py)
                     })*
                     _ => unreachable!("dim checked in new"),
@@ -231,14 +326,38 @@ impl NativeSystem {
     }
 }
 
-/// The system as the solver sees it, for one state size `N`, with the first Python error
-/// raised in a callback.
-struct Bridge<'a, const N: usize> {
-    sys: &'a NativeSystem,
-    error: Mutex<Option<PyErr>>,
+/// What `NativeSystem::jacobian` says without a user Jacobian: the rule of the core's
+/// default `PiecewiseSmooth::jacobian` (`system::central_step`).
+pub(crate) const CENTRAL_DIFFERENCES: &str = "central differences, step ε^(1/3)·max(|x|,1)";
+
+/// The system as the solver sees it, for one state size `N`, with its parameter values
+/// (a copy per `Forced::with_param`) and the first Python error raised in a callback
+/// (shared by the copies).
+#[derive(Clone)]
+pub(crate) struct Bridge<'a, const N: usize> {
+    pub(crate) sys: &'a NativeSystem,
+    pub(crate) params: Vec<f64>,
+    error: Arc<Mutex<Option<PyErr>>>,
 }
 
-impl<const N: usize> Bridge<'_, N> {
+impl<'a, const N: usize> Bridge<'a, N> {
+    pub(crate) fn new(sys: &'a NativeSystem) -> Self {
+        Bridge {
+            sys,
+            params: sys.params.clone(),
+            error: Arc::new(Mutex::new(None)),
+        }
+    }
+
+    /// The first Python exception raised in a callback, if any.
+    pub(crate) fn raise(&self) -> PyResult<()> {
+        let taken = match self.error.lock() {
+            Ok(mut slot) => slot.take(),
+            Err(p) => p.into_inner().take(),
+        };
+        taken.map_or(Ok(()), Err)
+    }
+
     fn failed(&self) -> bool {
         self.error.lock().map_or(true, |e| e.is_some())
     }
@@ -295,13 +414,7 @@ impl<const N: usize> PiecewiseSmooth<N> for Bridge<'_, N> {
             // SAFETY: `y` and `dy` hold N values and `params` its length, as the signature
             // documents; the function comes from the user (see `NativeSystem::new`).
             Rhs::C(f) => unsafe {
-                f(
-                    t,
-                    y.as_ptr(),
-                    dy.as_mut_ptr(),
-                    mode,
-                    self.sys.params.as_ptr(),
-                );
+                f(t, y.as_ptr(), dy.as_mut_ptr(), mode, self.params.as_ptr());
             },
             Rhs::Python(f) => {
                 let r = self.call_py(|py| {
@@ -328,7 +441,7 @@ impl<const N: usize> PiecewiseSmooth<N> for Bridge<'_, N> {
                 normal.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() - offset
             }
             // SAFETY: as for the C vector field.
-            Surface::C(g) => unsafe { g(t, y.as_ptr(), self.sys.params.as_ptr()) },
+            Surface::C(g) => unsafe { g(t, y.as_ptr(), self.params.as_ptr()) },
             Surface::Python(g) => self
                 .call_py(|py| {
                     g.bind(py)
@@ -366,19 +479,99 @@ impl<const N: usize> PiecewiseSmooth<N> for Bridge<'_, N> {
             CrossingDirection::Falling => "falling",
         };
         self.call_py(|py| {
-            let r = handler
-                .bind(py)
-                .call1((k, dir, mode, t, PyTuple::new(py, y)?))?;
+            let r = handler.bind(py).call1((
+                k,
+                dir,
+                mode,
+                t,
+                PyTuple::new(py, y)?,
+                self.params_tuple(py)?,
+            ))?;
             crossing_action::<N>(&r)
         })
         // After an error the field is NaN and the solver stops; recording is harmless.
         .unwrap_or(CrossingAction::Record)
     }
+
+    fn jacobian(&self, mode: i64, t: f64, y: &[f64; N], jac: &mut [[f64; N]; N]) {
+        match &self.sys.jacobian {
+            None => CoreDefault(self).jacobian(mode, t, y, jac),
+            // SAFETY: `jac` is N·N contiguous f64 (an array of arrays), as documented.
+            Some(Jacobian::C(f)) => unsafe {
+                f(
+                    t,
+                    y.as_ptr(),
+                    jac.as_mut_ptr().cast::<f64>(),
+                    mode,
+                    self.params.as_ptr(),
+                );
+            },
+            Some(Jacobian::Python(f)) => {
+                let r = self.call_py(|py| {
+                    let v = f.bind(py).call1((
+                        t,
+                        PyTuple::new(py, y)?,
+                        mode,
+                        self.params_tuple(py)?,
+                    ))?;
+                    extract_matrix::<N>(&v)
+                });
+                *jac = r.unwrap_or([[f64::NAN; N]; N]);
+            }
+        }
+    }
+}
+
+/// The bridge's vector field alone, so that its `jacobian` is the core's default central
+/// difference (`PiecewiseSmooth::jacobian`) rather than a copy of it.
+struct CoreDefault<'b, 'a, const N: usize>(&'b Bridge<'a, N>);
+
+impl<const N: usize> PiecewiseSmooth<N> for CoreDefault<'_, '_, N> {
+    type Mode = i64;
+
+    fn initial_mode(&self, t: f64, y: &[f64; N]) -> i64 {
+        self.0.initial_mode(t, y)
+    }
+
+    fn rhs(&self, mode: i64, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.0.rhs(mode, t, y, dy);
+    }
+}
+
+/// An N×N matrix from a callback: N rows of N numbers, or N·N numbers row-major.
+fn extract_matrix<const N: usize>(v: &Bound<'_, PyAny>) -> PyResult<[[f64; N]; N]> {
+    let flat: Vec<f64> = match v.extract::<Vec<Vec<f64>>>() {
+        Ok(rows) if rows.len() == N && rows.iter().all(|r| r.len() == N) => {
+            rows.into_iter().flatten().collect()
+        }
+        Ok(rows) => {
+            return Err(PyValueError::new_err(format!(
+                "jacobian must return {N}×{N} values, got {} rows",
+                rows.len()
+            )));
+        }
+        Err(_) => v.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "jacobian must return {N} rows of {N} floats (or {} floats), got {v}",
+                N * N
+            ))
+        })?,
+    };
+    if flat.len() != N * N {
+        return Err(PyValueError::new_err(format!(
+            "jacobian must return {} values ({N}×{N}), got {}",
+            N * N,
+            flat.len()
+        )));
+    }
+    Ok(std::array::from_fn(|i| {
+        std::array::from_fn(|j| flat[i * N + j])
+    }))
 }
 
 impl<const N: usize> Bridge<'_, N> {
     fn params_tuple<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(py, &self.sys.params)
+        PyTuple::new(py, &self.params)
     }
 }
 
@@ -427,6 +620,22 @@ struct Job {
     strobe_phase: Option<f64>,
 }
 
+/// Solver options from `{method, rtol, atol, max_steps, interior_samples}`, checked.
+pub(crate) fn solver_options(options: &Bound<'_, PyDict>) -> PyResult<SolverOptions> {
+    use crate::convert::item;
+    let method = crate::run::method_from(&item::<String>(options, "method")?)?;
+    let options = SolverOptions {
+        method,
+        tol: Tolerances::new(item(options, "rtol")?, item(options, "atol")?)
+            .map_err(param_error)?,
+        max_steps: item(options, "max_steps")?,
+        interior_samples: item(options, "interior_samples")?,
+        ..SolverOptions::default()
+    };
+    options.validate().map_err(param_error)?;
+    Ok(options)
+}
+
 impl Job {
     fn new(
         options: &Bound<'_, PyDict>,
@@ -437,17 +646,7 @@ impl Job {
         forcing: Option<(f64, f64)>,
         strobe_phase: Option<f64>,
     ) -> PyResult<Job> {
-        use crate::convert::item;
-        let method = crate::run::method_from(&item::<String>(options, "method")?)?;
-        let options = SolverOptions {
-            method,
-            tol: Tolerances::new(item(options, "rtol")?, item(options, "atol")?)
-                .map_err(param_error)?,
-            max_steps: item(options, "max_steps")?,
-            interior_samples: item(options, "interior_samples")?,
-            ..SolverOptions::default()
-        };
-        options.validate().map_err(param_error)?;
+        let options = solver_options(options)?;
         let finite = |name: &str, v: f64| wheelrail::error::check_finite(name, v);
         finite("t0", t0).map_err(param_error)?;
         finite("t_end", t_end).map_err(param_error)?;

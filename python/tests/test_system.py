@@ -135,8 +135,10 @@ def test_callback_errors_become_python_exceptions():
 
 def test_bad_definitions():
     f = lambda t, y, m, p: (0.0,)  # noqa: E731
-    with pytest.raises(ValueError, match="`dim`: must lie in \\[1, 8\\]"):
-        wr.System(9, f)
+    for dim in (0, 9):
+        with pytest.raises(ValueError, match=f"invalid value {dim} for `dim`: user systems are "
+                                             "compiled for the state sizes 1, 2, 3"):
+            wr.System(dim, f)
     with pytest.raises(ValueError, match="plane normal has 2 components; the state has 1"):
         wr.System(1, f, surfaces=[wr.Plane([1, 0], 0.0)])
     with pytest.raises(ValueError, match="non-zero normal"):

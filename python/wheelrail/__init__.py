@@ -65,7 +65,7 @@ from ._simulate import (
 )
 from ._sweep import POINT_COLUMNS, SUMMARY_COLUMNS, Sweep, SweepPair, sweep
 from ._system import (
-    ANALYSIS_DIMS,
+    SYSTEM_DIMS,
     JACOBIAN_SIGNATURE,
     RHS_SIGNATURE,
     SURFACE_SIGNATURE,
@@ -134,7 +134,7 @@ __all__ = [
     "RHS_SIGNATURE",
     "SURFACE_SIGNATURE",
     "JACOBIAN_SIGNATURE",
-    "ANALYSIS_DIMS",
+    "SYSTEM_DIMS",
     "Plane",
     "System",
     "Trajectory",

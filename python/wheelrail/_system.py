@@ -13,7 +13,7 @@ from ._simulate import RUN_DEFAULTS as _D
 from ._table import Table
 
 __all__ = ["System", "Plane", "Trajectory", "RHS_SIGNATURE", "SURFACE_SIGNATURE",
-           "JACOBIAN_SIGNATURE", "ANALYSIS_DIMS"]
+           "JACOBIAN_SIGNATURE", "SYSTEM_DIMS"]
 
 #: The C signature of a compiled vector field, as numba spells it.
 RHS_SIGNATURE = "void(float64, CPointer(float64), CPointer(float64), int64, CPointer(float64))"
@@ -23,7 +23,7 @@ RHS_SIGNATURE = "void(float64, CPointer(float64), CPointer(float64), int64, CPoi
 JACOBIAN_SIGNATURE = RHS_SIGNATURE
 #: The state sizes that :meth:`System.orbit`, :meth:`System.continuation` and
 #: :meth:`System.lyapunov_spectrum` accept (one compiled instance each).
-ANALYSIS_DIMS: Tuple[int, ...] = tuple(_native.ANALYSIS_DIMS)
+SYSTEM_DIMS: Tuple[int, ...] = tuple(_native.SYSTEM_DIMS)
 #: The C signature of a compiled surface function, as numba spells it.
 SURFACE_SIGNATURE = "float64(float64, CPointer(float64), CPointer(float64))"
 
@@ -131,7 +131,7 @@ class System:
     (adaptive DOP853 by default, or Vern6, Tsit5, DP5, RK4; every crossing located on the
     dense output, resets applied exactly).
 
-    - ``dim``: the state size (1 to 8).
+    - ``dim``: the state size, one of :data:`SYSTEM_DIMS` (each a compiled instance).
     - ``rhs``: the vector field of each mode. Either a Python callable
       ``rhs(t, y, mode, params) -> sequence of dim floats`` (``y`` and ``params`` are
       tuples; convenient, but each call costs a Python call: see BENCHMARKS.md), or a

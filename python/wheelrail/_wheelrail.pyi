@@ -221,7 +221,7 @@ def zero_one_raw(
 ) -> Tuple[float, float, float, int]: ...
 
 # A user system through the analyses (wrapped by wheelrail._user).
-ANALYSIS_DIMS: List[int]
+SYSTEM_DIMS: List[int]
 def user_orbit_raw(
     system: NativeSystem,
     y0: List[float],

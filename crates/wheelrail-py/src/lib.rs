@@ -68,7 +68,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
         user_analysis::user_lyapunov_spectrum_raw,
         m
     )?)?;
-    m.add("ANALYSIS_DIMS", user_analysis::ANALYSIS_DIMS.to_vec())?;
+    m.add("SYSTEM_DIMS", user_analysis::SYSTEM_DIMS.to_vec())?;
     Ok(())
 }
 

@@ -25,7 +25,7 @@ use wheelrail::system::{CrossingAction, CrossingDirection, PiecewiseSmooth, Surf
 use wheelrail::{Solver, SolverOptions, Tolerances};
 
 /// Largest state dimension a user system may have (the solver works on fixed-size arrays,
-/// one instance per dimension).
+/// one instance per dimension: `user_analysis::SYSTEM_DIMS` lists them).
 pub const MAX_DIM: usize = 8;
 
 /// `void rhs(double t, const double *y, double *dy, int64_t mode, const double *params)`.
@@ -118,10 +118,8 @@ impl NativeSystem {
         jacobian: Option<Bound<'_, PyAny>>,
         impact_surface: Option<(usize, String)>,
     ) -> PyResult<Self> {
-        if !(1..=MAX_DIM).contains(&dim) {
-            return Err(PyValueError::new_err(format!(
-                "invalid value {dim} for `dim`: must lie in [1, {MAX_DIM}]"
-            )));
+        if !crate::user_analysis::SYSTEM_DIMS.contains(&dim) {
+            return Err(crate::user_analysis::dim_error(dim));
         }
         let rhs = match c_address(rhs)? {
             // SAFETY: the caller promises the address is a C function of the documented

@@ -7,7 +7,7 @@
 //! `analysis::spectrum_dict`) and say which Jacobian ∂f/∂y was used.
 //!
 //! The state size is a const generic of the core, so each size the analyses accept is one
-//! monomorphised instance ([`ANALYSIS_DIMS`]); another size is a `ValueError` naming them.
+//! monomorphised instance ([`SYSTEM_DIMS`]); another size is a `ValueError` naming them.
 
 use crate::analysis::{error_control_from, spectrum_dict};
 use crate::convert::{integration_error, no_panic, param_error, vec_array};
@@ -73,9 +73,10 @@ impl<const N: usize> Forced<N> for Bridge<'_, N> {
     }
 }
 
-/// The state sizes the analyses of a user system accept (each one compiled instance of the
-/// core's generic code, the tangent state of size N(N + 2) included).
-pub const ANALYSIS_DIMS: &[usize] = &[1, 2, 3, 4, 5, 6, 7, 8];
+/// The state sizes a user system may have, for integration and every analysis (each one
+/// compiled instance of the core's generic code, the tangent state of size N(N + 2)
+/// included).
+pub const SYSTEM_DIMS: &[usize] = &[1, 2, 3, 4, 5, 6, 7, 8];
 
 // Kinematic rows and a constant trace cannot be known for a user system: the defaults
 // (none, and the five-point Gauss rule for ∫ tr ∂f/∂y) hold for any vector field.
@@ -103,11 +104,11 @@ macro_rules! dispatch {
     };
 }
 
-fn dim_error(dim: usize) -> PyErr {
-    let sizes: Vec<String> = ANALYSIS_DIMS.iter().map(|d| d.to_string()).collect();
+/// The error for a state size without a compiled instance, naming the sizes there are.
+pub(crate) fn dim_error(dim: usize) -> PyErr {
+    let sizes: Vec<String> = SYSTEM_DIMS.iter().map(|d| d.to_string()).collect();
     PyValueError::new_err(format!(
-        "invalid value {dim} for `dim`: the analyses (orbit, continuation, lyapunov_spectrum) \
-         are compiled for state sizes {}",
+        "invalid value {dim} for `dim`: user systems are compiled for the state sizes {}",
         sizes.join(", ")
     ))
 }

@@ -26,7 +26,7 @@ use wheelrail::{Solver, SolverOptions, Tolerances};
 
 /// Largest state dimension a user system may have (the solver works on fixed-size arrays,
 /// one instance per dimension: `user_analysis::SYSTEM_DIMS` lists them).
-pub const MAX_DIM: usize = 8;
+pub const MAX_DIM: usize = 40;
 
 /// `void rhs(double t, const double *y, double *dy, int64_t mode, const double *params)`.
 type CRhs = unsafe extern "C" fn(f64, *const f64, *mut f64, i64, *const f64);
@@ -320,7 +320,7 @@ impl NativeSystem {
                 }
             };
         }
-        run_dim!(1 2 3 4 5 6 7 8)
+        run_dim!(1 2 3 4 5 6 7 8 12 20 40)
     }
 }
 

@@ -76,7 +76,7 @@ impl<const N: usize> Forced<N> for Bridge<'_, N> {
 /// The state sizes a user system may have, for integration and every analysis (each one
 /// compiled instance of the core's generic code, the tangent state of size N(N + 2)
 /// included).
-pub const SYSTEM_DIMS: &[usize] = &[1, 2, 3, 4, 5, 6, 7, 8];
+pub const SYSTEM_DIMS: &[usize] = &[1, 2, 3, 4, 5, 6, 7, 8, 12, 20, 40];
 
 // Kinematic rows and a constant trace cannot be known for a user system: the defaults
 // (none, and the five-point Gauss rule for ∫ tr ∂f/∂y) hold for any vector field.
@@ -85,7 +85,9 @@ macro_rules! tangent_dims {
         $(impl TangentDim<$n, $m> for Bridge<'_, $n> {})*
     };
 }
-tangent_dims!((1, 3)(2, 8)(3, 15)(4, 24)(5, 35)(6, 48)(7, 63)(8, 80));
+tangent_dims!((1, 3)(2, 8)(3, 15)(4, 24)(5, 35)(6, 48)(7, 63)(8, 80)(
+    12, 168
+)(20, 440)(40, 1680));
 
 /// Runs `$f::<N, M>($args…)` for the system's size, or the error naming the sizes.
 macro_rules! dispatch {
@@ -99,6 +101,9 @@ macro_rules! dispatch {
             6 => $f::<6, 48>($($arg),*),
             7 => $f::<7, 63>($($arg),*),
             8 => $f::<8, 80>($($arg),*),
+            12 => $f::<12, 168>($($arg),*),
+            20 => $f::<20, 440>($($arg),*),
+            40 => $f::<40, 1680>($($arg),*),
             d => Err(dim_error(d)),
         }
     };

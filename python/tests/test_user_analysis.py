@@ -247,3 +247,25 @@ def test_an_exception_in_a_callback_is_raised_by_the_analysis():
         s.continuation("w", 1.0, 1.5, (0.0,))
     with pytest.raises(ZeroDivisionError, match="from the user's rhs"):
         s.lyapunov_spectrum((0.0,), intervals=3, settle_intervals=0)
+
+
+def duffing(t, y, mode, p):
+    delta, a, w = p
+    return (y[1], a * math.cos(w * t) - delta * y[1] + y[0] - y[0] ** 3)
+
+
+def test_forced_duffing_spectrum_and_the_zero_one_test():
+    # x'' + 0.2x' − x + x³ = 0.3 cos t is chaotic: λ1 in (0.14, 0.18) and, exactly,
+    # λ1 + λ2 = −0.2 (ChaosTools.jl's continuous Lyapunov tests, known-values.md); the 0-1
+    # test (Gottwald & Melbourne) gives K ≈ 1 on its stroboscopic x, K ≈ 0 on a periodic
+    # orbit's.
+    s = wr.System(2, duffing, params={"delta": 0.2, "a": 0.3, "omega": 1.0}, forcing="omega",
+                  jacobian=lambda t, y, m, p: ((0.0, 1.0), (1.0 - 3 * y[0] ** 2, -p[0])))
+    tr = s.integrate((1.0, 0.0), 2 * math.pi * 2000, forcing=(1.0, 0.0))
+    spectrum = s.lyapunov_spectrum(tr.final_state, intervals=1000, settle_intervals=10)
+    assert 0.14 < spectrum.exponents[0] < 0.18, spectrum
+    assert spectrum.sum == pytest.approx(-0.2, abs=1e-8)
+    assert wr.zero_one_test(tr.strobe["y0"][100:]).k > 0.9
+    periodic = oscillator().integrate((0.0, 0.0), 2 * math.pi / 1.2 * 1200,
+                                      forcing=(1.2, 0.0))
+    assert abs(wr.zero_one_test(periodic.strobe["x"][200:]).k) < 0.1

@@ -269,3 +269,17 @@ def test_forced_duffing_spectrum_and_the_zero_one_test():
     periodic = oscillator().integrate((0.0, 0.0), 2 * math.pi / 1.2 * 1200,
                                       forcing=(1.2, 0.0))
     assert abs(wr.zero_one_test(periodic.strobe["x"][200:]).k) < 0.1
+
+
+def test_the_plots_draw_a_user_continuation_by_its_state_names():
+    pytest.importorskip("matplotlib")
+    c = oscillator(omega=1.5, a=0.6).continuation("a", 0.6, 1.5, (0.0, 0.0), transient=300)
+    ax = wr.plot.branch(c, y="v")
+    assert ax.get_ylabel() == "v" and ax.get_xlabel() == "a"
+    # The branch's line ends at the grazing, where its marker is drawn at (A_gr, v).
+    g = c.bifurcations[0]
+    xs, ys = ax.lines[-1].get_data()
+    assert xs[0] == g.value and ys[0] == g.state[1]
+    with pytest.raises(ValueError, match="unknown ordinate `x1`; known: x, v, max_modulus"):
+        wr.plot.branch(c, y="x1")
+    assert wr.plot.multipliers(c.start_orbit).get_xlabel() == "Re μ"

@@ -225,12 +225,12 @@ def _branches(obj: Any) -> list:
     return [obj]
 
 
-def _ordinate(y: str, state: Any, moduli: Any) -> Any:
+def _ordinate(y: str, state: Any, moduli: Any, names: tuple = tuple(_STATE_INDEX)) -> Any:
     if y == "max_modulus":
         return moduli
-    if y not in _STATE_INDEX:
-        raise ValueError(f"unknown ordinate `{y}`; known: x1, v1, x2, v2, max_modulus")
-    return state[..., _STATE_INDEX[y]]
+    if y not in names:
+        raise ValueError(f"unknown ordinate `{y}`; known: {', '.join(names)}, max_modulus")
+    return state[..., names.index(y)]
 
 
 def _branch_nodes(b: Any, y: str, section: str) -> tuple:
@@ -240,12 +240,15 @@ def _branch_nodes(b: Any, y: str, section: str) -> tuple:
     stroboscopic section and the number of impacts per period on the impact section (NaN
     where a point has fewer)."""
 
+    # The state names of the branch (a user System's, or the model's x1, v1, x2, v2).
+    names = tuple(getattr(b, "names", tuple(_STATE_INDEX)))
     if section == "strobe":
-        ys = np.asarray(_ordinate(y, b.states, b.points["mu1_abs"]), dtype=float)[:, None]
+        ys = np.asarray(_ordinate(y, b.states, b.points["mu1_abs"], names),
+                        dtype=float)[:, None]
     elif section == "impact":
-        if y not in _STATE_INDEX:
-            raise ValueError(f"unknown ordinate `{y}` on the impact section; known: x1, v1, "
-                             "x2, v2")
+        if y not in names:
+            raise ValueError(f"unknown ordinate `{y}` on the impact section; known: "
+                             f"{', '.join(names)}")
         imp = b.impact_points
         idx = imp["point"].astype(int)
         width = max(1, int(np.bincount(idx, minlength=len(b)).max()) if len(idx) else 1)
@@ -266,7 +269,7 @@ def _branch_nodes(b: Any, y: str, section: str) -> tuple:
         stable.append(bool(b.stable[i]))
         for bf in cuts.get(i, []) if i + 1 < len(b) else []:
             if section == "strobe":
-                yb = np.array([float(_ordinate(y, bf.state, bf.floquet.moduli[0]))])
+                yb = np.array([float(_ordinate(y, bf.state, bf.floquet.moduli[0], names))])
             else:
                 at = bf.impact_states()[y]
                 yb = np.full(ys.shape[1], np.nan)
@@ -342,8 +345,9 @@ def branch(continued: Any, y: str = "x1", ax: Any = None, section: str = "strobe
         for bf in b.bifurcations:
             if all(bf is not m[0] for m in marks):  # at a branch end: no junction
                 marker, mcolor, what = _BIFURCATION_STYLE[bf.kind]
-                yb = (_ordinate(y, bf.state, bf.floquet.moduli[0]) if section == "strobe"
-                      else bf.impact_states()[y])
+                yb = (_ordinate(y, bf.state, bf.floquet.moduli[0],
+                                tuple(getattr(b, "names", tuple(_STATE_INDEX))))
+                      if section == "strobe" else bf.impact_states()[y])
                 ax.plot([bf.value] * len(np.atleast_1d(yb)), np.atleast_1d(yb), marker=marker,
                         color=mcolor, ms=7, ls="none", mfc="none", mew=1.5,
                         label=None if bf.kind in seen else what, zorder=5)

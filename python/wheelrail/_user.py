@@ -110,6 +110,14 @@ def continuation(
     (``curves`` is empty). Returns a :class:`~wheelrail.Continuation` whose branch
     columns use the system's state names.
 
+    A located point's ``uncertainty`` comes from locating it again with the map's
+    tolerances tightened (``stability::relocate``): it covers the integration error, not
+    the error of central-difference derivatives, which does not shrink with the tolerance.
+    Where the system leaves ∂f/∂y, a surface's gradient or a reset's Jacobian to central
+    differences, the located value can be off by more than it says: the bouncing ball's
+    Γ_PD below is 2.3e-10 from the closed form with a stated uncertainty of 1.1e-11 (its
+    moving table is a Python surface and its reset a Python handler).
+
     The bouncing ball (a ball on a table moving as Γ sin t, restitution e) doubles its
     period at Γ_PD = sqrt(π²(1−e)²/(1+e)² + 4(1+e²)²/(1+e)⁴) (Holmes 1982); see the
     tests (python/tests/test_user_analysis.py).

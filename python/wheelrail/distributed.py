@@ -30,7 +30,6 @@ import hashlib
 import json
 import os
 import pathlib
-import tempfile
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -113,15 +112,9 @@ def _client(client: Any) -> Tuple[Any, Callable[[], None]]:
 
 
 def _write_atomic(path: pathlib.Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    # The library's rule, as the CLI's journals: a temporary file, synced, renamed into
+    # place; a link, a FIFO or a folder at `path` is refused (OSError), not replaced.
+    _native.write_text_atomic(str(path), text)
 
 
 class _Cache:

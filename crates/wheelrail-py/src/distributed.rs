@@ -238,6 +238,13 @@ fn write_atomic(
         .map_err(|e| PyOSError::new_err(e.to_string()))
 }
 
+/// Writes `text` to `path` atomically by the library's rule (the journal files of
+/// `wheelrail.distributed`'s cache, as the CLI writes its journals).
+#[pyfunction]
+pub fn write_text_atomic(path: &str, text: &str) -> PyResult<()> {
+    write_atomic(Path::new(path), |w| w.write_all(text.as_bytes()))
+}
+
 /// A record as the CLI writes run.json: pretty JSON with `execution` added, and a newline.
 fn write_record<T: Serialize>(path: &Path, record: &T, execution: &str) -> PyResult<String> {
     let mut value = serde_json::to_value(record).map_err(value_error)?;

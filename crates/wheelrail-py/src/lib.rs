@@ -84,5 +84,6 @@ fn distributed_functions(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(distributed::basins_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::basins_assemble, m)?)?;
     m.add_function(wrap_pyfunction!(distributed::journal_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::write_text_atomic, m)?)?;
     Ok(())
 }

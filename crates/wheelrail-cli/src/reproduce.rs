@@ -243,13 +243,10 @@ fn file_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// The class of a case, for titles.
+/// The class of a case, for titles, with the convergence gate's state where it changed or
+/// withheld the record's label (`1/1, converging, |μ|max = 0.998`).
 fn state_of(run: &CaseRun) -> String {
-    match run.evidence.class() {
-        Ok(wheelrail::analysis::MotionClass::Periodic { p, n }) => format!("{p}/{n}"),
-        Ok(c) => c.name(),
-        Err(_) => "failed".into(),
-    }
+    run.evidence.describe()
 }
 
 /// Draws the 2×2 panel of a case, or of a group of cases that show one motion (their

@@ -60,16 +60,69 @@ pub struct CaseMeasure {
     /// forcing as the first base; `None` when the record has too few samples.
     #[serde(default)]
     pub frequencies: Option<FrequencyContent>,
+    /// The convergence gate's verdict on the record ([`wheelrail::analysis::convergence`],
+    /// the gate the sweep points pass), when the case ran it.
+    #[serde(default)]
+    pub gate: Option<GateVerdict>,
+    /// Forcing periods before the record, when the study set it: the case's transient, or
+    /// more where the gate extended the run to its cap.
+    #[serde(default)]
+    pub transient: Option<u64>,
 }
 
 impl CaseMeasure {
-    /// The motion class by the one rule of [`wheelrail::analysis::classify`](mod@wheelrail::analysis::classify); the error of the
-    /// Lyapunov estimate when it failed for an aperiodic motion.
+    /// The motion class. Where the convergence gate ran and decided (every verdict but
+    /// [`GateVerdict::Stationary`]), its class: a record converging to a stable orbit is
+    /// that orbit's p/n, a record the gate does not let stand is not settled. A stationary
+    /// aperiodic record (or one without the gate) is classed by the one rule of
+    /// [`wheelrail::analysis::classify`](mod@wheelrail::analysis::classify) from λ1, as a
+    /// sweep band takes its probe's class; the error of the Lyapunov estimate when it failed
+    /// for an aperiodic motion.
+    ///
+    /// ```
+    /// use wheelrail::analysis::convergence::GateVerdict;
+    /// use wheelrail::analysis::{MotionClass, MotionLabel, Periodicity};
+    /// use wheelrail_study::CaseMeasure;
+    /// let periodicity = Periodicity { p: 0, n: 0, label: MotionLabel::Aperiodic,
+    ///     impacts_per_period: 1.0, mismatch: None, tol_abs: 1e-6, points: 600 };
+    /// let m = CaseMeasure { periodicity, lyapunov: None, section_span: [0.0; 4],
+    ///     section_points: 600, contact_fraction: 0.1, spectral_class: None,
+    ///     base_frequencies: vec![], frequencies: None,
+    ///     gate: Some(GateVerdict::Converging { p: 1, n: 1, modulus: 0.998, distance: 1e-5 }),
+    ///     transient: None };
+    /// assert_eq!(m.class().unwrap(), MotionClass::Periodic { p: 1, n: 1 });
+    /// assert_eq!(m.describe(), "1/1, converging, |μ|max = 0.998");
+    /// ```
     pub fn class(&self) -> Result<MotionClass, IntegrationError> {
+        if let Some(g) = self.decided() {
+            return Ok(g.class());
+        }
         match &self.lyapunov {
             Some(Err(e)) if self.periodicity.label == MotionLabel::Aperiodic => Err(e.clone()),
             Some(Ok(e)) => Ok(classify(&self.periodicity, Some(e))),
             _ => Ok(classify(&self.periodicity, None)),
+        }
+    }
+
+    /// The gate's verdict where it decides the class (see [`CaseMeasure::class`]).
+    pub fn decided(&self) -> Option<&GateVerdict> {
+        self.gate
+            .as_ref()
+            .filter(|g| **g != GateVerdict::Stationary)
+    }
+
+    /// The class in words for titles and the report: `p/n` for a periodic class that
+    /// the gate confirmed (or without the gate), the gate's line
+    /// ([`GateVerdict::describe`], e.g. `1/1, converging, |μ|max = 0.998` or `not settled,
+    /// …`) where it changed or withheld the record's label, else the class's name
+    /// (`chaotic`, `quasi-periodic`, …); `failed` when the Lyapunov estimate failed.
+    pub fn describe(&self) -> String {
+        match (self.decided(), self.class()) {
+            (Some(g @ GateVerdict::Confirmed { .. }), _) => g.label(),
+            (Some(g), _) => g.describe(),
+            (None, Ok(MotionClass::Periodic { p, n })) => format!("{p}/{n}"),
+            (None, Ok(c)) => c.name(),
+            (None, Err(_)) => "failed".into(),
         }
     }
 
@@ -102,6 +155,14 @@ impl CaseEvidence {
         match &self.outcome {
             Ok(m) => m.class(),
             Err(e) => Err(e.clone()),
+        }
+    }
+
+    /// The class in words ([`CaseMeasure::describe`]), or `failed`.
+    pub fn describe(&self) -> String {
+        match &self.outcome {
+            Ok(m) => m.describe(),
+            Err(_) => "failed".into(),
         }
     }
 }

@@ -25,7 +25,8 @@ use crate::locate::{ContinuationGap, crisis_collisions, locate_bifurcations};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use wheelrail::analysis::MotionLabel;
-use wheelrail::analysis::gate_run::GateOptions;
+use wheelrail::analysis::convergence::GateVerdict;
+use wheelrail::analysis::gate_run::{GateOptions, gate_evidence};
 use wheelrail::analysis::lyapunov::LyapunovOptions;
 use wheelrail::analysis::state_spectra::{StateSpectra, first_frequency_content, state_spectra};
 use wheelrail::analysis::sweep::{
@@ -524,6 +525,8 @@ struct Task {
     start: StartSource,
     lyapunov: Lyapunov,
     lyapunov_periods: u64,
+    /// Put the record through the convergence gate (figure cases and probes).
+    gate: bool,
     /// Keep the run for a figure.
     keep: bool,
 }
@@ -555,37 +558,132 @@ fn run_task(task: &Task, s: &StudySettings) -> (CaseEvidence, Option<CaseRun>) {
         start: task.start.clone(),
         outcome,
     };
-    let out = if task.keep {
-        let dt = task.spec.default_sample_dt() / 2.0;
-        simulate_with_trajectory(
-            &task.spec,
-            TrajectoryRequest {
-                last_periods: plot_periods,
-                dt,
-            },
-        )
-    } else {
-        simulate(&task.spec)
+    let run = |spec: &RunSpec| {
+        if task.keep {
+            let dt = spec.default_sample_dt() / 2.0;
+            simulate_with_trajectory(
+                spec,
+                TrajectoryRequest {
+                    last_periods: plot_periods,
+                    dt,
+                },
+            )
+        } else {
+            simulate(spec)
+        }
     };
-    let out = match out {
+    let out = match run(&task.spec) {
         Ok(o) => o,
         Err(e) => return (evidence(Err(e)), None),
     };
+    let lyapunov = match task.lyapunov {
+        Lyapunov::IfAperiodic => Some(task.lyapunov_periods),
+        Lyapunov::Never => None,
+    };
+    let gate = task.gate.then(|| study_gate(&task.spec));
+    let (spec, out) = match gate.as_ref() {
+        Some(opts) => match extend_to_cap(&task.spec, out, opts, &run) {
+            Ok(r) => r,
+            Err(e) => return (evidence(Err(e)), None),
+        },
+        None => (task.spec, out),
+    };
+    let (mut measure, spectra) = match measure_case(&spec, &out, lyapunov, gate.as_ref()) {
+        Ok(m) => m,
+        Err(e) => return (evidence(Err(e)), None),
+    };
+    measure.transient = Some(spec.transient_periods);
     let aperiodic = out.periodicity.label == MotionLabel::Aperiodic;
-    let lyapunov = (task.lyapunov == Lyapunov::IfAperiodic && aperiodic).then(|| {
-        largest_exponent_with(
-            &task.spec,
-            &out,
-            LyapunovOptions::every_period(out.period, task.lyapunov_periods),
-        )
-        .map(|l| l.evidence)
+    let ev = evidence(Ok(measure));
+    let mut out = out;
+    if task.keep && aperiodic && !task.name.starts_with("probe-") {
+        extend_section(&spec, &mut out, s.figure_section_points);
+    }
+    let run = task.keep.then(|| CaseRun {
+        name: task.name.clone(),
+        description: task.description.clone(),
+        param: task.param,
+        value: task.value,
+        spec,
+        output: out,
+        spectra,
+        evidence: ev.clone(),
     });
-    let spectra = task
-        .spec
+    (ev, run)
+}
+
+/// The convergence gate's extension of a case, as a sweep point's
+/// ([`wheelrail::analysis::gate_run::gate_run`]) but in one step: when the gate does not
+/// settle the record of `out` (the run of `spec`) before the cap, the run goes on from its
+/// end (`run`, which keeps the figure's trajectory) so that the transient before its new
+/// record is the cap. Returns the spec the record belongs to (its transient the periods
+/// before the record, its start the first run's) and the record.
+fn extend_to_cap(
+    spec: &RunSpec,
+    out: RunOutput,
+    opts: &GateOptions,
+    run: &dyn Fn(&RunSpec) -> Result<RunOutput, IntegrationError>,
+) -> Result<(RunSpec, RunOutput), IntegrationError> {
+    let (_, verdict) = gate_evidence(spec, &out, opts)?;
+    let before = spec.transient_periods + spec.record_periods;
+    if verdict.settled() || before >= opts.cap {
+        return Ok((*spec, out));
+    }
+    let mut next = *spec;
+    next.initial = out.final_state;
+    next.transient_periods = opts.cap - before;
+    next.settle = None;
+    let longer = run(&next)?;
+    let mut at_cap = *spec;
+    at_cap.transient_periods = opts.cap;
+    Ok((at_cap, longer))
+}
+
+/// The measures of a case: `out`, the run of `spec`, with its spectra (from its samples,
+/// when `spec.sample_dt` is set) and measured frequencies; with `gate`, the convergence
+/// gate's verdict ([`wheelrail::analysis::gate_run::gate_evidence`], without exponents and
+/// without extending the run: the gate the sweep points pass); with `lyapunov_periods`, λ1
+/// over that many periods where the record is aperiodic and the gate (if any) did not
+/// decide the class ([`CaseMeasure::class`]): a record converging to a stable orbit needs
+/// no exponent.
+///
+/// ```no_run
+/// use wheelrail::run::{RunSpec, simulate};
+/// use wheelrail_study::gather::{measure_case, study_gate};
+/// let mut spec = RunSpec { transient_periods: 300, record_periods: 150, ..RunSpec::default() };
+/// spec.params.omega = 1.1232;
+/// spec.sample_dt = Some(spec.default_sample_dt());
+/// let out = simulate(&spec).unwrap();
+/// let (m, _) = measure_case(&spec, &out, Some(300), Some(&study_gate(&spec))).unwrap();
+/// println!("{}", m.describe());
+/// ```
+pub fn measure_case(
+    spec: &RunSpec,
+    out: &RunOutput,
+    lyapunov_periods: Option<u64>,
+    gate: Option<&GateOptions>,
+) -> Result<(CaseMeasure, Option<StateSpectra>), IntegrationError> {
+    let gate = match gate {
+        Some(opts) => Some(gate_evidence(spec, out, opts)?.1),
+        None => None,
+    };
+    let aperiodic = out.periodicity.label == MotionLabel::Aperiodic;
+    let undecided = gate.is_none_or(|g| g == GateVerdict::Stationary);
+    let lyapunov = lyapunov_periods
+        .filter(|_| aperiodic && undecided)
+        .map(|periods| {
+            largest_exponent_with(
+                spec,
+                out,
+                LyapunovOptions::every_period(out.period, periods),
+            )
+            .map(|l| l.evidence)
+        });
+    let spectra = spec
         .sample_dt
         .and_then(|dt| state_spectra(&out.samples, dt).ok().flatten());
-    let frequencies = task.spec.sample_dt.and_then(|dt| {
-        first_frequency_content(&out.samples, dt, Some(task.spec.params.omega))
+    let frequencies = spec.sample_dt.and_then(|dt| {
+        first_frequency_content(&out.samples, dt, Some(spec.params.omega))
             .ok()
             .flatten()
     });
@@ -607,23 +705,10 @@ fn run_task(task: &Task, s: &StudySettings) -> (CaseEvidence, Option<CaseRun>) {
                     .collect()
             })
             .unwrap_or_default(),
+        gate,
+        transient: None,
     };
-    let ev = evidence(Ok(measure));
-    let mut out = out;
-    if task.keep && aperiodic && !task.name.starts_with("probe-") {
-        extend_section(&task.spec, &mut out, s.figure_section_points);
-    }
-    let run = task.keep.then(|| CaseRun {
-        name: task.name.clone(),
-        description: task.description.clone(),
-        param: task.param,
-        value: task.value,
-        spec: task.spec,
-        output: out,
-        spectra,
-        evidence: ev.clone(),
-    });
-    (ev, run)
+    Ok((measure, spectra))
 }
 
 /// Continues a run from its final state until its section holds `points` points (at most
@@ -863,6 +948,7 @@ fn scan(
                         Lyapunov::IfAperiodic
                     },
                     lyapunov_periods: s.scan_lyapunov,
+                    gate: false,
                     keep: false,
                 },
             ));
@@ -961,6 +1047,7 @@ fn probe_tasks(sweep: &SweepRun, o: &StudyOptions) -> Vec<(usize, Task)> {
                     },
                     lyapunov: Lyapunov::IfAperiodic,
                     lyapunov_periods: s.lyapunov,
+                    gate: true,
                     keep: true,
                 },
             ))
@@ -1001,6 +1088,7 @@ fn figure_task(
         },
         lyapunov: Lyapunov::IfAperiodic,
         lyapunov_periods: s.lyapunov,
+        gate: true,
         keep: true,
     }))
 }
@@ -1173,6 +1261,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             start: StartSource::Rest,
             lyapunov: Lyapunov::Never,
             lyapunov_periods: 0,
+            gate: false,
             keep: true,
         });
     }
@@ -1216,6 +1305,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             },
             lyapunov: Lyapunov::Never,
             lyapunov_periods: 0,
+            gate: false,
             keep: true,
         };
         let r = run_task(&task, s);

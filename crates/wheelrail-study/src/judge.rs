@@ -65,6 +65,7 @@ use crate::evidence::{
 };
 use serde::{Deserialize, Serialize};
 use wheelrail::analysis::classify::{ExponentEvidence, MotionClass};
+use wheelrail::analysis::convergence::GateVerdict;
 use wheelrail::analysis::crisis::{
     AttractorSample, CrisisOptions, CrisisVerdict, SampleState, judge_crisis,
 };
@@ -248,6 +249,10 @@ pub enum Finding {
         class: Option<MotionClass>,
         /// Its exponent, when computed.
         exponent: Option<ExponentEvidence>,
+        /// The convergence gate's verdict where it decided the class
+        /// ([`crate::CaseMeasure::decided`]).
+        #[serde(default)]
+        gate: Option<GateVerdict>,
         /// Where it started.
         start: StartSource,
         /// The nearest sweep point with the claimed state, when the run did not show it.
@@ -488,6 +493,7 @@ fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, bound: f64) -> J
                     value: case.value,
                     class: None,
                     exponent: None,
+                    gate: None,
                     start: case.start.clone(),
                     nearest: None,
                 },
@@ -499,11 +505,17 @@ fn judge_state(value: f64, state: &ClaimedState, ev: &Evidence, bound: f64) -> J
         .as_ref()
         .ok()
         .and_then(|mm| mm.exponent().copied());
+    let gate = case
+        .outcome
+        .as_ref()
+        .ok()
+        .and_then(|mm| mm.decided().copied());
     let finding = |nearest| Finding::State {
         run: case.name.clone(),
         value: case.value,
         class: Some(class),
         exponent,
+        gate,
         start: case.start.clone(),
         nearest,
     };

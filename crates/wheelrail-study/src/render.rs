@@ -9,6 +9,7 @@ use crate::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport, study
 use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
 use std::fmt::Write as _;
 use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
+use wheelrail::analysis::convergence::GateVerdict;
 use wheelrail::analysis::crisis::CrisisVerdict;
 use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::error::IntegrationError;
@@ -195,8 +196,15 @@ fn transition_text(t: &SweepTransition) -> String {
     }
 }
 
-/// The state of a run: its class, or "aperiodic" where no λ1 was needed to say more.
+/// The state of a run: its class, the convergence gate's line where the gate changed or
+/// withheld the record's label, or "aperiodic" where no λ1 was needed to say more.
 fn run_state(e: &CaseEvidence) -> String {
+    if let Ok(m) = &e.outcome
+        && let Some(g) = m.decided()
+        && !matches!(g, GateVerdict::Confirmed { .. })
+    {
+        return g.describe();
+    }
     match (e.class(), &e.outcome) {
         (Ok(MotionClass::Unclassified), Ok(m)) if m.lyapunov.is_none() => "aperiodic".into(),
         (c, _) => class_text(&c),
@@ -213,13 +221,19 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             value,
             class,
             exponent,
+            gate,
             start,
             nearest,
         } => {
+            // The gate's line where it changed or withheld the record's label.
+            let state = match gate {
+                Some(g) if !matches!(g, GateVerdict::Confirmed { .. }) => g.describe(),
+                _ => class.as_ref().map_or("failed".into(), class_name),
+            };
             let mut s = format!(
                 "{run} at {}: {}{} ({})",
                 num(*value),
-                class.as_ref().map_or("failed".into(), class_name),
+                state,
                 exponent.map_or(String::new(), |e| format!(", {}", exponent_text(&e))),
                 start_text(start)
             );
@@ -1003,6 +1017,23 @@ fn frequency_claim_text(c: &JudgedClaim) -> String {
     }
 }
 
+/// Where a case started, and its transient where the gate extended it.
+fn case_start(c: &CaseEvidence, r: &StudyReport) -> String {
+    let s = &r.options.settings;
+    let planned = if c.name.starts_with("probe-") {
+        s.probe_transient
+    } else {
+        s.case_transient
+    };
+    match c.outcome.as_ref().ok().and_then(|m| m.transient) {
+        Some(t) if t > planned => format!(
+            "{}; extended by the gate to a {t}-period transient",
+            start_text(&c.start)
+        ),
+        _ => start_text(&c.start),
+    }
+}
+
 fn cases_table(r: &StudyReport, out: &mut String) {
     line(out, "## The cases and probes");
     line(out, "");
@@ -1036,7 +1067,7 @@ fn cases_table(r: &StudyReport, out: &mut String) {
                 symbol(c.param),
                 num(c.value),
                 paper_words(&c.name, r),
-                start_text(&c.start),
+                case_start(c, r),
                 run_state(c),
                 lambda,
                 bases,
@@ -1163,10 +1194,15 @@ fn gate_method_line(r: &StudyReport, out: &mut String) {
              standard deviations of each coordinate of the stroboscopic points over its two \
              halves (h ≥ {} points each) agree within max(3·sqrt((s₁² + s₂²)/(2(h − 1))), \
              tol), else it is *not settled*; a stationary one takes the class of its band's \
-             probe.",
+             probe. The figure cases and the probes pass the same gate (cap {} × their \
+             transient, reached in one extension from the record's end): a case converging \
+             to a stable orbit takes that orbit's p/n (*converging*), a case the gate does \
+             not settle is *not settled*, and only a stationary aperiodic record is classed \
+             by λ1 (the motion labels above).",
             g.aperiodic_periods,
             g.cap,
             wheelrail::analysis::convergence::MIN_HALF_POINTS,
+            crate::gather::GATE_CAP_FACTOR,
         ),
     );
 }

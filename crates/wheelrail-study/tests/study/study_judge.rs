@@ -96,6 +96,8 @@ fn measure(s: S) -> Result<CaseMeasure, IntegrationError> {
         spectral_class: None,
         base_frequencies: Vec::new(),
         frequencies: None,
+        gate: None,
+        transient: None,
     })
 }
 

@@ -6,7 +6,7 @@ use crate::output::{write_atomic, write_json};
 use anyhow::Result;
 use std::path::Path;
 use wheelrail_study::sensitivity::{
-    SensitivityReport, render_sensitivity, run_sensitivity, standard_variants,
+    BUDGET_FACTOR, SensitivityReport, render_sensitivity, run_sensitivity, standard_variants,
 };
 use wheelrail_study::{InMemory, StudyOptions, StudyReport};
 
@@ -33,9 +33,11 @@ pub fn run(
         base,
         base_s,
         &variants,
+        BUDGET_FACTOR,
         &InMemory,
         &|v| match &v.verdicts {
             Ok(_) => eprintln!("  {} done in {:.1} s", v.name, v.wall_s),
+            Err(e) if v.over_budget => eprintln!("  {} not run: {e}", v.name),
             Err(e) => eprintln!("  {} failed after {:.1} s: {e}", v.name, v.wall_s),
         },
     );

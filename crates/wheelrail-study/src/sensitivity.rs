@@ -20,6 +20,15 @@
 //! "transient 300" runs). The run lengths and grids stay the base's:
 //! with `--quick` settings every variant runs on them too.
 //!
+//! **The budget** ([`cost_factor`], [`BUDGET_FACTOR`]): before a variant's study runs, its
+//! cost is estimated against the base study's from the pilot of
+//! [`wheelrail::run::budget`] (the steps per forcing period of the first 10 periods of each
+//! study's model from rest) times the ratio of their sweep points' periods (transient +
+//! record: the sweeps are most of a study's runs). A variant estimated at more than
+//! [`BUDGET_FACTOR`] base studies is *not run: over budget*, and listed with its estimate;
+//! its rows are "not compared". The always-on contact is the one the default budget leaves
+//! out: the stiff rail spring on at all times takes about 25 times the steps per period.
+//!
 //! **The rule**, stated once ([`compare`]): a claim's verdict *changes* under a variant when
 //! its verdict label there ([`Verdict::label`](crate::Verdict::label): reproduced, reproduced at a shifted value,
 //! not reproduced, could not be judged) differs from the base's; a claim the variant's study
@@ -30,9 +39,10 @@
 use crate::gather::{StudyError, StudyHooks, StudyOptions, StudyReport, run_study};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
-use wheelrail::error::Tolerances;
+use wheelrail::error::{IntegrationError, Tolerances};
 use wheelrail::integrate::Method;
 use wheelrail::model::ContactLaw;
+use wheelrail::run::budget::pilot_steps_per_period;
 
 /// One change from the study's options.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -135,6 +145,36 @@ pub fn standard_variants(base: &StudyOptions) -> Vec<Variant> {
     all.into_iter().filter(|v| !v.is_base(base)).collect()
 }
 
+/// The largest estimated cost of a variant's study, in base studies ([`cost_factor`]), that
+/// the sensitivity run runs: 10 keeps every variant but the always-on contact (about 25),
+/// so that the whole run costs a stated, bounded multiple of the base study (the sum of the
+/// run variants' estimates, printed in SENSITIVITY.md).
+pub const BUDGET_FACTOR: f64 = 10.0;
+
+/// The estimated cost of the study with `variant` in studies with `base`: the ratio of
+/// their pilots' steps per forcing period ([`pilot_steps_per_period`], each study's model
+/// from rest) times the ratio of their sweep points' periods (transient + record).
+///
+/// ```
+/// use wheelrail::ContactLaw;
+/// use wheelrail_study::sensitivity::cost_factor;
+/// use wheelrail_study::{ModelSetup, Rules, StudyOptions, StudySettings};
+/// let base = StudyOptions { model: ModelSetup::paper(), settings: StudySettings::full(), rules: Rules::default() };
+/// assert_eq!(cost_factor(&base, &base).unwrap(), 1.0);
+/// let mut longer = base;
+/// longer.settings.sweep_transient = 3000;
+/// // (3000 + 150) / (300 + 150) periods per sweep point, at the same rate.
+/// assert!((cost_factor(&base, &longer).unwrap() - 7.0).abs() < 1e-12);
+/// let mut stiff = base;
+/// stiff.model.contact = ContactLaw::AlwaysOn;
+/// assert!(cost_factor(&base, &stiff).unwrap() > 10.0);
+/// ```
+pub fn cost_factor(base: &StudyOptions, variant: &StudyOptions) -> Result<f64, IntegrationError> {
+    let rate = |o: &StudyOptions| pilot_steps_per_period(&o.model.run_spec());
+    let periods = |o: &StudyOptions| (o.settings.sweep_transient + o.settings.sweep_record) as f64;
+    Ok(rate(variant)? / rate(base)? * periods(variant) / periods(base))
+}
+
 /// The verdict label of each claim, by id, in the study's order.
 pub fn verdict_labels(report: &StudyReport) -> Vec<(String, String)> {
     report
@@ -151,10 +191,16 @@ pub struct VariantOutcome {
     pub variant: Variant,
     /// Its name ([`Variant::name`]).
     pub name: String,
-    /// Wall time of its study, in seconds.
+    /// Wall time of its study, in seconds (of its estimate alone when not run).
     pub wall_s: f64,
-    /// The verdict label of each claim, or the error of its study.
+    /// The verdict label of each claim, or the error of its study (or why it was not run).
     pub verdicts: Result<Vec<(String, String)>, String>,
+    /// Its estimated cost in base studies ([`cost_factor`]), when the estimate ran.
+    #[serde(default)]
+    pub estimate: Option<f64>,
+    /// Whether it was not run because its estimate exceeded the budget.
+    #[serde(default)]
+    pub over_budget: bool,
 }
 
 /// One claim across the variants.
@@ -187,6 +233,9 @@ pub struct SensitivityReport {
     pub base_wall_s: f64,
     /// Wall time of all the variants' studies together, in seconds.
     pub variants_wall_s: f64,
+    /// The budget, in base studies ([`BUDGET_FACTOR`] by default; infinite for none).
+    #[serde(default)]
+    pub budget_factor: Option<f64>,
     /// Each variant.
     pub variants: Vec<VariantOutcome>,
     /// Each claim.
@@ -214,6 +263,8 @@ impl SensitivityReport {
 ///     name: "rtol 1e-8".into(),
 ///     wall_s: 1.0,
 ///     verdicts: Ok(vec![("a".to_string(), "reproduced".to_string()), ("b".to_string(), "reproduced".to_string())]),
+///     estimate: None,
+///     over_budget: false,
 /// };
 /// let rows = compare(&base, &[v]);
 /// assert!(!rows[0].changed() && rows[1].changed_under == vec!["rtol 1e-8".to_string()]);
@@ -252,14 +303,17 @@ pub fn compare(base: &[(String, String)], variants: &[VariantOutcome]) -> Vec<Ro
 
 /// Runs the study again under each variant (one after another, each on all the pool's
 /// threads) and compares its verdicts with `base`, the report of the study with
-/// `base_options`, which took `base_wall_s`. `hooks` runs the variants' sweeps (the CLI
-/// passes one that reports progress without journalling); `on_variant` is told each
-/// finished variant.
+/// `base_options`, which took `base_wall_s`. A variant whose [`cost_factor`] exceeds
+/// `budget_factor` is not run (`f64::INFINITY` runs every variant; a failed estimate
+/// runs the variant, whose study then reports the failure). `hooks` runs the variants'
+/// sweeps (the CLI passes one that reports progress without journalling); `on_variant` is
+/// told each finished variant.
 pub fn run_sensitivity(
     base_options: &StudyOptions,
     base: &StudyReport,
     base_wall_s: f64,
     variants: &[Variant],
+    budget_factor: f64,
     hooks: &dyn StudyHooks,
     on_variant: &dyn Fn(&VariantOutcome),
 ) -> SensitivityReport {
@@ -268,14 +322,32 @@ pub fn run_sensitivity(
         .iter()
         .map(|v| {
             let t = Instant::now();
-            let run: Result<_, StudyError> = run_study(&v.apply(base_options), hooks);
+            let options = v.apply(base_options);
+            let estimate = if budget_factor.is_finite() {
+                cost_factor(base_options, &options).ok()
+            } else {
+                None
+            };
+            let over = estimate.is_some_and(|f| f > budget_factor);
+            let verdicts = if over {
+                Err(format!(
+                    "over budget (estimate {:.1} base studies, about {:.0} s, against a budget \
+                     of {budget_factor})",
+                    estimate.unwrap_or(f64::NAN),
+                    estimate.unwrap_or(f64::NAN) * base_wall_s
+                ))
+            } else {
+                let run: Result<_, StudyError> = run_study(&options, hooks);
+                run.map(|o| verdict_labels(&o.report))
+                    .map_err(|e| e.to_string())
+            };
             let outcome = VariantOutcome {
                 variant: *v,
                 name: v.name(),
                 wall_s: t.elapsed().as_secs_f64(),
-                verdicts: run
-                    .map(|o| verdict_labels(&o.report))
-                    .map_err(|e| e.to_string()),
+                verdicts,
+                estimate,
+                over_budget: over,
             };
             on_variant(&outcome);
             outcome
@@ -286,6 +358,7 @@ pub fn run_sensitivity(
         quick: base_options.settings.quick,
         base_wall_s,
         variants_wall_s: started.elapsed().as_secs_f64(),
+        budget_factor: Some(budget_factor),
         variants: outcomes,
         rows,
     }
@@ -309,6 +382,21 @@ pub fn render_sensitivity(r: &SensitivityReport) -> String {
          base's; a shift that moves within \"reproduced at a shifted value\" is not a change. \
          A variant whose study failed changes nothing and is listed with its error.\n\n",
     );
+    if let Some(b) = r.budget_factor.filter(|b| b.is_finite()) {
+        let run_estimate: f64 = r
+            .variants
+            .iter()
+            .filter(|v| !v.over_budget)
+            .filter_map(|v| v.estimate)
+            .sum();
+        s.push_str(&format!(
+            "Budget: a variant is run when its estimated cost is at most {b} base studies (the \
+             pilot's steps per forcing period, 10 periods of each study's model from rest, \
+             times the sweep points' periods, against the base's); the run variants were \
+             estimated at {run_estimate:.1} base studies in all. A variant over the budget is \
+             *not run* and listed with its estimate.\n\n"
+        ));
+    }
     let changed = r.rows.iter().filter(|x| x.changed()).count();
     s.push_str(&format!(
         "Wall time: the base study {:.1} s, the {} variants {:.1} s, in all {:.1} s. {} of {} \
@@ -320,7 +408,10 @@ pub fn render_sensitivity(r: &SensitivityReport) -> String {
         changed,
         r.rows.len()
     ));
-    s.push_str("| variant | wall time (s) | verdicts changed | study |\n|---|---|---|---|\n");
+    s.push_str(
+        "| variant | estimate (base studies) | wall time (s) | verdicts changed | study |\n\
+         |---|---|---|---|---|\n",
+    );
     for v in &r.variants {
         let n = r
             .rows
@@ -329,10 +420,12 @@ pub fn render_sensitivity(r: &SensitivityReport) -> String {
             .count();
         let status = match &v.verdicts {
             Ok(_) => "ran".to_string(),
+            Err(e) if v.over_budget => format!("not run: {}", e.replace('|', "/")),
             Err(e) => format!("failed: {}", e.replace('|', "/")),
         };
+        let estimate = v.estimate.map_or("—".to_string(), |f| format!("{f:.1}"));
         s.push_str(&format!(
-            "| {} | {:.1} | {} | {} |\n",
+            "| {} | {estimate} | {:.1} | {} | {} |\n",
             v.name, v.wall_s, n, status
         ));
     }

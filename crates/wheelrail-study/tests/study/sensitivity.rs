@@ -3,8 +3,10 @@
 //! synthetic verdict lists for every outcome, and through the study itself on a tiny
 //! configuration where both outcomes occur.
 
+use wheelrail::ContactLaw;
 use wheelrail_study::sensitivity::{
-    Variant, VariantOutcome, compare, render_sensitivity, run_sensitivity, verdict_labels,
+    BUDGET_FACTOR, Variant, VariantOutcome, compare, cost_factor, render_sensitivity,
+    run_sensitivity, verdict_labels,
 };
 use wheelrail_study::{
     InMemory, ModelSetup, Rules, StudyOptions, StudySettings, Verdict, run_study,
@@ -22,6 +24,8 @@ fn outcome(name: &str, verdicts: Result<Vec<(String, String)>, String>) -> Varia
         name: name.into(),
         wall_s: 0.5,
         verdicts,
+        estimate: None,
+        over_budget: false,
     }
 }
 
@@ -72,6 +76,7 @@ fn a_row_is_marked_exactly_when_its_label_differs() {
         quick: true,
         base_wall_s: 1.0,
         variants_wall_s: 1.5,
+        budget_factor: None,
         variants: vec![],
         rows: rows.clone(),
     });
@@ -129,7 +134,15 @@ fn the_study_marks_the_changed_row_and_only_it() {
     // flipped the chaotic Fig 17 case's label in this test).
     assert!(same.apply(&options) == options);
     let looser = Variant::Rtol { rtol: 1e-7 };
-    let r = run_sensitivity(&options, &base, 1.0, &[same, looser], &InMemory, &|_| {});
+    let r = run_sensitivity(
+        &options,
+        &base,
+        1.0,
+        &[same, looser],
+        f64::INFINITY,
+        &InMemory,
+        &|_| {},
+    );
     let id0 = base.claims[0].claim.id.clone();
     for row in &r.rows {
         let under_same = row.changed_under.contains(&same.name());
@@ -151,4 +164,55 @@ fn the_study_marks_the_changed_row_and_only_it() {
     }
     assert!(r.changed().iter().any(|(id, _)| *id == id0));
     assert!(r.variants.iter().all(|v| v.wall_s > 0.0));
+}
+
+/// The budget: a variant runs when its estimated cost is at most the budget, and is "not
+/// run: over budget" just above it, with its rows not compared. The variant equal to the
+/// base costs exactly one base study (the same pilot, the same periods), so a budget of 1
+/// runs it and one a hair below does not; the always-on contact is over the default budget.
+#[test]
+fn a_variant_over_the_budget_is_not_run_and_says_its_estimate() {
+    let options = tiny();
+    let same = Variant::Rtol {
+        rtol: options.model.tol.rtol,
+    };
+    assert_eq!(cost_factor(&options, &same.apply(&options)).unwrap(), 1.0);
+    let always_on = Variant::Contact {
+        law: ContactLaw::AlwaysOn,
+    };
+    let stiff = cost_factor(&options, &always_on.apply(&options)).unwrap();
+    assert!(stiff > BUDGET_FACTOR, "{stiff}");
+    let base = run_study(&options, &InMemory).unwrap().report;
+    let below = run_sensitivity(
+        &options,
+        &base,
+        1.0,
+        &[same],
+        1.0 - 1e-9,
+        &InMemory,
+        &|_| {},
+    );
+    let v = &below.variants[0];
+    assert!(v.over_budget);
+    assert_eq!(v.estimate, Some(1.0));
+    let Err(why) = &v.verdicts else {
+        panic!("{:?}", v.verdicts)
+    };
+    assert!(
+        why.starts_with("over budget (estimate 1.0 base studies"),
+        "{why}"
+    );
+    assert!(
+        below
+            .rows
+            .iter()
+            .all(|r| r.under[0].1.is_none() && !r.changed())
+    );
+    let md = render_sensitivity(&below);
+    assert!(md.contains("| not run: over budget (estimate 1.0"), "{md}");
+    assert!(md.contains("at most 0.999999999 base studies"), "{md}");
+    let at = run_sensitivity(&options, &base, 1.0, &[same], 1.0, &InMemory, &|_| {});
+    assert!(!at.variants[0].over_budget);
+    assert!(at.variants[0].verdicts.is_ok());
+    assert!(at.rows.iter().all(|r| !r.changed()));
 }

@@ -68,6 +68,29 @@ pub fn check_step_budget(spec: &RunSpec) -> Result<(), ParamError> {
     }
 }
 
+/// The steps (accepted and rejected) per forcing period of the first [`PILOT_PERIODS`]
+/// periods of `spec` (its start, parameters, method and tolerances): the pilot of
+/// [`check_step_budget`], for estimating before it starts what a run, or a study of many
+/// runs, costs against another.
+///
+/// ```
+/// use wheelrail::ContactLaw;
+/// use wheelrail::run::{RunSpec, budget::pilot_steps_per_period};
+/// let one_sided = pilot_steps_per_period(&RunSpec::default()).unwrap();
+/// // The rail spring on at all times is stiff: many more steps per period.
+/// let always_on = RunSpec { contact: ContactLaw::AlwaysOn, ..RunSpec::default() };
+/// assert!(pilot_steps_per_period(&always_on).unwrap() > 5.0 * one_sided);
+/// ```
+pub fn pilot_steps_per_period(spec: &RunSpec) -> Result<f64, IntegrationError> {
+    let mut pilot = *spec;
+    pilot.transient_periods = PILOT_PERIODS - 1;
+    pilot.record_periods = 1;
+    pilot.settle = None;
+    pilot.sample_dt = None;
+    let out = simulate(&pilot)?;
+    Ok((out.stats.accepted_steps + out.stats.rejected_steps) as f64 / PILOT_PERIODS as f64)
+}
+
 /// [`check_step_budget`] for the points of a sweep or a map, at the given parameter
 /// values (the ends of the range, or a map's corners): the forcing period and the contact's
 /// stiffness, which set the steps a period takes, are largest at one end of a range of ω,

@@ -326,6 +326,74 @@ pub struct JudgedClaim {
     pub readings: Vec<Reading>,
 }
 
+/// The verdicts of some rows, counted by label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VerdictCounts {
+    /// Reproduced.
+    pub reproduced: usize,
+    /// Reproduced at a shifted value.
+    pub shifted: usize,
+    /// Not reproduced.
+    pub not_reproduced: usize,
+    /// Could not be judged.
+    pub not_judged: usize,
+}
+
+impl VerdictCounts {
+    /// The rows counted.
+    pub fn total(&self) -> usize {
+        self.reproduced + self.shifted + self.not_reproduced + self.not_judged
+    }
+
+    /// `2 reproduced, 1 reproduced at a shifted value, 0 not reproduced, 0 could not be
+    /// judged`.
+    pub fn text(&self) -> String {
+        format!(
+            "{} reproduced, {} reproduced at a shifted value, {} not reproduced, {} could not \
+             be judged",
+            self.reproduced, self.shifted, self.not_reproduced, self.not_judged
+        )
+    }
+}
+
+/// The summary's split, by one rule: a row is judged *at chosen parameters* when its
+/// evidence used a parameter the study chose because the paper does not state it
+/// ([`JudgedClaim::chosen`] not empty), else *at the stated parameters*; the chosen rows
+/// whose parameter was fitted to the claims are counted too.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SummaryCounts {
+    /// The rows at the paper's stated parameters.
+    pub stated: VerdictCounts,
+    /// The rows at chosen parameters.
+    pub chosen: VerdictCounts,
+    /// Of the chosen rows, those with a parameter fitted to the claims.
+    pub fitted: usize,
+}
+
+impl SummaryCounts {
+    /// Counts `claims` by the rule of [`SummaryCounts`].
+    pub fn of(claims: &[JudgedClaim]) -> SummaryCounts {
+        let mut s = SummaryCounts::default();
+        for c in claims {
+            let group = if c.chosen.is_empty() {
+                &mut s.stated
+            } else {
+                &mut s.chosen
+            };
+            match c.judgement.verdict {
+                Verdict::Reproduced => group.reproduced += 1,
+                Verdict::Shifted { .. } => group.shifted += 1,
+                Verdict::NotReproduced => group.not_reproduced += 1,
+                Verdict::CouldNotJudge { .. } => group.not_judged += 1,
+            }
+            if c.chosen.iter().any(|p| p.fitted_to_claims) {
+                s.fitted += 1;
+            }
+        }
+        s
+    }
+}
+
 /// A finding of this implementation (not a claim of the paper): a second stable motion at
 /// ω = 1.15, computed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -995,6 +1063,67 @@ fn scan(
     Ok(rows)
 }
 
+/// The ω a section is judged at, picked from its scan by [`pick_omega`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OmegaPick {
+    /// The ω used.
+    pub omega: f64,
+    /// Whether it was fitted to the claims ([`choose`]) rather than an unfitted reading.
+    pub fitted: bool,
+    /// Its row's score.
+    pub score: usize,
+    /// Why an unfitted reading is plausible (empty for the fitted choice).
+    pub why: &'static str,
+}
+
+/// The unfitted readings of a section's ω, in order of preference, with why each is
+/// plausible: the scan's last row (ω = 1.15, the upper end of §5.1's window and the preset's
+/// ω) and its first (1.08, the lower end). Neither looks at the claims.
+pub fn unfitted_rows(rows: &[ScanRow]) -> [(Option<&ScanRow>, &'static str); 2] {
+    [
+        (
+            rows.last(),
+            "the upper end of §5.1's ω range, the preset's ω",
+        ),
+        (rows.first(), "the lower end of §5.1's ω range"),
+    ]
+}
+
+/// The one rule for the ω of §5.2 and §5.3 (which the paper does not state): where an
+/// unfitted reading ([`unfitted_rows`]) scores as well as the best row of the scan, the
+/// first such reading is used, not fitted to the claims it then judges; otherwise the
+/// fitted choice of [`choose`]. `None` for an empty scan.
+///
+/// ```
+/// use wheelrail_study::gather::{ScanRow, pick_omega};
+/// let row = |omega, score| ScanRow { omega, entries: vec![], score };
+/// // ω = 1.15 scores 3 as the best rows do: it is used, unfitted.
+/// let p = pick_omega(&[row(1.08, 1), row(1.1, 3), row(1.15, 3)]).unwrap();
+/// assert_eq!((p.omega, p.fitted), (1.15, false));
+/// // Both ends score less than the best: the fitted middle of the best run.
+/// let p = pick_omega(&[row(1.08, 2), row(1.1, 3), row(1.15, 2)]).unwrap();
+/// assert_eq!((p.omega, p.fitted), (1.1, true));
+/// ```
+pub fn pick_omega(rows: &[ScanRow]) -> Option<OmegaPick> {
+    let (fitted, (best, _, _)) = choose(rows)?;
+    for (row, why) in unfitted_rows(rows) {
+        if let Some(r) = row.filter(|r| r.score >= best) {
+            return Some(OmegaPick {
+                omega: r.omega,
+                fitted: false,
+                score: r.score,
+                why,
+            });
+        }
+    }
+    Some(OmegaPick {
+        omega: fitted,
+        fitted: true,
+        score: best,
+        why: "",
+    })
+}
+
 /// The middle of the longest run of consecutive best-scoring rows (the first on a tie):
 /// (ω, (best score, first ω of the run, last ω of the run)).
 pub fn choose(rows: &[ScanRow]) -> Option<(f64, (usize, f64, f64))> {
@@ -1179,8 +1308,8 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 || scan(hooks, &s53, &base, o),
             );
             let (scan52, scan53) = (a?, b?);
-            let w52 = choose(&scan52).map_or(base.params.omega, |c| c.0);
-            let w53 = choose(&scan53).map_or(base.params.omega, |c| c.0);
+            let w52 = pick_omega(&scan52).map_or(base.params.omega, |c| c.omega);
+            let w53 = pick_omega(&scan53).map_or(base.params.omega, |c| c.omega);
             let b52 = with(&with(&sweep_base, Param::Zeta, zeta52)?, Param::Omega, w52)?;
             let b53 = with(&with(&sweep_base, Param::Zeta, zeta53)?, Param::Omega, w53)?;
             let (m52, m53) = rayon::join(
@@ -1337,17 +1466,34 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     // The chosen parameters.
     let fitted = |section: PaperSection, rows: &[ScanRow], w: f64| {
         let (best, a, b) = choose(rows).map_or((0, w, w), |c| c.1);
+        let n = rows.first().map_or(0, |r| r.entries.len());
+        let scan = "a scan judges this section's state claims on runs from rest at each ω of \
+                    [1.08, 1.15]";
+        let pick = pick_omega(rows);
+        let (how, fitted_to_claims) = match pick {
+            Some(p) if !p.fitted => (
+                format!(
+                    "{scan}; the unfitted reading ω = {} ({}) scores {}/{n}, as well as the \
+                     best rows ([{a:.4}, {b:.4}]), so it is used, not fitted to the claims",
+                    p.omega, p.why, p.score
+                ),
+                false,
+            ),
+            _ => (
+                format!(
+                    "{scan}; the chosen ω is the middle of the longest run of best-scoring ω, \
+                     here a score of {best}/{n} on [{a:.4}, {b:.4}] (no unfitted reading, \
+                     ω = 1.15 or 1.08, scores as well)"
+                ),
+                true,
+            ),
+        };
         ChosenParameter {
             section,
             param: Param::Omega,
             value: w,
-            how: format!(
-                "a scan judges this section's state claims on runs from rest at each ω of \
-                 [1.08, 1.15]; the chosen ω is the middle of the longest run of best-scoring \
-                 ω, here a score of {best}/{} on [{a:.4}, {b:.4}]",
-                rows.first().map_or(0, |r| r.entries.len())
-            ),
-            fitted_to_claims: true,
+            how,
+            fitted_to_claims,
         }
     };
     let chosen = vec![
@@ -1451,7 +1597,10 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 .cloned()
                 .collect();
             let readings = match (scan_rows, &c.kind) {
-                (Some(rows), ClaimKind::State { .. }) => readings(c, rows),
+                (Some(rows), ClaimKind::State { .. }) => readings(c, rows)
+                    .into_iter()
+                    .filter(|r| !used.iter().any(|p| p.value == r.value))
+                    .collect(),
                 _ => Vec::new(),
             };
             JudgedClaim {
@@ -1539,16 +1688,10 @@ fn readings(claim: &Claim, rows: &[ScanRow]) -> Vec<Reading> {
             evidence: e.evidence.clone(),
         })
     };
-    [
-        pick(
-            rows.last(),
-            "the upper end of §5.1's ω range, the preset's ω",
-        ),
-        pick(rows.first(), "the lower end of §5.1's ω range"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
+    unfitted_rows(rows)
+        .into_iter()
+        .filter_map(|(row, why)| pick(row, why))
+        .collect()
 }
 
 /// The total number of runs of the study (for a progress bar), approximately.

@@ -316,14 +316,29 @@ fn uncertainty_text(uncertainty: Option<f64>, bracket: f64) -> String {
     }
 }
 
+/// A value of `param` as printed in a verdict: ω with its speed beside it, by the paper's
+/// empirical mapping with Table 2's M1 and K1 (the conversion of Fig 9's top axis,
+/// [`SpeedMapping::speed_from_omega`]): `1.1226 (255.8 km/h)`; any other parameter as
+/// [`num`].
+fn value_text(param: Param, v: f64) -> String {
+    if param != Param::Omega {
+        return num(v);
+    }
+    let phys = PhysicalInputs::default();
+    match SpeedMapping::PaperEmpirical.speed_from_omega(v, phys.m1, phys.k1) {
+        Ok(kmh) => format!("{} ({kmh:.1} km/h)", num(v)),
+        Err(_) => num(v),
+    }
+}
+
 fn verdict_text(v: &Verdict, param: Param) -> String {
     match v {
         Verdict::Reproduced => "**reproduced**".into(),
         Verdict::Shifted { paper, ours, shift } => format!(
             "**reproduced at a shifted value**: {} = {} instead of {} (shift {}{}, {:+.2} %)",
             symbol(param),
-            num(*ours),
-            num(*paper),
+            value_text(param, *ours),
+            value_text(param, *paper),
             if *shift >= 0.0 { "+" } else { "" },
             num(*shift),
             100.0 * shift / paper.abs()
@@ -356,7 +371,7 @@ fn note(c: &JudgedClaim) -> String {
                 l.orbit
                     .map_or("continued".into(), |(p, n)| format!("{p}/{n}")),
                 symbol(c.claim.param),
-                num(l.value)
+                value_text(c.claim.param, l.value)
             ));
         }
         if let Some(t) = sweep {
@@ -369,7 +384,7 @@ fn note(c: &JudgedClaim) -> String {
                 },
                 mechanism_text(&t.mechanism),
                 symbol(c.claim.param),
-                num(t.at)
+                value_text(c.claim.param, t.at)
             ));
         }
     }
@@ -388,13 +403,23 @@ fn note(c: &JudgedClaim) -> String {
         parts.push(format!("figure: {FIG12_CHOICE}"));
     }
     for p in &c.chosen {
-        parts.push(format!(
-            "{} = {} *chosen*: fitted by the §{} scan to this section's state claims, so a \
-             match of a state claim is partly by construction",
-            symbol(p.param),
-            num(p.value),
-            p.section.name()
-        ));
+        parts.push(if p.fitted_to_claims {
+            format!(
+                "{} = {} *chosen*: fitted by the §{} scan to this section's state claims, so a \
+                 match of a state claim is partly by construction",
+                symbol(p.param),
+                value_text(p.param, p.value),
+                p.section.name()
+            )
+        } else {
+            format!(
+                "{} = {} *chosen*, not fitted: an unfitted reading that the §{} scan scores as \
+                 well as its best",
+                symbol(p.param),
+                value_text(p.param, p.value),
+                p.section.name()
+            )
+        });
     }
     if !c.readings.is_empty() {
         let r: Vec<String> = c
@@ -751,12 +776,28 @@ fn claims_table(
             r.claims.len()
         ),
     );
+    let split = crate::gather::SummaryCounts::of(&r.claims);
+    line(out, "");
+    line(
+        out,
+        format!(
+            "Apart: the {} rows judged at the paper's stated parameters: {}; the {} rows \
+             judged at parameters the study chose ({} of them fitted to the claims they \
+             judge): {}.",
+            split.stated.total(),
+            split.stated.text(),
+            split.chosen.total(),
+            split.fitted,
+            split.chosen.text()
+        ),
+    );
     line(out, "");
     if let Some(changed) = sensitivity {
         line(
             out,
             format!(
-                "Sensitivity (SENSITIVITY.md): {} of {} verdicts change under at least one                  variant of the tolerance, method, transient, b or contact law (marked ⚠).",
+                "Sensitivity (SENSITIVITY.md): {} of {} verdicts change under at least one \
+                 variant of the tolerance, method, transient, b or contact law (marked ⚠).",
                 changed.len(),
                 r.claims.len()
             ),
@@ -1364,4 +1405,54 @@ pub fn render_markdown(r: &StudyReport, ctx: &RenderContext) -> String {
     );
     line(&mut out, "- `omega_scan.csv`: the ω scans.");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every ω value printed in a verdict cell (after `ω = ` or `instead of `) carries its
+    /// speed in km/h, from the same conversion as Fig 9's top axis; μk22 values carry none.
+    #[test]
+    fn every_omega_in_a_verdict_carries_its_speed() {
+        let shifted = Verdict::Shifted {
+            paper: 1.13805,
+            ours: 1.1226,
+            shift: 1.1226 - 1.13805,
+        };
+        let unmeasured = Verdict::CouldNotJudge {
+            reason: NotJudged::Unmeasured {
+                part: "the frequencies".into(),
+                measured: Box::new(shifted.clone()),
+            },
+        };
+        let phys = PhysicalInputs::default();
+        let kmh = |w: f64| {
+            SpeedMapping::PaperEmpirical
+                .speed_from_omega(w, phys.m1, phys.k1)
+                .unwrap()
+        };
+        for v in [&shifted, &unmeasured] {
+            let cell = verdict_text(v, Param::Omega);
+            let mut values = 0;
+            for key in ["ω = ", "instead of "] {
+                for (i, _) in cell.match_indices(key) {
+                    let rest = &cell[i + key.len()..];
+                    let end = rest.find(' ').unwrap_or(rest.len());
+                    let w: f64 = rest[..end].parse().unwrap();
+                    let speed = format!(" ({:.1} km/h)", kmh(w));
+                    assert!(
+                        rest[end..].starts_with(&speed),
+                        "{cell}: {w} without{speed}"
+                    );
+                    values += 1;
+                }
+            }
+            assert_eq!(values, 2, "{cell}");
+        }
+        // The speed of ω = 1.13805 by the paper's pairs (v ≈ 227.9·ω): 259.4 km/h.
+        assert!(verdict_text(&shifted, Param::Omega).contains("1.13805 (259.4 km/h)"));
+        let mu = verdict_text(&shifted, Param::MuK22);
+        assert!(!mu.contains("km/h"), "{mu}");
+    }
 }

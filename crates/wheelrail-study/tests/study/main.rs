@@ -7,3 +7,4 @@ mod gated_bands;
 mod sensitivity;
 mod study_judge;
 mod study_locate;
+mod summary_pick;

@@ -628,7 +628,10 @@ pub fn branch_q(branch: &wheelrail::stability::Branch<4>) -> String {
 /// order, split where the number of impacts changes; on the stroboscopic section the line
 /// is the orbit's point at the section phase. Stable parts are drawn solid, unstable dashed
 /// (by [`wheelrail_plot::bifurcation_with_branches`]), and each located bifurcation is
-/// marked where the branch passes it (linearly interpolated between its two branch points).
+/// marked once, where the branch's first line passes it (linearly interpolated between its
+/// two branch points): one event gives one LP/PD/NS/G mark, however many impact lines a
+/// period-n orbit draws and however many copies of the point the branch located (the same
+/// kind within 1e-6 of the parameter).
 pub fn plot_branches(
     branch: &wheelrail::stability::Branch<4>,
     impact_section: bool,
@@ -683,25 +686,22 @@ pub fn plot_branches(
         } else {
             0.0
         };
-        for (k, y) in ya.iter().enumerate() {
-            let y = if ya.len() == yc.len() {
-                y + w * (yc[k] - y)
-            } else {
-                *y
-            };
-            // A period-n branch can pass the same orbit twice (its n section points are n
-            // copies of one orbit, joined where it was born): mark a point once.
-            let mark = bifurcation_mark(&b.kind);
-            let seen = marks.iter().any(|(x0, y0, m): &(f64, f64, String)| {
-                // Within a drawn pixel: the two passes interpolate between different
-                // branch points.
-                m == mark
-                    && (x0 - b.param).abs() <= 1e-6 * b.param.abs().max(1.0)
-                    && (y0 - y).abs() <= 1e-4 * (1.0 + y.abs())
-            });
-            if !seen {
-                marks.push((b.param, y, mark.to_string()));
-            }
+        let Some(&y) = ya.first() else {
+            continue;
+        };
+        let y = match yc.first() {
+            Some(&y1) if ya.len() == yc.len() => y + w * (y1 - y),
+            _ => y,
+        };
+        // A period-n branch can pass the same orbit twice (its n section points are n
+        // copies of one orbit, joined where it was born), and each pass locates the point:
+        // one event, one mark.
+        let mark = bifurcation_mark(&b.kind);
+        let seen = marks.iter().any(|(x0, _, m): &(f64, f64, String)| {
+            m == mark && (x0 - b.param).abs() <= 1e-6 * b.param.abs().max(1.0)
+        });
+        if !seen {
+            marks.push((b.param, y, mark.to_string()));
         }
     }
     match lines.first_mut() {
@@ -732,6 +732,71 @@ mod tests {
             mode,
             after_reset,
         }
+    }
+
+    /// One located event gives one mark: a 2/2 branch draws two impact lines through its
+    /// period doubling, and the branch located the point twice (once per pass of the doubled
+    /// orbit, 1e-8 apart); the figure shows one PD, on the first line, and one LP.
+    #[test]
+    fn one_event_gives_one_mark() {
+        use wheelrail::stability::{
+            Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, Floquet, TestFunctions,
+        };
+        let floquet = Floquet {
+            multipliers: Vec::new(),
+            unstable: 0,
+            real_above_one: 0,
+            real_below_minus_one: 0,
+            complex_outside: 0,
+            determinant: 0.0,
+        };
+        let point = |param: f64| BranchPoint {
+            param,
+            state: [0.0; 4],
+            floquet: floquet.clone(),
+            impacts: 2,
+            impact_states: vec![vec![0.0, 0.0, 0.1, 0.0], vec![0.0, 0.0, 0.2, 0.0]],
+            test: TestFunctions {
+                fold: 1.0,
+                period_doubling: 1.0,
+                neimark_sacker: 1.0,
+                grazing: None,
+            },
+            tangent: Vec::new(),
+            arclength: 0.0,
+        };
+        let event = |kind, param: f64, between| Bifurcation {
+            kind,
+            param,
+            uncertainty: None,
+            bracket: 0.0,
+            state: [0.0; 4],
+            floquet: floquet.clone(),
+            between,
+            tangent: Vec::new(),
+            jump: None,
+        };
+        let branch = Branch {
+            param: "mu_k22".into(),
+            periods: 2,
+            phase: 0.0,
+            param_scale: 1.0,
+            points: vec![point(900.0), point(905.0), point(910.0)],
+            bifurcations: vec![
+                event(BifurcationKind::PeriodDoubling, 904.6, (0, 1)),
+                event(BifurcationKind::PeriodDoubling, 904.6 + 1e-8, (0, 1)),
+                event(BifurcationKind::Fold, 908.0, (1, 2)),
+            ],
+            end: BranchEnd::MaxPoints,
+            start_end: None,
+        };
+        let lines = plot_branches(&branch, true, 2, "2/2");
+        assert_eq!(lines.len(), 2);
+        let marks: Vec<(f64, f64, &str)> = lines
+            .iter()
+            .flat_map(|l| l.marks.iter().map(|(x, y, m)| (*x, *y, m.as_str())))
+            .collect();
+        assert_eq!(marks, vec![(904.6, 0.1, "PD"), (908.0, 0.1, "LP")]);
     }
 
     /// The free line ends at the entry point and resumes at the exit point; the contact line

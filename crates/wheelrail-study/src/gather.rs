@@ -25,7 +25,8 @@ use crate::locate::{ContinuationGap, crisis_collisions, locate_bifurcations};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use wheelrail::analysis::MotionLabel;
-use wheelrail::analysis::gate_run::GateOptions;
+use wheelrail::analysis::convergence::GateVerdict;
+use wheelrail::analysis::gate_run::{GateOptions, gate_evidence};
 use wheelrail::analysis::lyapunov::LyapunovOptions;
 use wheelrail::analysis::state_spectra::{StateSpectra, first_frequency_content, state_spectra};
 use wheelrail::analysis::sweep::{
@@ -325,6 +326,74 @@ pub struct JudgedClaim {
     pub readings: Vec<Reading>,
 }
 
+/// The verdicts of some rows, counted by label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VerdictCounts {
+    /// Reproduced.
+    pub reproduced: usize,
+    /// Reproduced at a shifted value.
+    pub shifted: usize,
+    /// Not reproduced.
+    pub not_reproduced: usize,
+    /// Could not be judged.
+    pub not_judged: usize,
+}
+
+impl VerdictCounts {
+    /// The rows counted.
+    pub fn total(&self) -> usize {
+        self.reproduced + self.shifted + self.not_reproduced + self.not_judged
+    }
+
+    /// `2 reproduced, 1 reproduced at a shifted value, 0 not reproduced, 0 could not be
+    /// judged`.
+    pub fn text(&self) -> String {
+        format!(
+            "{} reproduced, {} reproduced at a shifted value, {} not reproduced, {} could not \
+             be judged",
+            self.reproduced, self.shifted, self.not_reproduced, self.not_judged
+        )
+    }
+}
+
+/// The summary's split, by one rule: a row is judged *at chosen parameters* when its
+/// evidence used a parameter the study chose because the paper does not state it
+/// ([`JudgedClaim::chosen`] not empty), else *at the stated parameters*; the chosen rows
+/// whose parameter was fitted to the claims are counted too.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SummaryCounts {
+    /// The rows at the paper's stated parameters.
+    pub stated: VerdictCounts,
+    /// The rows at chosen parameters.
+    pub chosen: VerdictCounts,
+    /// Of the chosen rows, those with a parameter fitted to the claims.
+    pub fitted: usize,
+}
+
+impl SummaryCounts {
+    /// Counts `claims` by the rule of [`SummaryCounts`].
+    pub fn of(claims: &[JudgedClaim]) -> SummaryCounts {
+        let mut s = SummaryCounts::default();
+        for c in claims {
+            let group = if c.chosen.is_empty() {
+                &mut s.stated
+            } else {
+                &mut s.chosen
+            };
+            match c.judgement.verdict {
+                Verdict::Reproduced => group.reproduced += 1,
+                Verdict::Shifted { .. } => group.shifted += 1,
+                Verdict::NotReproduced => group.not_reproduced += 1,
+                Verdict::CouldNotJudge { .. } => group.not_judged += 1,
+            }
+            if c.chosen.iter().any(|p| p.fitted_to_claims) {
+                s.fitted += 1;
+            }
+        }
+        s
+    }
+}
+
 /// A finding of this implementation (not a claim of the paper): a second stable motion at
 /// ω = 1.15, computed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -524,6 +593,8 @@ struct Task {
     start: StartSource,
     lyapunov: Lyapunov,
     lyapunov_periods: u64,
+    /// Put the record through the convergence gate (figure cases and probes).
+    gate: bool,
     /// Keep the run for a figure.
     keep: bool,
 }
@@ -555,37 +626,132 @@ fn run_task(task: &Task, s: &StudySettings) -> (CaseEvidence, Option<CaseRun>) {
         start: task.start.clone(),
         outcome,
     };
-    let out = if task.keep {
-        let dt = task.spec.default_sample_dt() / 2.0;
-        simulate_with_trajectory(
-            &task.spec,
-            TrajectoryRequest {
-                last_periods: plot_periods,
-                dt,
-            },
-        )
-    } else {
-        simulate(&task.spec)
+    let run = |spec: &RunSpec| {
+        if task.keep {
+            let dt = spec.default_sample_dt() / 2.0;
+            simulate_with_trajectory(
+                spec,
+                TrajectoryRequest {
+                    last_periods: plot_periods,
+                    dt,
+                },
+            )
+        } else {
+            simulate(spec)
+        }
     };
-    let out = match out {
+    let out = match run(&task.spec) {
         Ok(o) => o,
         Err(e) => return (evidence(Err(e)), None),
     };
+    let lyapunov = match task.lyapunov {
+        Lyapunov::IfAperiodic => Some(task.lyapunov_periods),
+        Lyapunov::Never => None,
+    };
+    let gate = task.gate.then(|| study_gate(&task.spec));
+    let (spec, out) = match gate.as_ref() {
+        Some(opts) => match extend_to_cap(&task.spec, out, opts, &run) {
+            Ok(r) => r,
+            Err(e) => return (evidence(Err(e)), None),
+        },
+        None => (task.spec, out),
+    };
+    let (mut measure, spectra) = match measure_case(&spec, &out, lyapunov, gate.as_ref()) {
+        Ok(m) => m,
+        Err(e) => return (evidence(Err(e)), None),
+    };
+    measure.transient = Some(spec.transient_periods);
     let aperiodic = out.periodicity.label == MotionLabel::Aperiodic;
-    let lyapunov = (task.lyapunov == Lyapunov::IfAperiodic && aperiodic).then(|| {
-        largest_exponent_with(
-            &task.spec,
-            &out,
-            LyapunovOptions::every_period(out.period, task.lyapunov_periods),
-        )
-        .map(|l| l.evidence)
+    let ev = evidence(Ok(measure));
+    let mut out = out;
+    if task.keep && aperiodic && !task.name.starts_with("probe-") {
+        extend_section(&spec, &mut out, s.figure_section_points);
+    }
+    let run = task.keep.then(|| CaseRun {
+        name: task.name.clone(),
+        description: task.description.clone(),
+        param: task.param,
+        value: task.value,
+        spec,
+        output: out,
+        spectra,
+        evidence: ev.clone(),
     });
-    let spectra = task
-        .spec
+    (ev, run)
+}
+
+/// The convergence gate's extension of a case, as a sweep point's
+/// ([`wheelrail::analysis::gate_run::gate_run`]) but in one step: when the gate does not
+/// settle the record of `out` (the run of `spec`) before the cap, the run goes on from its
+/// end (`run`, which keeps the figure's trajectory) so that the transient before its new
+/// record is the cap. Returns the spec the record belongs to (its transient the periods
+/// before the record, its start the first run's) and the record.
+fn extend_to_cap(
+    spec: &RunSpec,
+    out: RunOutput,
+    opts: &GateOptions,
+    run: &dyn Fn(&RunSpec) -> Result<RunOutput, IntegrationError>,
+) -> Result<(RunSpec, RunOutput), IntegrationError> {
+    let (_, verdict) = gate_evidence(spec, &out, opts)?;
+    let before = spec.transient_periods + spec.record_periods;
+    if verdict.settled() || before >= opts.cap {
+        return Ok((*spec, out));
+    }
+    let mut next = *spec;
+    next.initial = out.final_state;
+    next.transient_periods = opts.cap - before;
+    next.settle = None;
+    let longer = run(&next)?;
+    let mut at_cap = *spec;
+    at_cap.transient_periods = opts.cap;
+    Ok((at_cap, longer))
+}
+
+/// The measures of a case: `out`, the run of `spec`, with its spectra (from its samples,
+/// when `spec.sample_dt` is set) and measured frequencies; with `gate`, the convergence
+/// gate's verdict ([`wheelrail::analysis::gate_run::gate_evidence`], without exponents and
+/// without extending the run: the gate the sweep points pass); with `lyapunov_periods`, λ1
+/// over that many periods where the record is aperiodic and the gate (if any) did not
+/// decide the class ([`CaseMeasure::class`]): a record converging to a stable orbit needs
+/// no exponent.
+///
+/// ```no_run
+/// use wheelrail::run::{RunSpec, simulate};
+/// use wheelrail_study::gather::{measure_case, study_gate};
+/// let mut spec = RunSpec { transient_periods: 300, record_periods: 150, ..RunSpec::default() };
+/// spec.params.omega = 1.1232;
+/// spec.sample_dt = Some(spec.default_sample_dt());
+/// let out = simulate(&spec).unwrap();
+/// let (m, _) = measure_case(&spec, &out, Some(300), Some(&study_gate(&spec))).unwrap();
+/// println!("{}", m.describe());
+/// ```
+pub fn measure_case(
+    spec: &RunSpec,
+    out: &RunOutput,
+    lyapunov_periods: Option<u64>,
+    gate: Option<&GateOptions>,
+) -> Result<(CaseMeasure, Option<StateSpectra>), IntegrationError> {
+    let gate = match gate {
+        Some(opts) => Some(gate_evidence(spec, out, opts)?.1),
+        None => None,
+    };
+    let aperiodic = out.periodicity.label == MotionLabel::Aperiodic;
+    let undecided = gate.is_none_or(|g| g == GateVerdict::Stationary);
+    let lyapunov = lyapunov_periods
+        .filter(|_| aperiodic && undecided)
+        .map(|periods| {
+            largest_exponent_with(
+                spec,
+                out,
+                LyapunovOptions::every_period(out.period, periods),
+            )
+            .map(|l| l.evidence)
+        });
+    let spectra = spec
         .sample_dt
         .and_then(|dt| state_spectra(&out.samples, dt).ok().flatten());
-    let frequencies = task.spec.sample_dt.and_then(|dt| {
-        first_frequency_content(&out.samples, dt, Some(task.spec.params.omega))
+    let frequencies = spec.sample_dt.and_then(|dt| {
+        first_frequency_content(&out.samples, dt, Some(spec.params.omega))
             .ok()
             .flatten()
     });
@@ -607,23 +773,10 @@ fn run_task(task: &Task, s: &StudySettings) -> (CaseEvidence, Option<CaseRun>) {
                     .collect()
             })
             .unwrap_or_default(),
+        gate,
+        transient: None,
     };
-    let ev = evidence(Ok(measure));
-    let mut out = out;
-    if task.keep && aperiodic && !task.name.starts_with("probe-") {
-        extend_section(&task.spec, &mut out, s.figure_section_points);
-    }
-    let run = task.keep.then(|| CaseRun {
-        name: task.name.clone(),
-        description: task.description.clone(),
-        param: task.param,
-        value: task.value,
-        spec: task.spec,
-        output: out,
-        spectra,
-        evidence: ev.clone(),
-    });
-    (ev, run)
+    Ok((measure, spectra))
 }
 
 /// Continues a run from its final state until its section holds `points` points (at most
@@ -863,6 +1016,7 @@ fn scan(
                         Lyapunov::IfAperiodic
                     },
                     lyapunov_periods: s.scan_lyapunov,
+                    gate: false,
                     keep: false,
                 },
             ));
@@ -907,6 +1061,67 @@ fn scan(
         })
         .collect();
     Ok(rows)
+}
+
+/// The ω a section is judged at, picked from its scan by [`pick_omega`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OmegaPick {
+    /// The ω used.
+    pub omega: f64,
+    /// Whether it was fitted to the claims ([`choose`]) rather than an unfitted reading.
+    pub fitted: bool,
+    /// Its row's score.
+    pub score: usize,
+    /// Why an unfitted reading is plausible (empty for the fitted choice).
+    pub why: &'static str,
+}
+
+/// The unfitted readings of a section's ω, in order of preference, with why each is
+/// plausible: the scan's last row (ω = 1.15, the upper end of §5.1's window and the preset's
+/// ω) and its first (1.08, the lower end). Neither looks at the claims.
+pub fn unfitted_rows(rows: &[ScanRow]) -> [(Option<&ScanRow>, &'static str); 2] {
+    [
+        (
+            rows.last(),
+            "the upper end of §5.1's ω range, the preset's ω",
+        ),
+        (rows.first(), "the lower end of §5.1's ω range"),
+    ]
+}
+
+/// The one rule for the ω of §5.2 and §5.3 (which the paper does not state): where an
+/// unfitted reading ([`unfitted_rows`]) scores as well as the best row of the scan, the
+/// first such reading is used, not fitted to the claims it then judges; otherwise the
+/// fitted choice of [`choose`]. `None` for an empty scan.
+///
+/// ```
+/// use wheelrail_study::gather::{ScanRow, pick_omega};
+/// let row = |omega, score| ScanRow { omega, entries: vec![], score };
+/// // ω = 1.15 scores 3 as the best rows do: it is used, unfitted.
+/// let p = pick_omega(&[row(1.08, 1), row(1.1, 3), row(1.15, 3)]).unwrap();
+/// assert_eq!((p.omega, p.fitted), (1.15, false));
+/// // Both ends score less than the best: the fitted middle of the best run.
+/// let p = pick_omega(&[row(1.08, 2), row(1.1, 3), row(1.15, 2)]).unwrap();
+/// assert_eq!((p.omega, p.fitted), (1.1, true));
+/// ```
+pub fn pick_omega(rows: &[ScanRow]) -> Option<OmegaPick> {
+    let (fitted, (best, _, _)) = choose(rows)?;
+    for (row, why) in unfitted_rows(rows) {
+        if let Some(r) = row.filter(|r| r.score >= best) {
+            return Some(OmegaPick {
+                omega: r.omega,
+                fitted: false,
+                score: r.score,
+                why,
+            });
+        }
+    }
+    Some(OmegaPick {
+        omega: fitted,
+        fitted: true,
+        score: best,
+        why: "",
+    })
 }
 
 /// The middle of the longest run of consecutive best-scoring rows (the first on a tie):
@@ -961,6 +1176,7 @@ fn probe_tasks(sweep: &SweepRun, o: &StudyOptions) -> Vec<(usize, Task)> {
                     },
                     lyapunov: Lyapunov::IfAperiodic,
                     lyapunov_periods: s.lyapunov,
+                    gate: true,
                     keep: true,
                 },
             ))
@@ -1001,6 +1217,7 @@ fn figure_task(
         },
         lyapunov: Lyapunov::IfAperiodic,
         lyapunov_periods: s.lyapunov,
+        gate: true,
         keep: true,
     }))
 }
@@ -1091,8 +1308,8 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 || scan(hooks, &s53, &base, o),
             );
             let (scan52, scan53) = (a?, b?);
-            let w52 = choose(&scan52).map_or(base.params.omega, |c| c.0);
-            let w53 = choose(&scan53).map_or(base.params.omega, |c| c.0);
+            let w52 = pick_omega(&scan52).map_or(base.params.omega, |c| c.omega);
+            let w53 = pick_omega(&scan53).map_or(base.params.omega, |c| c.omega);
             let b52 = with(&with(&sweep_base, Param::Zeta, zeta52)?, Param::Omega, w52)?;
             let b53 = with(&with(&sweep_base, Param::Zeta, zeta53)?, Param::Omega, w53)?;
             let (m52, m53) = rayon::join(
@@ -1173,6 +1390,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             start: StartSource::Rest,
             lyapunov: Lyapunov::Never,
             lyapunov_periods: 0,
+            gate: false,
             keep: true,
         });
     }
@@ -1216,6 +1434,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             },
             lyapunov: Lyapunov::Never,
             lyapunov_periods: 0,
+            gate: false,
             keep: true,
         };
         let r = run_task(&task, s);
@@ -1247,17 +1466,34 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
     // The chosen parameters.
     let fitted = |section: PaperSection, rows: &[ScanRow], w: f64| {
         let (best, a, b) = choose(rows).map_or((0, w, w), |c| c.1);
+        let n = rows.first().map_or(0, |r| r.entries.len());
+        let scan = "a scan judges this section's state claims on runs from rest at each ω of \
+                    [1.08, 1.15]";
+        let pick = pick_omega(rows);
+        let (how, fitted_to_claims) = match pick {
+            Some(p) if !p.fitted => (
+                format!(
+                    "{scan}; the unfitted reading ω = {} ({}) scores {}/{n}, as well as the \
+                     best rows ([{a:.4}, {b:.4}]), so it is used, not fitted to the claims",
+                    p.omega, p.why, p.score
+                ),
+                false,
+            ),
+            _ => (
+                format!(
+                    "{scan}; the chosen ω is the middle of the longest run of best-scoring ω, \
+                     here a score of {best}/{n} on [{a:.4}, {b:.4}] (no unfitted reading, \
+                     ω = 1.15 or 1.08, scores as well)"
+                ),
+                true,
+            ),
+        };
         ChosenParameter {
             section,
             param: Param::Omega,
             value: w,
-            how: format!(
-                "a scan judges this section's state claims on runs from rest at each ω of \
-                 [1.08, 1.15]; the chosen ω is the middle of the longest run of best-scoring \
-                 ω, here a score of {best}/{} on [{a:.4}, {b:.4}]",
-                rows.first().map_or(0, |r| r.entries.len())
-            ),
-            fitted_to_claims: true,
+            how,
+            fitted_to_claims,
         }
     };
     let chosen = vec![
@@ -1361,7 +1597,10 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 .cloned()
                 .collect();
             let readings = match (scan_rows, &c.kind) {
-                (Some(rows), ClaimKind::State { .. }) => readings(c, rows),
+                (Some(rows), ClaimKind::State { .. }) => readings(c, rows)
+                    .into_iter()
+                    .filter(|r| !used.iter().any(|p| p.value == r.value))
+                    .collect(),
                 _ => Vec::new(),
             };
             JudgedClaim {
@@ -1449,16 +1688,10 @@ fn readings(claim: &Claim, rows: &[ScanRow]) -> Vec<Reading> {
             evidence: e.evidence.clone(),
         })
     };
-    [
-        pick(
-            rows.last(),
-            "the upper end of §5.1's ω range, the preset's ω",
-        ),
-        pick(rows.first(), "the lower end of §5.1's ω range"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
+    unfitted_rows(rows)
+        .into_iter()
+        .filter_map(|(row, why)| pick(row, why))
+        .collect()
 }
 
 /// The total number of runs of the study (for a progress bar), approximately.

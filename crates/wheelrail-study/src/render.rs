@@ -9,6 +9,7 @@ use crate::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport, study
 use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
 use std::fmt::Write as _;
 use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
+use wheelrail::analysis::convergence::GateVerdict;
 use wheelrail::analysis::crisis::CrisisVerdict;
 use wheelrail::analysis::frequency::FrequencyContent;
 use wheelrail::analysis::hysteresis::{compare_directions, differing_ranges};
@@ -196,8 +197,15 @@ fn transition_text(t: &SweepTransition) -> String {
     }
 }
 
-/// The state of a run: its class, or "aperiodic" where no λ1 was needed to say more.
+/// The state of a run: its class, the convergence gate's line where the gate changed or
+/// withheld the record's label, or "aperiodic" where no λ1 was needed to say more.
 fn run_state(e: &CaseEvidence) -> String {
+    if let Ok(m) = &e.outcome
+        && let Some(g) = m.decided()
+        && !matches!(g, GateVerdict::Confirmed { .. })
+    {
+        return g.describe();
+    }
     match (e.class(), &e.outcome) {
         (Ok(MotionClass::Unclassified), Ok(m)) if m.lyapunov.is_none() => "aperiodic".into(),
         (c, _) => class_text(&c),
@@ -214,13 +222,19 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             value,
             class,
             exponent,
+            gate,
             start,
             nearest,
         } => {
+            // The gate's line where it changed or withheld the record's label.
+            let state = match gate {
+                Some(g) if !matches!(g, GateVerdict::Confirmed { .. }) => g.describe(),
+                _ => class.as_ref().map_or("failed".into(), class_name),
+            };
             let mut s = format!(
                 "{run} at {}: {}{} ({})",
                 num(*value),
-                class.as_ref().map_or("failed".into(), class_name),
+                state,
                 exponent.map_or(String::new(), |e| format!(", {}", exponent_text(&e))),
                 start_text(start)
             );
@@ -303,14 +317,29 @@ fn uncertainty_text(uncertainty: Option<f64>, bracket: f64) -> String {
     }
 }
 
+/// A value of `param` as printed in a verdict: ω with its speed beside it, by the paper's
+/// empirical mapping with Table 2's M1 and K1 (the conversion of Fig 9's top axis,
+/// [`SpeedMapping::speed_from_omega`]): `1.1226 (255.8 km/h)`; any other parameter as
+/// [`num`].
+fn value_text(param: Param, v: f64) -> String {
+    if param != Param::Omega {
+        return num(v);
+    }
+    let phys = PhysicalInputs::default();
+    match SpeedMapping::PaperEmpirical.speed_from_omega(v, phys.m1, phys.k1) {
+        Ok(kmh) => format!("{} ({kmh:.1} km/h)", num(v)),
+        Err(_) => num(v),
+    }
+}
+
 fn verdict_text(v: &Verdict, param: Param) -> String {
     match v {
         Verdict::Reproduced => "**reproduced**".into(),
         Verdict::Shifted { paper, ours, shift } => format!(
             "**reproduced at a shifted value**: {} = {} instead of {} (shift {}{}, {:+.2} %)",
             symbol(param),
-            num(*ours),
-            num(*paper),
+            value_text(param, *ours),
+            value_text(param, *paper),
             if *shift >= 0.0 { "+" } else { "" },
             num(*shift),
             100.0 * shift / paper.abs()
@@ -343,7 +372,7 @@ fn note(c: &JudgedClaim) -> String {
                 l.orbit
                     .map_or("continued".into(), |(p, n)| format!("{p}/{n}")),
                 symbol(c.claim.param),
-                num(l.value)
+                value_text(c.claim.param, l.value)
             ));
         }
         if let Some(t) = sweep {
@@ -356,7 +385,7 @@ fn note(c: &JudgedClaim) -> String {
                 },
                 mechanism_text(&t.mechanism),
                 symbol(c.claim.param),
-                num(t.at)
+                value_text(c.claim.param, t.at)
             ));
         }
     }
@@ -375,13 +404,23 @@ fn note(c: &JudgedClaim) -> String {
         parts.push(format!("figure: {FIG12_CHOICE}"));
     }
     for p in &c.chosen {
-        parts.push(format!(
-            "{} = {} *chosen*: fitted by the §{} scan to this section's state claims, so a \
-             match of a state claim is partly by construction",
-            symbol(p.param),
-            num(p.value),
-            p.section.name()
-        ));
+        parts.push(if p.fitted_to_claims {
+            format!(
+                "{} = {} *chosen*: fitted by the §{} scan to this section's state claims, so a \
+                 match of a state claim is partly by construction",
+                symbol(p.param),
+                value_text(p.param, p.value),
+                p.section.name()
+            )
+        } else {
+            format!(
+                "{} = {} *chosen*, not fitted: an unfitted reading that the §{} scan scores as \
+                 well as its best",
+                symbol(p.param),
+                value_text(p.param, p.value),
+                p.section.name()
+            )
+        });
     }
     if !c.readings.is_empty() {
         let r: Vec<String> = c
@@ -738,12 +777,28 @@ fn claims_table(
             r.claims.len()
         ),
     );
+    let split = crate::gather::SummaryCounts::of(&r.claims);
+    line(out, "");
+    line(
+        out,
+        format!(
+            "Apart: the {} rows judged at the paper's stated parameters: {}; the {} rows \
+             judged at parameters the study chose ({} of them fitted to the claims they \
+             judge): {}.",
+            split.stated.total(),
+            split.stated.text(),
+            split.chosen.total(),
+            split.fitted,
+            split.chosen.text()
+        ),
+    );
     line(out, "");
     if let Some(changed) = sensitivity {
         line(
             out,
             format!(
-                "Sensitivity (SENSITIVITY.md): {} of {} verdicts change under at least one                  variant of the tolerance, method, transient, b or contact law (marked ⚠).",
+                "Sensitivity (SENSITIVITY.md): {} of {} verdicts change under at least one \
+                 variant of the tolerance, method, transient, b or contact law (marked ⚠).",
                 changed.len(),
                 r.claims.len()
             ),
@@ -1004,6 +1059,23 @@ fn frequency_claim_text(c: &JudgedClaim) -> String {
     }
 }
 
+/// Where a case started, and its transient where the gate extended it.
+fn case_start(c: &CaseEvidence, r: &StudyReport) -> String {
+    let s = &r.options.settings;
+    let planned = if c.name.starts_with("probe-") {
+        s.probe_transient
+    } else {
+        s.case_transient
+    };
+    match c.outcome.as_ref().ok().and_then(|m| m.transient) {
+        Some(t) if t > planned => format!(
+            "{}; extended by the gate to a {t}-period transient",
+            start_text(&c.start)
+        ),
+        _ => start_text(&c.start),
+    }
+}
+
 fn cases_table(r: &StudyReport, out: &mut String) {
     line(out, "## The cases and probes");
     line(out, "");
@@ -1037,7 +1109,7 @@ fn cases_table(r: &StudyReport, out: &mut String) {
                 symbol(c.param),
                 num(c.value),
                 paper_words(&c.name, r),
-                start_text(&c.start),
+                case_start(c, r),
                 run_state(c),
                 lambda,
                 bases,
@@ -1163,10 +1235,15 @@ fn gate_method_line(r: &StudyReport, out: &mut String) {
              standard deviations of each coordinate of the stroboscopic points over its two \
              halves (h ≥ {} points each) agree within max(3·sqrt((s₁² + s₂²)/(2(h − 1))), \
              tol), else it is *not settled*; a stationary one takes the class of its band's \
-             probe.",
+             probe. The figure cases and the probes pass the same gate (cap {} × their \
+             transient, reached in one extension from the record's end): a case converging \
+             to a stable orbit takes that orbit's p/n (*converging*), a case the gate does \
+             not settle is *not settled*, and only a stationary aperiodic record is classed \
+             by λ1 (the motion labels above).",
             g.aperiodic_periods,
             g.cap,
             wheelrail::analysis::convergence::MIN_HALF_POINTS,
+            crate::gather::GATE_CAP_FACTOR,
         ),
     );
 }
@@ -1328,4 +1405,54 @@ pub fn render_markdown(r: &StudyReport, ctx: &RenderContext) -> String {
     );
     line(&mut out, "- `omega_scan.csv`: the ω scans.");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every ω value printed in a verdict cell (after `ω = ` or `instead of `) carries its
+    /// speed in km/h, from the same conversion as Fig 9's top axis; μk22 values carry none.
+    #[test]
+    fn every_omega_in_a_verdict_carries_its_speed() {
+        let shifted = Verdict::Shifted {
+            paper: 1.13805,
+            ours: 1.1226,
+            shift: 1.1226 - 1.13805,
+        };
+        let unmeasured = Verdict::CouldNotJudge {
+            reason: NotJudged::Unmeasured {
+                part: "the frequencies".into(),
+                measured: Box::new(shifted.clone()),
+            },
+        };
+        let phys = PhysicalInputs::default();
+        let kmh = |w: f64| {
+            SpeedMapping::PaperEmpirical
+                .speed_from_omega(w, phys.m1, phys.k1)
+                .unwrap()
+        };
+        for v in [&shifted, &unmeasured] {
+            let cell = verdict_text(v, Param::Omega);
+            let mut values = 0;
+            for key in ["ω = ", "instead of "] {
+                for (i, _) in cell.match_indices(key) {
+                    let rest = &cell[i + key.len()..];
+                    let end = rest.find(' ').unwrap_or(rest.len());
+                    let w: f64 = rest[..end].parse().unwrap();
+                    let speed = format!(" ({:.1} km/h)", kmh(w));
+                    assert!(
+                        rest[end..].starts_with(&speed),
+                        "{cell}: {w} without{speed}"
+                    );
+                    values += 1;
+                }
+            }
+            assert_eq!(values, 2, "{cell}");
+        }
+        // The speed of ω = 1.13805 by the paper's pairs (v ≈ 227.9·ω): 259.4 km/h.
+        assert!(verdict_text(&shifted, Param::Omega).contains("1.13805 (259.4 km/h)"));
+        let mu = verdict_text(&shifted, Param::MuK22);
+        assert!(!mu.contains("km/h"), "{mu}");
+    }
 }

@@ -2,7 +2,9 @@
 //! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
 //! linked against the whole library.)
 
+mod case_gate;
 mod gated_bands;
 mod sensitivity;
 mod study_judge;
 mod study_locate;
+mod summary_pick;

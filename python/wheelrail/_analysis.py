@@ -153,6 +153,13 @@ def lyapunov_spectrum(
                                         float(grazing_tol), str(error_control))
     motion = None if raw["motion"] is None else Motion(**raw["motion"])
     q = None if raw["periodicity"] is None else raw["periodicity"]["q"]
+    return _spectrum_from_raw(raw, motion=motion, q=q)
+
+
+def _spectrum_from_raw(raw: Any, motion: Optional[Motion] = None, q: Optional[str] = None,
+                       **extra: Any) -> LyapunovSpectrum:
+    # The native spectrum dict of the built-in model or of a user system (which adds
+    # `jacobian` and `interval` through `extra`).
     return LyapunovSpectrum(
         exponents=raw["exponents"], standard_errors=raw["standard_errors"],
         drifts=raw["drifts"], bounds=raw["bounds"], time=raw["time"],
@@ -160,7 +167,7 @@ def lyapunov_spectrum(
         crossings=raw["crossings"], sum=raw["sum"], liouville_sum=raw["liouville_sum"],
         kaplan_yorke_dimension=raw["kaplan_yorke_dimension"],
         start_state=raw["start_state"], motion=motion, q=q,
-        error_control=raw["error_control"], rhs_evals=raw["rhs_evals"],
+        error_control=raw["error_control"], rhs_evals=raw["rhs_evals"], **extra,
     )
 
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _wheelrail as _native
 from ._analysis import ANALYSIS_DEFAULTS as _A
-from ._analysis import LyapunovSpectrum
+from ._analysis import LyapunovSpectrum, _spectrum_from_raw
 from ._simulate import RUN_DEFAULTS as _D
 from ._stability import STABILITY_DEFAULTS as _S
 from ._stability import Continuation, Orbit, _continuation_options, _count, _stability
@@ -186,13 +186,4 @@ def lyapunov_spectrum(
         system._native, _y0(system, y0), float(t0),
         None if interval is None else float(interval), n, k, float(grazing_tol),
         str(error_control), options)
-    return LyapunovSpectrum(
-        exponents=raw["exponents"], standard_errors=raw["standard_errors"],
-        drifts=raw["drifts"], bounds=raw["bounds"], time=raw["time"],
-        trace_average=raw["trace_average"], saltation_rate=raw["saltation_rate"],
-        crossings=raw["crossings"], sum=raw["sum"], liouville_sum=raw["liouville_sum"],
-        kaplan_yorke_dimension=raw["kaplan_yorke_dimension"],
-        start_state=raw["start_state"], motion=None, q=None,
-        error_control=raw["error_control"], rhs_evals=raw["rhs_evals"],
-        jacobian=raw["jacobian"], interval=raw["interval"],
-    )
+    return _spectrum_from_raw(raw, jacobian=raw["jacobian"], interval=raw["interval"])

@@ -378,13 +378,19 @@ test('a continuation from the current orbit equals `wheelrail continue`, and Tab
     assert.ok(Object.is(Number(r[2]), b.param), `parameter of point ${k}`);
   });
   await shot(page, '6-continued');
-  // Tab on the strip moves the parameter to the next located point, Shift+Tab back.
+  // Tab on the strip moves the parameter to the next located point, Shift+Tab back; the
+  // run starts from that point's located state.
   const sorted = s.cont.done.bifurcations.map((b) => b.param).sort((a, b) => a - b);
   await page.focus('#strip');
-  const w0 = (await state(page)).params.omega;
+  const before = await settled(page);
+  const w0 = before.params.omega;
   await page.keyboard.press('Tab');
   const w1 = (await state(page)).params.omega;
   assert.equal(w1, sorted.find((v) => v > w0) ?? sorted[0]);
+  const located = s.cont.done.bifurcations.find((b) => b.param === w1);
+  const jumped = await nextFrame(page, before.shown);
+  assert.equal(jumped.frame.params.omega, w1);
+  assert.deepEqual(jumped.frame.initial, located.state, 'the run started from the located state');
   await page.keyboard.press('Tab');
   const w2 = (await state(page)).params.omega;
   assert.equal(w2, sorted.find((v) => v > w1) ?? sorted[0]);

@@ -876,14 +876,18 @@ function continuationEvents(events) {
 }
 
 // Tab on the strip after a continuation: the next located bifurcation point in parameter
-// order (Shift+Tab: the one before); the parameter moves there.
+// order (Shift+Tab: the one before); the parameter moves there and the run starts from the
+// located orbit's state (on the stroboscopic section at the forcing phase τ, which is where
+// a run starts at t = 0), so the panels show that orbit, not what a start from elsewhere
+// reaches.
 function jumpBifurcation(step) {
   const bifs = ((ex.cont.done && ex.cont.done.bifurcations) || []).slice().sort((a, b) => a.param - b.param);
   if (!bifs.length) return false;
   const sp = ex.cont.request.param, w = view.params[sp];
   const next = step > 0 ? bifs.find((b) => b.param > w + 1e-12) || bifs[0]
     : [...bifs].reverse().find((b) => b.param < w - 1e-12) || bifs[bifs.length - 1];
-  ex.jump = { kind: next.kind, param: next.param, branch: next.branch };
+  ex.jump = { kind: next.kind, param: next.param, branch: next.branch, state: next.state };
+  view.initial = next.state.slice();
   setParam(sp, next.param);
   redrawStrip();
   return true;

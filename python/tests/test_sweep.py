@@ -72,6 +72,30 @@ def test_settled_continuation_equals_the_cli(cli, tmp_path):
     assert ((40 <= used) & (used <= 300)).all() and (used < 300).any(), used
 
 
+def test_the_convergence_gate_equals_the_cli_and_relabels_a_slow_focus(cli, tmp_path):
+    # Issue 15: with 300 transient periods the points at ω = 1.1232 and 1.1236 lie on the
+    # slowly converging focus of the stable 1/1 orbit (|μ|max ≈ 0.98) and the record reads
+    # aperiodic; the gate shoots the 1/1 and relabels them "1/1, converging", as
+    # `wheelrail sweep --gate` does (same columns, same numbers).
+    args = dict(transient=300, record=100)
+    plain = wr.sweep("omega", 1.1232, 1.1236, 2, **args)
+    assert plain.q.tolist() == ["aperiodic", "aperiodic"]
+    assert plain.gated_label == [None, None] and np.isnan(plain.modulus_max).all()
+    s = wr.sweep("omega", 1.1232, 1.1236, 2, gate=True, **args)
+    assert s.gated_label == ["1/1", "1/1"] and s.convergence == ["converging", "converging"]
+    assert ((s.modulus_max > 0.95) & (s.modulus_max < 1.0)).all()
+    subprocess.run([str(cli), "sweep", "--param", "omega", "--from", "1.1232", "--to", "1.1236",
+                    "--points", "2", "--transient", "300", "--record", "100", "--gate",
+                    "--out", str(tmp_path)], check=True, capture_output=True)
+    rows = read_text_csv(tmp_path / "summary.csv")
+    assert [r["gated_label"] for r in rows] == s.gated_label
+    assert [r["convergence"] for r in rows] == s.convergence
+    assert [float(r["modulus_max"]) for r in rows] == s.modulus_max.tolist()
+    assert [int(r["gate_extensions"]) for r in rows] == s.gate_extensions.astype(int).tolist()
+    with pytest.raises(ValueError, match="invalid value 0 for `gate_cap`"):
+        wr.sweep("omega", 1.1232, 1.1236, 2, gate=True, gate_cap=0, **args)
+
+
 def test_results_do_not_depend_on_the_thread_count():
     a = wr.sweep("omega", 1.12, 1.14, 4, follow="up", blocks=2, threads=1, **RUN)
     b = wr.sweep("omega", 1.12, 1.14, 4, follow="up", blocks=2, threads=2, **RUN)

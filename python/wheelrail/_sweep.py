@@ -47,6 +47,12 @@ class Sweep:
       :class:`Motion` per value (``None`` where the integration failed); ``errors``: the
       error message per value (``None`` where it ran);
     - ``start`` and ``final_state``: ``(points, 4)`` float64 (x1, v1, x2, v2);
+    - with ``gate=True``, the convergence gate's verdict per value, as ``wheelrail sweep
+      --gate`` writes it in summary.csv: ``gated_label`` (the label that stands: ``"p/n"``,
+      ``"chaotic"``, ``"2-torus"``, ``"aperiodic"`` or ``"not settled"``), ``convergence``
+      (``confirmed``, ``converging``, ``approaching``, …), ``modulus_max`` (|μ|max of the
+      orbit shot, NaN without one) and ``gate_extensions`` (doublings of the transient);
+      ``None`` / NaN where the gate did not run;
     - ``threads``, ``elapsed_s``.
 
     >>> import wheelrail as wr
@@ -75,6 +81,10 @@ class Sweep:
         self.motion: List[Optional[Motion]] = [
             None if m is None else Motion(**m) for m in raw["motion"]
         ]
+        self.gated_label: List[Optional[str]] = list(raw["gated_label"])
+        self.convergence: List[Optional[str]] = list(raw["convergence"])
+        self.modulus_max: np.ndarray = raw["modulus_max"]
+        self.gate_extensions: np.ndarray = raw["gate_extensions"]
         self.threads: int = raw["threads"]
         self.elapsed_s: float = raw["elapsed_s"]
 
@@ -204,6 +214,8 @@ def sweep(
     settle: bool = _D["settle"],
     settle_min: int = _D["settle_min"],
     settle_window: int = _D["settle_window"],
+    gate: bool = False,
+    gate_cap: int = 3000,
 ) -> Any:
     """Sweeps ``param`` over ``points`` evenly spaced values from ``start`` to ``stop``
     (both included), exactly as ``wheelrail sweep --param P --from A --to B --points N``
@@ -218,6 +230,12 @@ def sweep(
       (``blocks=1`` is a pure continuation; the result depends on ``blocks``, never on
       ``threads``);
     - ``follow="both"``: both directions, returned as a :class:`SweepPair`.
+
+    ``gate=True`` puts every point through the convergence gate, as ``wheelrail sweep
+    --gate --gate-cap N`` does (docs/stability.md, "The convergence gate"): shooting from its
+    end, the spread of its record's halves and, for a stationary aperiodic record, λ1 and λ2;
+    a point that is not settled has its transient doubled up to ``gate_cap`` periods. The
+    label that stands is then ``gated_label``, not ``q``.
 
     Points run on ``threads`` engine threads (all cores by default) with the GIL released.
     Ctrl-C stops the sweep cleanly: no new point starts, the running ones finish, and
@@ -253,6 +271,9 @@ def sweep(
         blocks = 8
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer))):
         raise ValueError(f"invalid value {threads!r} for `threads`: must be an integer")
+    if gate and (isinstance(gate_cap, bool) or not isinstance(gate_cap, (int, np.integer))
+                 or gate_cap < 1):
+        raise ValueError(f"invalid value {gate_cap!r} for `gate_cap`: must be an integer >= 1")
     options = dict(
         transient=transient,
         record=record,
@@ -286,11 +307,13 @@ def sweep(
     if follow not in plans:
         raise ValueError(f"unknown follow `{follow}`; known: up, down, both (or None)")
     column = SECTION_COLUMNS.index(ordinate)
-    options.update(follow=follow, blocks=blocks, threads=threads, ordinate=ordinate)
+    options.update(follow=follow, blocks=blocks, threads=threads, ordinate=ordinate,
+                   gate=gate, gate_cap=gate_cap)
     results = [
         Sweep(
             _native.sweep_raw(spec, param, a, b, int(points), cont, int(blocks),
-                              None if threads is None else int(threads), column),
+                              None if threads is None else int(threads), column,
+                              int(gate_cap) if gate else None),
             direction, ordinate, m, options,
         )
         for direction, a, b, cont in plans[follow]

@@ -51,6 +51,7 @@ def sweep_raw(
     blocks: int,
     threads: Optional[int],
     ordinate: int,
+    gate_cap: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 def reproduce_raw(
     params: Dict[str, float],

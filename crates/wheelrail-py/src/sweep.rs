@@ -26,7 +26,7 @@ const SIGNAL_POLL: Duration = Duration::from_millis(50);
 /// `blocks` blocks, on `threads` worker threads (all cores when `None`). `ordinate` is the
 /// column index in `[t, phase, x1, v1, x2, v2]` whose range the summary reports.
 #[pyfunction]
-#[pyo3(signature = (base, param, start, stop, points, follow, blocks, threads, ordinate))]
+#[pyo3(signature = (base, param, start, stop, points, follow, blocks, threads, ordinate, gate_cap=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_raw<'py>(
     py: Python<'py>,
@@ -39,6 +39,7 @@ pub fn sweep_raw<'py>(
     blocks: i64,
     threads: Option<i64>,
     ordinate: usize,
+    gate_cap: Option<u64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut base = spec_from(base)?;
     base.sample_dt = None;
@@ -69,7 +70,15 @@ pub fn sweep_raw<'py>(
             SweepMode::Independent
         },
         blocks,
-        analyses: Default::default(),
+        // The convergence gate with a cap of `gate_cap` periods, as `wheelrail sweep --gate
+        // --gate-cap N` runs it.
+        analyses: wheelrail::analysis::sweep::PointAnalyses {
+            convergence_gate: gate_cap.map(|cap| wheelrail::analysis::gate_run::GateOptions {
+                cap,
+                ..Default::default()
+            }),
+            ..Default::default()
+        },
     };
     spec.validate().map_err(param_error)?;
     py.detach(|| spec.check_step_budget())
@@ -173,9 +182,28 @@ pub(crate) fn results_dict<'py>(
         let qs = PyList::empty(py);
         let errors = PyList::empty(py);
         let motions = PyList::empty(py);
+        // The convergence gate's columns (None / NaN where it did not run).
+        let gated = PyList::empty(py);
+        let convergence = PyList::empty(py);
+        let mut modulus_max = Vec::with_capacity(n);
+        let mut extensions = Vec::with_capacity(n);
         let mut steps = Vec::with_capacity(n);
         for (i, r) in results.iter().enumerate() {
             starts.extend_from_slice(&r.start);
+            match r.outcome.as_ref().ok().and_then(|d| d.gate.as_ref()) {
+                Some(g) => {
+                    gated.append(g.verdict.label())?;
+                    convergence.append(g.verdict.state())?;
+                    modulus_max.push(g.verdict.modulus().unwrap_or(f64::NAN));
+                    extensions.push(g.extensions as f64);
+                }
+                None => {
+                    gated.append(py.None())?;
+                    convergence.append(py.None())?;
+                    modulus_max.push(f64::NAN);
+                    extensions.push(f64::NAN);
+                }
+            }
             match &r.outcome {
                 Ok(d) => {
                     for p in &d.section {
@@ -243,6 +271,10 @@ pub(crate) fn results_dict<'py>(
         d.set_item("q", qs)?;
         d.set_item("error", errors)?;
         d.set_item("motion", motions)?;
+        d.set_item("gated_label", gated)?;
+        d.set_item("convergence", convergence)?;
+        d.set_item("modulus_max", vec_array(py, modulus_max))?;
+        d.set_item("gate_extensions", vec_array(py, extensions))?;
         d.set_item("threads", threads)?;
         d.set_item("elapsed_s", elapsed)?;
         Ok(d)

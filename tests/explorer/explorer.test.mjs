@@ -59,7 +59,13 @@ async function open(t, { hash = '', allowed = [] } = {}) {
   t.after(async () => { await context.close(); });
   await page.goto(tokenUrl);
   assert.equal(new URL(page.url()).search, '', 'the token left the address bar');
-  if (hash) await page.goto(`${origin}/#${hash}`);
+  if (hash) {
+    // A shared link opens in a fresh page: load it whole. (A goto that changes only the
+    // fragment is a same-document navigation: the default view's first frame could satisfy
+    // the wait below before the hash's frame arrives.)
+    await page.goto(`${origin}/#${hash}`);
+    await page.reload();
+  }
   await page.waitForFunction(() => window.__explorer.ready && window.__explorer.shown >= 1, null, { timeout: TIMEOUT });
   page.problems = problems;
   return page;

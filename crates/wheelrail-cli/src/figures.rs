@@ -196,8 +196,15 @@ pub fn up_down_bifurcation(
         .unzip();
     let all = |a: &[f64], b: &[f64]| [a, b].concat();
     let (xr, yr) = (range(&all(&ox, &bx), &dx), range(&all(&oy, &by), &dy));
-    let up = [Series::new("", ox, oy)];
-    let down = [Series::new("", dx, dy)];
+    // Headroom above the data for the legend, so that it covers no point, branch or mark
+    // label: up to three lines (the sweep points, the continued orbit, the located points'
+    // marks), each about 0.13 of the plot's height (less in a panel under a speed axis), plus its margins. The data keep the
+    // lower 1 − h of the height.
+    let lines = 1 + 2 * usize::from(!d.branches.is_empty());
+    let h = 0.13 * lines as f64 + 0.05;
+    let yr = (yr.0, yr.1 + h / (1.0 - h) * (yr.1 - yr.0));
+    let up = [Series::new("sweep points", ox, oy)];
+    let down = [Series::new("sweep points", dx, dy)];
     let axes = |letter: &str, words: &str| {
         let mut a = Axes::new(
             style.caption(letter, words),

@@ -475,7 +475,20 @@ pub(crate) fn prepare(
 
     let legend = (clean.iter().any(|s| !s.label.is_empty())
         || clean_branches.iter().any(|b| !b.label.is_empty()))
-    .then(|| emptiest_corner(&clean, &clean_peaks, x_range, y_range));
+    .then(|| {
+        // The branches and their marks occupy corners too: the legend must not cover them.
+        let branch_points: Vec<(f64, f64)> = clean_branches
+            .iter()
+            .flat_map(|b| {
+                b.pieces
+                    .iter()
+                    .flat_map(|(_, line)| line.iter().copied())
+                    .chain(b.marks.iter().map(|m| m.0))
+            })
+            .collect();
+        let peaks: Vec<(f64, f64)> = clean_peaks.iter().copied().chain(branch_points).collect();
+        emptiest_corner(&clean, &peaks, x_range, y_range)
+    });
 
     Ok(Chart {
         title: axes.title.clone(),

@@ -723,9 +723,14 @@ fn draw_branches<DB: DrawingBackend>(
         }
         if !b.label.is_empty() {
             let dx = (6.0 * k).round() as i32;
+            let text = if b.pieces.iter().any(|(stable, _)| !stable) {
+                format!("{} (dashed: unstable)", b.label)
+            } else {
+                b.label.clone()
+            };
             chart
                 .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-                .label(b.label.as_str())
+                .label(text)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + dx, y)], BRANCH_COLOR.stroke_width(width))
                 });
@@ -784,7 +789,61 @@ fn draw_branches<DB: DrawingBackend>(
                 + Text::new(label, offset, style)
         }))?;
     }
+    // The legend names every style the branches use: a branch's entry says that its
+    // unstable part is dashed (in its own label), and one entry shows the diamond of the
+    // located points with the words of each mark drawn.
+    let labelled = c.branches.iter().any(|b| !b.label.is_empty());
+    let mut kinds: Vec<&str> = Vec::new();
+    for (_, m) in c.branches.iter().flat_map(|b| &b.marks) {
+        if !kinds.contains(&m.as_str()) {
+            kinds.push(m);
+        }
+    }
+    if labelled && !kinds.is_empty() {
+        // Up to two kinds with their words (`NS Neimark-Sacker`); more as abbreviations
+        // only, so that the entry stays within the plot's width.
+        let text = if kinds.len() <= 2 {
+            kinds
+                .iter()
+                .map(|m| mark_words(m))
+                .collect::<Vec<_>>()
+                .join(", ")
+        } else {
+            format!("located: {}", kinds.join(", "))
+        };
+        let r = (2.0 * k).round() as i32;
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label(text)
+            .legend(move |(x, y)| {
+                let cx = x + r;
+                PathElement::new(
+                    vec![
+                        (cx, y - r),
+                        (cx + r, y),
+                        (cx, y + r),
+                        (cx - r, y),
+                        (cx, y - r),
+                    ],
+                    BRANCH_COLOR.stroke_width(width),
+                )
+            });
+    }
     Ok(())
+}
+
+/// The legend's words for a mark of a located point (`PD` → `PD period doubling`); a mark
+/// the list does not know stands for itself.
+fn mark_words(mark: &str) -> String {
+    let words = match mark {
+        "LP" => "fold",
+        "BP" => "branch point",
+        "PD" => "period doubling",
+        "NS" => "Neimark-Sacker",
+        "G" => "grazing",
+        _ => return mark.to_string(),
+    };
+    format!("{mark} {words}")
 }
 
 /// The dashes of a polyline: pieces `dash` pixels long separated by `gap` pixels, measured

@@ -935,9 +935,16 @@ fn continuation_branches_are_drawn_solid_dashed_and_marked() {
         black.len()
     );
     assert!(svg_texts(&w.svg).iter().any(|t| t == "PD"));
+    // The legend names every style drawn: the branch with its dashed unstable part, and the
+    // diamond with its mark's words.
+    let texts = svg_texts(&w.svg);
     assert!(
-        svg_texts(&w.svg).iter().any(|t| t == "fixed point"),
-        "legend entry"
+        texts.iter().any(|t| t == "fixed point (dashed: unstable)"),
+        "legend entry of the branch: {texts:?}"
+    );
+    assert!(
+        texts.iter().any(|t| t == "PD period doubling"),
+        "legend entry of the mark: {texts:?}"
     );
     assert!(svg.contains("<polygon"), "the diamond of the marked point");
     assert!(w.png.exists());

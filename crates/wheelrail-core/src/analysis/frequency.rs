@@ -863,6 +863,11 @@ fn best_combination(
             .map(|&m| (2 * m + 1) as f64)
             .product::<f64>()
         / e[0];
+    // Every candidate's tolerance is at least σ: when σ alone makes the false-match chance
+    // too large, no match can be accepted, whichever is best.
+    if (sigma * chance_per_tol).min(1.0) > opts.false_match {
+        return None;
+    }
     let s: Vec<f64> = bases
         .iter()
         .map(|b| b.sigma / f64::from(b.denominator))
@@ -873,18 +878,23 @@ fn best_combination(
     for i in 1..k {
         others[i] = -bounds[i];
     }
+    let mut m = vec![0i64; k];
     loop {
         let rest: f64 = (1..k).map(|i| others[i] as f64 * e[i]).sum();
-        let mut m = others.clone();
-        m[0] = ((nu - rest) / e[0]).round() as i64;
-        let value: f64 = m.iter().zip(&e).map(|(&mi, ei)| mi as f64 * ei).sum();
+        let m0 = ((nu - rest) / e[0]).round() as i64;
+        // Σ mᵢeᵢ and Σ|mᵢ|σᵢ summed left to right from m₀, as `Iterator::sum` over m would,
+        // without building m for the many candidates that miss.
+        let mut value = m0 as f64 * e[0];
+        let mut spread = m0.unsigned_abs() as f64 * s[0];
+        for i in 1..k {
+            value += others[i] as f64 * e[i];
+            spread += others[i].unsigned_abs() as f64 * s[i];
+        }
         let err = (nu - value).abs();
-        let tol = sigma
-            + m.iter()
-                .zip(&s)
-                .map(|(&mi, si)| mi.unsigned_abs() as f64 * si)
-                .sum::<f64>();
+        let tol = sigma + spread;
         if err <= tol {
+            m.copy_from_slice(&others);
+            m[0] = m0;
             let order: f64 = m
                 .iter()
                 .zip(bases)
@@ -894,7 +904,7 @@ fn best_combination(
                 order < *o - 1e-12 || (order <= *o + 1e-12 && err < *er)
             });
             if better {
-                best = Some((order, err, m, tol));
+                best = Some((order, err, m.clone(), tol));
             }
         }
         // Next vector of the other coefficients.

@@ -7,8 +7,10 @@ use nalgebra::Matrix3;
 use wheelrail_core::analysis::lyapunov_spectrum::{
     LyapunovSpectrum, SPECTRUM_ERROR_CONTROL, SpectrumOptions, lyapunov_spectrum,
 };
+use wheelrail_core::integrate::Method;
 use wheelrail_core::reference::Lorenz;
-use wheelrail_core::tangent::TangentErrorControl;
+use wheelrail_core::system::PiecewiseSmooth;
+use wheelrail_core::tangent::{TangentDim, TangentErrorControl};
 use wheelrail_core::{SolverOptions, Tolerances};
 
 fn lorenz_20() -> Lorenz {
@@ -109,4 +111,105 @@ fn state_only_error_control_is_cheaper_and_reported() {
     );
     assert!(full.stats.accepted_steps > state.stats.accepted_steps);
     assert!(full.stats.rhs_evals > 0 && state.stats.rhs_evals > 0);
+}
+
+/// The same Lorenz sink through the L-stable Rosenbrock method (its tangent run had no test):
+/// Rodas4 steps the tangent system with the Jacobian of the whole tangent vector field, so a
+/// wrong Jacobian of the tangent columns would show here as wrong λ2, λ3.
+#[test]
+fn rodas4_lorenz_sink_spectrum_is_the_real_parts_of_the_jacobian_eigenvalues() {
+    let l = lorenz_20();
+    let (expected, c) = fixed_point_exponents(&l);
+    let opts = SpectrumOptions::new(1.0, 600, 50);
+    let solver = SolverOptions {
+        method: Method::Rodas4,
+        tol: Tolerances {
+            rtol: 1e-7,
+            atol: 1e-10,
+        },
+        ..SolverOptions::default()
+    };
+    let y0 = [c[0] + 1e-3, c[1], c[2]];
+    let s = lyapunov_spectrum(&l, 0.0, y0, solver, &opts).unwrap();
+    eprintln!(
+        "Lorenz ρ = 20, Rodas4: {:?}, sum {}, {:?}",
+        s.exponents,
+        s.sum(),
+        s.stats
+    );
+    assert!(
+        s.stats.lu_decompositions > 0,
+        "Rodas4 was not used: {:?}",
+        s.stats
+    );
+    for (i, (got, want)) in s.exponents.iter().zip(expected).enumerate() {
+        assert!((got - want).abs() < 1e-3, "λ{} = {got} vs {want}", i + 1);
+    }
+    // The sum is set by the tangent columns' integration error, about rtol·|Σλ| = 1.4e-6.
+    let exact = -(l.sigma + 1.0 + l.beta);
+    assert!(
+        (s.sum() - exact).abs() < 1e-5,
+        "Σλ = {} vs {exact}",
+        s.sum()
+    );
+}
+
+/// y' = A y with A = [[−1, 1], [0, −200]] (non-normal, stiffness ratio 200): the exponents
+/// of a linear autonomous system are the real parts of A's eigenvalues, −1 and −200, and
+/// their sum is tr A (Oseledets; for a triangular A the QR method's R diagonal converges to
+/// e^{λᵢ Δt} per interval once the frame has aligned). Through Rodas4 and DOP853 alike.
+#[derive(Clone)]
+struct StiffLinear;
+
+impl PiecewiseSmooth<2> for StiffLinear {
+    type Mode = ();
+    fn initial_mode(&self, _t: f64, _y: &[f64; 2]) {}
+    fn rhs(&self, _mode: (), _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = -y[0] + y[1];
+        dy[1] = -200.0 * y[1];
+    }
+    fn jacobian(&self, _mode: (), _t: f64, _y: &[f64; 2], jac: &mut [[f64; 2]; 2]) {
+        *jac = [[-1.0, 1.0], [0.0, -200.0]];
+    }
+    fn rhs_time_derivative(&self, _m: (), _t: f64, _y: &[f64; 2], _dt: f64, out: &mut [f64; 2]) {
+        *out = [0.0; 2];
+    }
+}
+
+impl TangentDim<2, 8> for StiffLinear {
+    const MODE_CONSTANT_TRACE: bool = true;
+}
+
+#[test]
+fn stiff_linear_exponents_are_the_eigenvalues_under_rodas4_and_dop853() {
+    // Renormalised every 0.01 (the −200 direction shrinks by e^{−2} in between), after 2
+    // time units of settling (the frame aligns like e^{−199 t}).
+    let opts = SpectrumOptions::new(0.01, 500, 200);
+    for method in [Method::Rodas4, Method::Dop853] {
+        let solver = SolverOptions {
+            method,
+            tol: Tolerances {
+                rtol: 1e-9,
+                atol: 1e-14,
+            },
+            ..SolverOptions::default()
+        };
+        let s = lyapunov_spectrum(&StiffLinear, 0.0, [1.0, 1.0], solver, &opts).unwrap();
+        eprintln!("{method:?}: {:?}, {:?}", s.exponents, s.stats);
+        assert!(
+            (s.exponents[0] + 1.0).abs() < 1e-4,
+            "{method:?}: λ1 = {}",
+            s.exponents[0]
+        );
+        assert!(
+            (s.exponents[1] + 200.0).abs() < 2e-2,
+            "{method:?}: λ2 = {}",
+            s.exponents[1]
+        );
+        assert!(
+            (s.sum() + 201.0).abs() < 2e-2,
+            "{method:?}: Σλ = {}",
+            s.sum()
+        );
+    }
 }

@@ -76,7 +76,8 @@ def derive_physical(**inputs: Any) -> Dict[str, Any]:
     """Eq 9 applied to physical inputs (any subset of :func:`physical_defaults`), with the
     intermediate values: ``params`` (the dimensionless set; ω and τ of the ``paper``
     preset), ``k3_recomputed`` = F/X, ``c3_recomputed`` = S/∫ẋ² dt from Eqs 2–3, the K3 and
-    C3 used, ``omega_1`` = sqrt(K1/M1), ``mu_k22_consistent`` = K22·D²/K1, and ``hertz``:
+    C3 used, ``omega_1`` = sqrt(K1/M1), ``mu_k22_consistent`` = K22·L²/K1 (L = √(δ1² + δ2²), under which b is the gap),
+    ``mu_k22_gap_scaled`` = K22·D²/K1 (D = δ2, Eq 9's printed x = X/D), and ``hertz``:
     the Hertz contact (``c_h_theory`` from Hertz theory, ``c_h`` used, the dimensionless
     ``mu_kh`` and ``hc_alpha``, the ``linearised_stiffness`` at the ``load`` of §3).
 

@@ -129,9 +129,12 @@ pub fn run(args: &ParamsArgs) -> Result<()> {
         println!("  {name:<8} {formula:<20} {derived:>14.6} {pr:>14.6}{mark}");
     }
     println!(
-        "  (K3, C3 used: {}; μk22 scaled consistently with x = X/D would be K22·D²/K1 = {:.3e})",
+        "  (K3, C3 used: {}; μk22 scaled consistently with x = X/L, L = √(δ1² + δ2²), the \
+         length under which b is the gap and of μkH, would be K22·L²/K1 = {:.3e}; with Eq 9's \
+         x = X/D, K22·D²/K1 = {:.3e})",
         phys.rail.name(),
-        d.mu_k22_consistent
+        d.mu_k22_consistent,
+        d.mu_k22_gap_scaled
     );
     println!();
     println!("Rail contact (§3):");

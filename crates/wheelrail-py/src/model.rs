@@ -149,6 +149,7 @@ pub fn derive_physical<'py>(
     out.set_item("c3", d.c3)?;
     out.set_item("omega_1", d.omega_1)?;
     out.set_item("mu_k22_consistent", d.mu_k22_consistent)?;
+    out.set_item("mu_k22_gap_scaled", d.mu_k22_gap_scaled)?;
     let h = &d.hertz;
     let hertz = PyDict::new(py);
     for (name, v) in [

@@ -182,8 +182,12 @@ pub struct Derivation {
     pub omega_1: f64,
     /// The Eq 9 dimensionless set (ω and τ are left at the `paper` defaults).
     pub params: WheelRailParams,
-    /// μk22 scaled consistently with x = X/D, K22·D²/K1 with D = δ2 (Eq 9 omits D²).
+    /// μk22 scaled consistently with the length scale under which b is the gap,
+    /// K22·L²/K1 with L = √(δ1² + δ2²) (the L of b = δ2/L and of μkH; Eq 9 omits L²).
     pub mu_k22_consistent: f64,
+    /// μk22 scaled by the gap itself, K22·D²/K1 with D = δ2 (Eq 9's printed x = X/D, under
+    /// which the gap would be 1, not b).
+    pub mu_k22_gap_scaled: f64,
     /// The Hertz contact and its dimensionless coefficients.
     pub hertz: HertzDerivation,
 }
@@ -390,6 +394,10 @@ impl PhysicalInputs {
     /// let d = PhysicalInputs::default().derive().unwrap();
     /// assert!((d.params.mu_m - 680.0 / 950.0).abs() < 1e-12);
     /// assert!((d.params.b - 0.2 / 0.13f64.sqrt()).abs() < 1e-12);
+    /// // μk22 = K22/K1 as Eq 9 prints it; scaled by L² (L = √(δ1² + δ2²) = 0.3606 mm, the
+    /// // length under which b is the gap) and by D² (D = δ2).
+    /// assert!((d.mu_k22_consistent - 2620.0 * 0.13e-6 / 2.4).abs() < 1e-12);
+    /// assert!((d.mu_k22_gap_scaled - 2620.0 * 0.04e-6 / 2.4).abs() < 1e-12);
     /// ```
     pub fn derive(&self) -> Result<Derivation, ParamError> {
         self.validate()?;
@@ -430,7 +438,8 @@ impl PhysicalInputs {
             c3,
             omega_1: (self.k1 / self.m1).sqrt(),
             params,
-            mu_k22_consistent: self.k22 * d * d / self.k1,
+            mu_k22_consistent: self.k22 * hertz.length_scale * hertz.length_scale / self.k1,
+            mu_k22_gap_scaled: self.k22 * d * d / self.k1,
             hertz,
         })
     }

@@ -6,6 +6,12 @@ use crate::error::ParamError;
 /// The most worker threads (each has its own stack).
 pub const MAX_THREADS: usize = 1024;
 
+/// Each worker's stack (bytes). The solver keeps its Runge-Kutta stages on the stack, and a
+/// tangent run of n components carries n(n + 2) doubles per stage: a 40-component user
+/// system's orbit or spectrum needs about 2 MiB (BENCHMARKS.md, "User systems through the
+/// analyses"), rayon's default. Only the pages a worker touches are committed.
+pub const WORKER_STACK_BYTES: usize = 16 << 20;
+
 /// Why a worker pool could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PoolError {
@@ -51,6 +57,7 @@ pub fn worker_pool(threads: Option<i64>) -> Result<(rayon::ThreadPool, usize), P
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
+        .stack_size(WORKER_STACK_BYTES)
         .build()
         .map_err(|e| PoolError::Start {
             threads,

@@ -109,13 +109,14 @@ impl OrbitCheck {
     }
 }
 
-/// The spread of the record's stroboscopic points over its two halves.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The spread of the record's stroboscopic points over its two halves (one number per state
+/// coordinate, for a system of any size).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpreadCheck {
     /// Standard deviation of each coordinate over the first half.
-    pub first: [f64; 4],
+    pub first: Vec<f64>,
     /// The same over the second half.
-    pub second: [f64; 4],
+    pub second: Vec<f64>,
     /// Points in each half.
     pub half_points: usize,
 }
@@ -132,18 +133,20 @@ impl SpreadCheck {
     /// assert_eq!(s.first[0], s.second[0]);
     /// assert!(s.stationary(1e-6));
     /// ```
-    pub fn of(points: &[[f64; 4]]) -> SpreadCheck {
+    pub fn of<const N: usize>(points: &[[f64; N]]) -> SpreadCheck {
         let h = points.len() / 2;
-        let std = |pts: &[[f64; 4]]| -> [f64; 4] {
-            std::array::from_fn(|j| {
-                if pts.len() < 2 {
-                    return f64::NAN;
-                }
-                let mean = pts.iter().map(|p| p[j]).sum::<f64>() / pts.len() as f64;
-                let var =
-                    pts.iter().map(|p| (p[j] - mean).powi(2)).sum::<f64>() / (pts.len() - 1) as f64;
-                var.sqrt()
-            })
+        let std = |pts: &[[f64; N]]| -> Vec<f64> {
+            (0..N)
+                .map(|j| {
+                    if pts.len() < 2 {
+                        return f64::NAN;
+                    }
+                    let mean = pts.iter().map(|p| p[j]).sum::<f64>() / pts.len() as f64;
+                    let var = pts.iter().map(|p| (p[j] - mean).powi(2)).sum::<f64>()
+                        / (pts.len() - 1) as f64;
+                    var.sqrt()
+                })
+                .collect()
         };
         SpreadCheck {
             first: std(&points[..h]),
@@ -163,7 +166,9 @@ impl SpreadCheck {
     /// record below [`MIN_HALF_POINTS`] per half or with a non-finite spread).
     pub fn stationary(&self, tol: f64) -> bool {
         self.half_points >= MIN_HALF_POINTS
-            && (0..4).all(|j| (self.first[j] - self.second[j]).abs() <= self.bound(j, tol))
+            && self.first.len() == self.second.len()
+            && (0..self.first.len())
+                .all(|j| (self.first[j] - self.second[j]).abs() <= self.bound(j, tol))
     }
 }
 
@@ -416,7 +421,7 @@ impl GateVerdict {
 /// let periodicity = Periodicity { p: 5, n: 5, label: MotionLabel::Periodic,
 ///     impacts_per_period: 1.0, mismatch: Some(8e-7), tol_abs: 1e-6, points: 151 };
 /// let orbit = OrbitCheck { p: 1, n: 1, modulus: 0.998, distance_start: 3e-6, distance_end: 2e-6, separation: 112 };
-/// let spread = SpreadCheck { first: [1e-6; 4], second: [1e-6; 4], half_points: 75 };
+/// let spread = SpreadCheck { first: vec![1e-6; 4], second: vec![1e-6; 4], half_points: 75 };
 /// let e = GateEvidence { periodicity, orbit: Some(orbit), shooting_error: None, spread,
 ///     exponents: None, horizon: 3000, at_cap: false };
 /// assert_eq!(gate(&e).describe(), "1/1, converging, |μ|max = 0.998");
@@ -596,8 +601,8 @@ mod tests {
 
     fn steady() -> SpreadCheck {
         SpreadCheck {
-            first: [0.1, 0.2, 0.05, 0.01],
-            second: [0.1, 0.2, 0.05, 0.01],
+            first: vec![0.1, 0.2, 0.05, 0.01],
+            second: vec![0.1, 0.2, 0.05, 0.01],
             half_points: 75,
         }
     }
@@ -777,16 +782,16 @@ mod tests {
             s2 = 0.1 - bound_at(s2);
         }
         let make = |second: f64| SpreadCheck {
-            first: [0.1, 0.0, 0.0, 0.0],
-            second: [second, 0.0, 0.0, 0.0],
+            first: vec![0.1, 0.0, 0.0, 0.0],
+            second: vec![second, 0.0, 0.0, 0.0],
             half_points: h,
         };
         assert!(make(s2 * UP).stationary(TOL));
         assert!(!make(s2 * (1.0 - 1e-6)).stationary(TOL));
         // The floor: a difference at the tolerance is not measurable.
         let tiny = |d: f64| SpreadCheck {
-            first: [0.0; 4],
-            second: [d, 0.0, 0.0, 0.0],
+            first: vec![0.0; 4],
+            second: vec![d, 0.0, 0.0, 0.0],
             half_points: h,
         };
         assert!(tiny(TOL * DOWN).stationary(TOL));
@@ -798,7 +803,7 @@ mod tests {
     #[test]
     fn drifting_and_too_short_records_are_not_settled() {
         let mut e = evidence(record(0, 0), None);
-        e.spread.second = [0.05, 0.2, 0.05, 0.01];
+        e.spread.second = vec![0.05, 0.2, 0.05, 0.01];
         assert_eq!(gate(&e), GateVerdict::Drifting);
         assert!(!gate(&e).settled());
         let mut e = evidence(record(0, 0), None);
@@ -811,8 +816,8 @@ mod tests {
     #[test]
     fn min_half_points_is_where_a_vanishing_spread_becomes_detectable() {
         let vanish = |h: usize| SpreadCheck {
-            first: [1.0, 0.0, 0.0, 0.0],
-            second: [0.0; 4],
+            first: vec![1.0, 0.0, 0.0, 0.0],
+            second: vec![0.0; 4],
             half_points: h,
         };
         // The bound alone: at h = MIN_HALF_POINTS a vanishing spread exceeds it, below not.

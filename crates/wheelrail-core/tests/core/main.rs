@@ -16,6 +16,7 @@ mod impact_oscillator;
 mod located_uncertainty;
 mod lyapunov;
 mod lyapunov_spectrum;
+mod param_sweep;
 mod partial;
 mod periodicity_reference;
 mod periodicity_synthetic;

@@ -73,6 +73,7 @@ from ._system import (
     System,
     Trajectory,
 )
+from ._user_sweep import SYSTEM_SUMMARY_COLUMNS, SystemBasins, SystemMap, SystemSweep
 from ._stability import (
     STABILITY_DEFAULTS,
     Bifurcation,
@@ -138,6 +139,10 @@ __all__ = [
     "Plane",
     "System",
     "Trajectory",
+    "SYSTEM_SUMMARY_COLUMNS",
+    "SystemSweep",
+    "SystemMap",
+    "SystemBasins",
     "plot",
     # Stability and analyses (phase 2).
     "STABILITY_DEFAULTS",

@@ -398,6 +398,34 @@ class System:
 
         return lyapunov_spectrum(self, y0, **options)
 
+    def sweep(self, param: str, values: Sequence[float], y0: Sequence[float],
+              **options: Any) -> Any:
+        """A parameter sweep, independent or followed up / down (``analysis::param_sweep``,
+        as :func:`wheelrail.sweep` for the model); a :class:`SystemSweep` (or a
+        :class:`SweepPair` for ``mode="follow", direction="both"``). See
+        :func:`wheelrail._user_sweep.sweep` for the options."""
+        from ._user_sweep import sweep
+
+        return sweep(self, param, values, y0, **options)
+
+    def map(self, x: Tuple[str, Sequence[float]], y: Tuple[str, Sequence[float]],
+            y0: Sequence[float], **options: Any) -> Any:
+        """A two-parameter map, each cell labelled as a sweep point
+        (``analysis::param_map``); a :class:`SystemMap`. See
+        :func:`wheelrail._user_sweep.map`."""
+        from ._user_sweep import map as param_map
+
+        return param_map(self, x, y, y0, **options)
+
+    def basins(self, x: Tuple[str, Sequence[float]], y: Tuple[str, Sequence[float]],
+               y0: Sequence[float], **options: Any) -> Any:
+        """Basins of attraction over two state components, each cell labelled by the
+        attractor it reaches (``analysis::param_map::basins``); a :class:`SystemBasins`.
+        See :func:`wheelrail._user_sweep.basins`."""
+        from ._user_sweep import basins
+
+        return basins(self, x, y, y0, **options)
+
     def __repr__(self) -> str:
         kind = "compiled" if self.compiled else "Python callbacks"
         return f"<System dim={self.dim}, {self._native.surface_count} surfaces, {kind}>"

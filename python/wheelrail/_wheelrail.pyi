@@ -256,3 +256,31 @@ def user_lyapunov_spectrum_raw(
     error_control: str,
     options: Dict[str, Any],
 ) -> Dict[str, Any]: ...
+# A user system through the generic sweep, map and basins (wrapped by wheelrail._user_sweep).
+def user_sweep_raw(
+    system: NativeSystem,
+    param: int,
+    values: List[float],
+    y0: List[float],
+    mode: str,
+    options: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def user_map_raw(
+    system: NativeSystem,
+    x: int,
+    x_values: List[float],
+    y: int,
+    y_values: List[float],
+    y0: List[float],
+    options: Dict[str, Any],
+) -> Dict[str, Any]: ...
+def user_basins_raw(
+    system: NativeSystem,
+    x: int,
+    x_values: List[float],
+    y: int,
+    y_values: List[float],
+    y0: List[float],
+    match_tol: float,
+    options: Dict[str, Any],
+) -> Dict[str, Any]: ...

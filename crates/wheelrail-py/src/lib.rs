@@ -15,6 +15,7 @@ mod study;
 mod sweep;
 mod user;
 mod user_analysis;
+mod user_sweep;
 
 use pyo3::prelude::*;
 
@@ -68,6 +69,9 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
         user_analysis::user_lyapunov_spectrum_raw,
         m
     )?)?;
+    m.add_function(wrap_pyfunction!(user_sweep::user_sweep_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(user_sweep::user_map_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(user_sweep::user_basins_raw, m)?)?;
     m.add("SYSTEM_DIMS", user_analysis::SYSTEM_DIMS.to_vec())?;
     Ok(())
 }

@@ -108,6 +108,7 @@ macro_rules! dispatch {
         }
     };
 }
+pub(crate) use dispatch;
 
 /// The error for a state size without a compiled instance, naming the sizes there are.
 pub(crate) fn dim_error(dim: usize) -> PyErr {
@@ -119,7 +120,7 @@ pub(crate) fn dim_error(dim: usize) -> PyErr {
 }
 
 /// A state of exactly `N` numbers.
-fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
+pub(crate) fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
     let s: [f64; N] = v.try_into().map_err(|_| {
         PyValueError::new_err(format!(
             "`{name}` has {} components; the system has dim = {N}",
@@ -136,7 +137,7 @@ fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
 }
 
 /// The forcing of a system that states one, or the error saying how to state it.
-fn forcing_of<const N: usize>(b: &Bridge<'_, N>, what: &str) -> PyResult<ForcingPhase> {
+pub(crate) fn forcing_of<const N: usize>(b: &Bridge<'_, N>, what: &str) -> PyResult<ForcingPhase> {
     match b.sys.forcing {
         Some(_) => Ok(b.forcing()),
         None => Err(PyValueError::new_err(format!(

@@ -208,3 +208,32 @@ def test_an_exception_in_a_callback_is_raised_by_the_sweep():
     system = wr.System(1, rhs, params={"omega": 1.0}, forcing="omega")
     with pytest.raises(ZeroDivisionError, match="inside rhs"):
         system.sweep("omega", [1.0, 2.0], (0.0,), transient=2, record=2)
+
+
+def test_bouncing_ball_period_doubling_curve_lies_on_the_closed_form():
+    # Located in Γ at e = 0.5 and continued in (Γ, e): every point of the curve satisfies
+    # Γ = Γ_PD(e) = sqrt((π(1−e)/(1+e))² + (2(1+e²)/(1+e)²)²) (Holmes 1982).
+    def gamma_pd(e):
+        return math.sqrt((math.pi * (1 - e) / (1 + e)) ** 2 + (2 * (1 + e * e) / (1 + e) ** 2) ** 2)
+
+    e = 0.5
+    g1 = math.pi * (1 - e) / (1 + e)
+    gamma = 1.3 * g1
+    ball = wr.System(2, lambda t, y, m, p: (y[1], -1.0), surfaces=[ball_surface],
+                     on_crossing=ball_reset, params={"gamma": gamma, "e": e, "omega": 1.0},
+                     forcing="omega", impact_surface=(0, "falling"))
+    phi = math.acos(g1 / gamma)
+    start = (gamma * math.sin(phi) + math.pi - 0.5, math.pi - 1.0)
+    c = ball.continuation("gamma", gamma, 2.0, start, phase=phi + 1.0, map_rtol=1e-12,
+                          map_atol=1e-15)
+    pd = [b for b in c.bifurcations if b.kind == "period-doubling"]
+    assert len(pd) == 1
+    curve = ball.two_param(pd[0], "e", (0.5, 0.6))
+    assert curve.kind == "period-doubling" and curve.points.columns[:4] == ("gamma", "e", "y0", "y1")
+    pts = curve.points
+    assert len(pts) >= 3 and pts["e"].max() > 0.55, curve.end
+    err = max(abs(g - gamma_pd(x)) for g, x in zip(pts["gamma"], pts["e"]))
+    assert err < 1e-7, err
+    assert curve.multipliers.shape == (len(pts), 2)
+    # The critical multiplier is −1 along the curve.
+    assert np.abs(curve.multipliers.real.min(axis=1) + 1.0).max() < 1e-6

@@ -389,6 +389,16 @@ class System:
 
         return continuation(self, param, start, end, y0, **options)
 
+    def two_param(self, bifurcation: Any, second: str, second_range: Tuple[float, float],
+                  **options: Any) -> Any:
+        """Continues a fold, period doubling or Neimark-Sacker point located by
+        :meth:`continuation` in the parameter ``second`` (``stability::continue_bifurcation``,
+        as :func:`wheelrail.continue_bifurcation` for the model); a :class:`Curve`. See
+        :func:`wheelrail._user.two_param`."""
+        from ._user import two_param
+
+        return two_param(self, bifurcation, second, second_range, **options)
+
     def lyapunov_spectrum(self, y0: Sequence[float], **options: Any) -> Any:
         """The full Lyapunov spectrum by tangent dynamics from ``y0``
         (``analysis::lyapunov_spectrum``, as :func:`wheelrail.lyapunov_spectrum` for the

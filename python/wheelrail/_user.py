@@ -5,7 +5,7 @@ result classes as for the built-in model."""
 
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence
+from typing import Any, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -14,10 +14,19 @@ from ._analysis import ANALYSIS_DEFAULTS as _A
 from ._analysis import LyapunovSpectrum, _spectrum_from_raw
 from ._simulate import RUN_DEFAULTS as _D
 from ._stability import STABILITY_DEFAULTS as _S
-from ._stability import Continuation, Orbit, _continuation_options, _count, _stability
+from ._stability import (
+    Bifurcation,
+    Continuation,
+    Curve,
+    Orbit,
+    _continuation_options,
+    _count,
+    _stability,
+)
+from ._table import Table
 from ._system import System
 
-__all__ = ["orbit", "continuation", "lyapunov_spectrum"]
+__all__ = ["orbit", "continuation", "two_param", "lyapunov_spectrum"]
 
 
 def _y0(system: System, y0: Sequence[float]) -> list:
@@ -140,9 +149,61 @@ def continuation(
             warnings.warn(w, RuntimeWarning, stacklevel=2)
     options = dict(stab, **cont, switch=switch, y0=tuple(y0), period=period, phase=phase,
                    transient=transient)
-    context = dict(range=(float(start), float(end)), continuation=cont, stability=stab)
+    context = dict(range=(float(start), float(end)), continuation=cont, stability=stab,
+                   phase=raw["start_orbit"]["phase"], periods=raw["start_orbit"]["periods"])
     return Continuation(raw, system, param, float(start), float(end), options, context,
                         system.names)
+
+
+def two_param(
+    system: System,
+    bifurcation: Bifurcation,
+    second: str,
+    second_range: Tuple[float, float],
+    *,
+    first_range: Optional[Tuple[float, float]] = None,
+    step: Optional[float] = None,
+    step_min: Optional[float] = None,
+    step_max: Optional[float] = None,
+    max_points: Optional[int] = None,
+) -> Curve:
+    """Continues a fold, period-doubling or Neimark-Sacker point that
+    :meth:`System.continuation` located in two parameters
+    (``stability::continue_bifurcation``, as :func:`wheelrail.continue_bifurcation` for
+    the model): the curve in the plane of its own parameter (over ``first_range``, by
+    default the continuation's range) and ``second`` (over ``second_range``, from its value
+    in ``system`` toward ``second_range[1]``) along which the bifurcation persists. The map
+    and Newton options are the continuation's; the step options default to its own. A
+    :class:`~wheelrail.Curve` whose state columns are the system's names.
+
+    The bouncing ball's period doubling followed in (Γ, e) lies on Γ_PD(e) (Holmes 1982):
+    see python/tests/test_user_sweep.py.
+    """
+    if not isinstance(bifurcation, Bifurcation) or not isinstance(bifurcation._handle, str):
+        raise TypeError("bifurcation must be a Bifurcation located by System.continuation")
+    if second not in system.param_names:
+        raise ValueError(f"unknown parameter `{second}`; known: "
+                         f"{', '.join(system.param_names) or '(none)'}")
+    ctx = bifurcation._context
+    first = bifurcation.param
+    cont = dict(ctx["continuation"])
+    for k, v in (("step", step), ("step_min", step_min), ("step_max", step_max),
+                 ("max_points", max_points)):
+        if v is not None:
+            cont[k] = v
+    cont = _continuation_options(cont["direction"], cont["step"], cont["step_min"],
+                                 cont["step_max"], cont["max_points"])
+    lo, hi = ctx["range"] if first_range is None else first_range
+    a, b = second_range
+    raw = _native.user_two_param_raw(
+        system._native, bifurcation._handle, system.param_names.index(first),
+        (float(lo), float(hi)), system.param_names.index(second), (float(a), float(b)),
+        float(ctx["phase"]), int(ctx["periods"]), cont, ctx["stability"])
+    cols = (first, second) + tuple(system.names) + ("impacts", "argument")
+    return Curve(kind=raw["kind"], first=first, second=second,
+                 points=Table(raw["table"], cols),
+                 multipliers=raw["multipliers_re"] + 1j * raw["multipliers_im"],
+                 end=dict(raw["end"]))
 
 
 def lyapunov_spectrum(

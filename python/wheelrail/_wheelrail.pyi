@@ -284,3 +284,15 @@ def user_basins_raw(
     match_tol: float,
     options: Dict[str, Any],
 ) -> Dict[str, Any]: ...
+def user_two_param_raw(
+    system: NativeSystem,
+    handle: str,
+    first: int,
+    first_range: Tuple[float, float],
+    second: int,
+    second_range: Tuple[float, float],
+    phase: float,
+    periods: int,
+    continuation: Dict[str, Any],
+    stability: Dict[str, Any],
+) -> Dict[str, Any]: ...

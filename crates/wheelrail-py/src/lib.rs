@@ -15,6 +15,7 @@ mod study;
 mod sweep;
 mod user;
 mod user_analysis;
+mod user_curve;
 mod user_sweep;
 
 use pyo3::prelude::*;
@@ -69,6 +70,7 @@ fn _wheelrail(m: &Bound<'_, PyModule>) -> PyResult<()> {
         user_analysis::user_lyapunov_spectrum_raw,
         m
     )?)?;
+    m.add_function(wrap_pyfunction!(user_curve::user_two_param_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user_sweep::user_sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user_sweep::user_map_raw, m)?)?;
     m.add_function(wrap_pyfunction!(user_sweep::user_basins_raw, m)?)?;

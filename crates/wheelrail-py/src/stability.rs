@@ -472,7 +472,7 @@ impl BifurcationHandle {
     }
 }
 
-fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     match e {
         BranchEnd::Bound { value } => {

@@ -23,8 +23,8 @@ use std::time::Instant;
 use wheelrail::ParamError;
 use wheelrail::analysis::lyapunov_spectrum::{SpectrumOptions, lyapunov_spectrum};
 use wheelrail::stability::{
-    Bifurcation, BranchSpec, MapOptions, NewtonOptions, PeriodicOrbit, StabilityError,
-    continue_orbit, find_orbit,
+    BranchSpec, MapOptions, NewtonOptions, PeriodicOrbit, StabilityError, continue_orbit,
+    find_orbit,
 };
 use wheelrail::system::{CrossingDirection, Forced, ForcingPhase, PiecewiseSmooth};
 use wheelrail::tangent::TangentDim;
@@ -244,12 +244,6 @@ fn periods_at_least_one(periods: usize) -> PyResult<usize> {
     Ok(periods)
 }
 
-/// No handle for a user system's located points (the model's handle feeds its
-/// two-parameter curves).
-fn no_handle<const N: usize>(py: Python<'_>, _b: &Bifurcation<N>) -> PyResult<Py<PyAny>> {
-    Ok(py.None())
-}
-
 /// The continuation of a user system's orbit in parameter `param` (an index) from `start`
 /// to `end`; see `wheelrail.System.continuation`.
 #[pyfunction]
@@ -355,7 +349,12 @@ where
     d.set_item("start_orbit", orbit_dict(py, &orbit, None, 0.0)?)?;
     let list = PyList::empty(py);
     for (name, br) in &branches {
-        list.append(branch_dict(py, name, br, no_handle::<N>)?)?;
+        list.append(branch_dict(
+            py,
+            name,
+            br,
+            crate::user_curve::user_handle::<N>,
+        )?)?;
     }
     d.set_item("branches", list)?;
     d.set_item("curves", PyList::empty(py))?;

@@ -237,3 +237,14 @@ def test_bouncing_ball_period_doubling_curve_lies_on_the_closed_form():
     assert curve.multipliers.shape == (len(pts), 2)
     # The critical multiplier is −1 along the curve.
     assert np.abs(curve.multipliers.real.min(axis=1) + 1.0).max() < 1e-6
+
+
+def test_a_user_sweep_draws_its_bifurcation_diagram_by_state_name():
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    s = oscillator().sweep("a", [0.2, 0.4], (0.0, 0.0), transient=50, record=5)
+    ax = s.plot(y="v")
+    assert ax.get_xlabel() == "a" and ax.get_ylabel() == "v"
+    assert len(ax.collections[0].get_offsets()) == len(s.points)

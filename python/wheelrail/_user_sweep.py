@@ -118,7 +118,8 @@ class SystemSweep(_Cells, Sweep):
       ``errors``, ``start`` and ``final_state`` (``(points, dim)``), ``lambda1``;
     - with ``gate=True``: ``gated_label``, ``convergence``, ``modulus_max``,
       ``gate_extensions``, as :func:`wheelrail.sweep` gives them;
-    - ``jacobian`` (which ∂f/∂y the gate's shooting used), ``elapsed_s``.
+    - ``jacobian`` (which ∂f/∂y the gate's shooting used), ``elapsed_s``;
+    - ``plot(y=name)``: the bifurcation diagram of a state column (default the first).
     """
 
     def __init__(self, raw: Dict[str, Any], system: System, param: str, direction: str,
@@ -150,10 +151,6 @@ class SystemSweep(_Cells, Sweep):
             df[f"start_{name}"] = self.start[:, i]
         df["error"] = self.errors
         return df
-
-    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Not drawn for a user system yet: use ``points`` (``value`` against a state column)."""
-        raise NotImplementedError("plot the `points` table of a user system's sweep directly")
 
 
 class SystemMap(_Cells):

@@ -120,6 +120,13 @@ class SystemSweep(_Cells, Sweep):
       ``gate_extensions``, as :func:`wheelrail.sweep` gives them;
     - ``jacobian`` (which ∂f/∂y the gate's shooting used), ``elapsed_s``;
     - ``plot(y=name)``: the bifurcation diagram of a state column (default the first).
+
+    >>> import math, wheelrail as wr
+    >>> osc = wr.System(2, lambda t, y, m, p: (y[1], p[0] * math.cos(p[1] * t) - 0.5 * y[1] - y[0]),
+    ...                 params={"a": 0.1, "omega": 1.0}, forcing="omega", names=("x", "v"))
+    >>> s = osc.sweep("a", [0.3, 0.1, 0.2], (0.0, 0.0), mode="follow", transient=60, record=8)
+    >>> s.values.tolist(), s.summary.columns[:4], s.final_state.shape
+    ([0.1, 0.2, 0.3], ('value', 'impacts_per_period', 'p', 'n'), (3, 2))
     """
 
     def __init__(self, raw: Dict[str, Any], system: System, param: str, direction: str,
@@ -162,6 +169,13 @@ class SystemMap(_Cells):
       (flat, in order) ``motion``, ``summary``, ``final_state`` (``(cells, dim)``),
       ``errors``, the gate's columns with ``gate=True``;
     - :meth:`fractions`: the share of the cells of each q.
+
+    >>> import math, wheelrail as wr
+    >>> osc = wr.System(2, lambda t, y, m, p: (y[1], p[0] * math.cos(p[1] * t) - 0.5 * y[1] - y[0]),
+    ...                 params={"a": 0.1, "omega": 1.0}, forcing="omega")
+    >>> m = osc.map(("a", [0.1, 0.2, 0.3]), ("omega", [1.0, 2.0]), (0.0, 0.0), transient=60, record=8)
+    >>> m.grid("q").shape, m.final_state.shape
+    ((2, 3), (6, 2))
     """
 
     def __init__(self, raw: Dict[str, Any], system: System, x_param: str, y_param: str,
@@ -202,6 +216,13 @@ class SystemBasins(_Cells):
       ``representative``, ``start``, ``cycle``, ``basin_points``, ``fraction``);
     - ``not_settled``, ``unclassified``, ``failed``: the counts of cells reaching none;
     - and per cell the sweep point's columns (``q``, ``motion``, ``summary``, …).
+
+    >>> import wheelrail as wr
+    >>> well = wr.System(2, lambda t, y, m, p: (y[1], -0.2 * y[1] + y[0] - y[0] ** 3),
+    ...                  params={"omega": 1.0}, forcing="omega", names=("x", "v"))
+    >>> b = well.basins(("x", [-0.5, 0.5, 1.5]), ("v", [0.0]), (0.0, 0.0), transient=60, record=8)
+    >>> [a["kind"] for a in b.attractors], b.grid().tolist()
+    (['0/1', '0/1'], [[1, 2, 2]])
     """
 
     def __init__(self, raw: Dict[str, Any], system: System, x: str, y: str,

@@ -2,6 +2,7 @@
 //! `analysis::param_map`) against closed forms and published values.
 
 use std::f64::consts::{PI, TAU};
+use wheelrail_core::analysis::MotionClass;
 use wheelrail_core::analysis::attractors::{BasinLabel, MatchOptions};
 use wheelrail_core::analysis::gate_evidence::GateOptions;
 use wheelrail_core::analysis::param_map::{ParamAxis, StateAxis, basins, param_map};
@@ -382,4 +383,74 @@ fn bad_inputs_are_refused_with_the_rule() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("must differ"), "{e}");
+}
+
+/// λ1 of each point when asked: the damped linear oscillator that never reaches its stop
+/// has λ1 = −c/2 (the closed form of `largest_exponent`'s example), and the label of the one
+/// rule stays periodic with it.
+#[test]
+fn lyapunov_exponent_of_each_point_is_minus_c_over_two() {
+    let sys = ImpactOscillator {
+        c: 0.1,
+        k: 1.0,
+        amplitude: 0.1,
+        omega: 0.7,
+        stop: 100.0,
+        restitution: 0.8,
+    };
+    let opts = SweepOptions {
+        transient: 50,
+        record: 10,
+        lyapunov: Some(400),
+        ..SweepOptions::default()
+    };
+    let s = sweep(
+        &sys,
+        ImpactOscillatorParam::Amplitude,
+        &[0.1, 0.2],
+        [0.0; 2],
+        &opts,
+    )
+    .unwrap();
+    for p in &s {
+        let d = p.outcome.as_ref().unwrap();
+        let l = d.lyapunov.expect("λ1 asked for").exponent;
+        assert!((l + 0.05).abs() < 2e-3, "λ1 = {l}");
+        assert_eq!(d.class, MotionClass::Periodic { p: 0, n: 1 });
+    }
+}
+
+/// A point whose integration fails keeps its typed error, and a continuation goes on from
+/// where the failed point started: k = −10⁴ makes x grow as e^{100 t} until the state
+/// overflows.
+#[test]
+fn a_failed_point_keeps_its_error_and_the_continuation_goes_on() {
+    let sys = ImpactOscillator {
+        c: 0.1,
+        k: 1.0,
+        amplitude: 0.1,
+        omega: 0.7,
+        stop: 1e300,
+        restitution: 0.8,
+    };
+    let opts = SweepOptions {
+        transient: 50,
+        record: 4,
+        mode: SweepMode::Follow(Direction::Up),
+        ..SweepOptions::default()
+    };
+    let start = [0.01, 0.0];
+    let s = sweep(
+        &sys,
+        ImpactOscillatorParam::K,
+        &[1.0, -1e4, 2.0],
+        start,
+        &opts,
+    )
+    .unwrap();
+    assert!(s[1].outcome.is_err(), "{:?}", s[1].outcome);
+    assert_eq!(s[1].start, start);
+    // Up: −10⁴ first (it fails), then 1 from the same start, then 2 from 1's end.
+    assert_eq!(s[0].start, start);
+    assert_eq!(s[2].start, s[0].outcome.as_ref().unwrap().final_state);
 }

@@ -248,3 +248,22 @@ def test_a_user_sweep_draws_its_bifurcation_diagram_by_state_name():
     ax = s.plot(y="v")
     assert ax.get_xlabel() == "a" and ax.get_ylabel() == "v"
     assert len(ax.collections[0].get_offsets()) == len(s.points)
+
+
+@pytest.mark.parametrize("dim", (4, 12))
+def test_a_chain_sweep_ends_on_its_closed_form_orbit_at_each_size(dim):
+    # The chain of test_user_sizes.py (numba cfuncs): below grazing (a < d/|H₁|) it is
+    # linear, so each point of a gated sweep from the exact orbit ends on x(t) = Re(a H e^{iωt})
+    # at phase 0, with q = 0/1 confirmed by shooting; a size computed at the wrong dimension
+    # fails this.
+    sizes = pytest.importorskip("test_user_sizes")
+    n = dim // 2
+    a_gr = sizes.GAP / abs(sizes.receptance(n)[0])
+    values = [0.3 * a_gr, 0.5 * a_gr]
+    system = sizes.chain(dim, values[0])
+    s = system.sweep("a", values, sizes.linear_orbit(n, values[0]), mode="follow",
+                     transient=150, record=12, gate=True, gate_cap=300)
+    assert s.final_state.shape == (2, dim) and s.points.shape[1] == dim + 3
+    for k, a in enumerate(values):
+        assert np.abs(s.final_state[k] - sizes.linear_orbit(n, a)).max() < 1e-7
+    assert s.q.tolist() == ["0/1", "0/1"] and s.gated_label == ["0/1", "0/1"]

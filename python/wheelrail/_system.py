@@ -389,6 +389,16 @@ class System:
 
         return continuation(self, param, start, end, y0, **options)
 
+    def two_param(self, bifurcation: Any, second: str, second_range: Tuple[float, float],
+                  **options: Any) -> Any:
+        """Continues a fold, period doubling or Neimark-Sacker point located by
+        :meth:`continuation` in the parameter ``second`` (``stability::continue_bifurcation``,
+        as :func:`wheelrail.continue_bifurcation` for the model); a :class:`Curve`. See
+        :func:`wheelrail._user.two_param`."""
+        from ._user import two_param
+
+        return two_param(self, bifurcation, second, second_range, **options)
+
     def lyapunov_spectrum(self, y0: Sequence[float], **options: Any) -> Any:
         """The full Lyapunov spectrum by tangent dynamics from ``y0``
         (``analysis::lyapunov_spectrum``, as :func:`wheelrail.lyapunov_spectrum` for the
@@ -397,6 +407,34 @@ class System:
         from ._user import lyapunov_spectrum
 
         return lyapunov_spectrum(self, y0, **options)
+
+    def sweep(self, param: str, values: Sequence[float], y0: Sequence[float],
+              **options: Any) -> Any:
+        """A parameter sweep, independent or followed up / down (``analysis::param_sweep``,
+        as :func:`wheelrail.sweep` for the model); a :class:`SystemSweep` (or a
+        :class:`SweepPair` for ``mode="follow", direction="both"``). See
+        :func:`wheelrail._user_sweep.sweep` for the options."""
+        from ._user_sweep import sweep
+
+        return sweep(self, param, values, y0, **options)
+
+    def map(self, x: Tuple[str, Sequence[float]], y: Tuple[str, Sequence[float]],
+            y0: Sequence[float], **options: Any) -> Any:
+        """A two-parameter map, each cell labelled as a sweep point
+        (``analysis::param_map``); a :class:`SystemMap`. See
+        :func:`wheelrail._user_sweep.map`."""
+        from ._user_sweep import map as param_map
+
+        return param_map(self, x, y, y0, **options)
+
+    def basins(self, x: Tuple[str, Sequence[float]], y: Tuple[str, Sequence[float]],
+               y0: Sequence[float], **options: Any) -> Any:
+        """Basins of attraction over two state components, each cell labelled by the
+        attractor it reaches (``analysis::param_map::basins``); a :class:`SystemBasins`.
+        See :func:`wheelrail._user_sweep.basins`."""
+        from ._user_sweep import basins
+
+        return basins(self, x, y, y0, **options)
 
     def __repr__(self) -> str:
         kind = "compiled" if self.compiled else "Python callbacks"

@@ -23,8 +23,8 @@ use std::time::Instant;
 use wheelrail::ParamError;
 use wheelrail::analysis::lyapunov_spectrum::{SpectrumOptions, lyapunov_spectrum};
 use wheelrail::stability::{
-    Bifurcation, BranchSpec, MapOptions, NewtonOptions, PeriodicOrbit, StabilityError,
-    continue_orbit, find_orbit,
+    BranchSpec, MapOptions, NewtonOptions, PeriodicOrbit, StabilityError, continue_orbit,
+    find_orbit,
 };
 use wheelrail::system::{CrossingDirection, Forced, ForcingPhase, PiecewiseSmooth};
 use wheelrail::tangent::TangentDim;
@@ -108,6 +108,7 @@ macro_rules! dispatch {
         }
     };
 }
+pub(crate) use dispatch;
 
 /// The error for a state size without a compiled instance, naming the sizes there are.
 pub(crate) fn dim_error(dim: usize) -> PyErr {
@@ -119,7 +120,7 @@ pub(crate) fn dim_error(dim: usize) -> PyErr {
 }
 
 /// A state of exactly `N` numbers.
-fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
+pub(crate) fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
     let s: [f64; N] = v.try_into().map_err(|_| {
         PyValueError::new_err(format!(
             "`{name}` has {} components; the system has dim = {N}",
@@ -136,7 +137,7 @@ fn state_of<const N: usize>(name: &str, v: &[f64]) -> PyResult<[f64; N]> {
 }
 
 /// The forcing of a system that states one, or the error saying how to state it.
-fn forcing_of<const N: usize>(b: &Bridge<'_, N>, what: &str) -> PyResult<ForcingPhase> {
+pub(crate) fn forcing_of<const N: usize>(b: &Bridge<'_, N>, what: &str) -> PyResult<ForcingPhase> {
     match b.sys.forcing {
         Some(_) => Ok(b.forcing()),
         None => Err(PyValueError::new_err(format!(
@@ -241,12 +242,6 @@ fn periods_at_least_one(periods: usize) -> PyResult<usize> {
         ));
     }
     Ok(periods)
-}
-
-/// No handle for a user system's located points (the model's handle feeds its
-/// two-parameter curves).
-fn no_handle<const N: usize>(py: Python<'_>, _b: &Bifurcation<N>) -> PyResult<Py<PyAny>> {
-    Ok(py.None())
 }
 
 /// The continuation of a user system's orbit in parameter `param` (an index) from `start`
@@ -354,7 +349,12 @@ where
     d.set_item("start_orbit", orbit_dict(py, &orbit, None, 0.0)?)?;
     let list = PyList::empty(py);
     for (name, br) in &branches {
-        list.append(branch_dict(py, name, br, no_handle::<N>)?)?;
+        list.append(branch_dict(
+            py,
+            name,
+            br,
+            crate::user_curve::user_handle::<N>,
+        )?)?;
     }
     d.set_item("branches", list)?;
     d.set_item("curves", PyList::empty(py))?;

@@ -48,6 +48,7 @@ pub mod output;
 pub mod run;
 pub mod stability;
 mod tangent_dims;
+pub mod vehicle;
 
 pub use wheelrail_core::{error, integrate, reference, section, system, tangent};
 

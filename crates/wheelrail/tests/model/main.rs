@@ -21,5 +21,6 @@ mod state_map;
 mod sweep;
 mod tangent;
 mod trajectory;
+mod vehicle;
 mod wheel_rail;
 mod wheel_rail_bifurcations;

@@ -55,16 +55,31 @@
 //! empirical speed map v = a_v ω km/h (a_v ≈ 227.9, [`crate::model::speed::empirical_fit`])
 //! and Table 2's K1 and M1, Λ = 2π (a_v/3.6) √(M1/K1) = 7.91 m ([`excitation_wavelength`]).
 //!
-//! **Parameters.** The wheel, the primary suspension, the air spring, the contact and the
-//! forcing are the paper's ([`WheelRailParams::paper`], the Hertz coefficients as the
-//! built-in `hertz` law has them). The vehicle beyond them is from Table 1 of F. Huo and
-//! H. Dai, "Formulation of a linearized model for vehicle-track interactions", *Shock and
-//! Vibration* 2019, 2015465 (a Chinese high-speed passenger car): car body mass 34 500 kg and
-//! pitch inertia 1 560 400 kg m², bogie mass 3500 kg and pitch inertia 1722 kg m²,
-//! semi-distance of the bogie centres l_c = 8.75 m and semi-wheelbase l_t = 1.25 m. Two are
-//! taken as ratios so that they sit on the paper's own masses: ρ_t = 1722/(3500 · 1.25²) is
-//! applied to the paper's bogie (2μm), and μc = (34 500/2)/950 is the car body's side over
-//! Table 2's M1 = 950 kg. These two transfers are this implementation's assumptions.
+//! **Parameters.** The wheel, the primary suspension, the air spring and the contact are the
+//! paper's ([`WheelRailParams::paper`], the Hertz coefficients as the built-in `hertz` law
+//! has them), with three changes that a vehicle on its rail needs:
+//! - **gravity** g̃ = g M1/(K1 L) = 10.77 ([`standard_gravity`]): the paper's Eq 8 has no
+//!   weight (its car body is held, so the wheel hangs above the rail with the gap b); a car
+//!   body on its air springs has nothing but its weight and the rails to hold it, and
+//!   without gravity the whole vehicle drifts off the rail (a rigid-body mode, a multiplier
+//!   1). Each wheel then carries W = g̃ (1 + μm + μc/4) = 74.6 (K1 L = 865 N, so 65 kN);
+//! - **damping** ζ = C1/(2√(K1 M1)) = 0.220 from Table 2 by Eq 9 (with the printed μc2, so
+//!   C2/C1 of Table 2 too), not the printed 0.013, which leaves the car body's bounce and
+//!   pitch on the air springs with a decay rate of about 0.0035 per unit time (a transient of
+//!   thousands of forcing periods);
+//! - **forcing** F = 70, a joint force amplitude of 70 K1 L = 61 kN, about the static wheel
+//!   load, so that the wheels lose contact and impact the rail again over part of the ω
+//!   range (the paper's F = 1 is 0.9 kN, which a loaded wheel never notices): **an
+//!   assumption of this example**.
+//!
+//! The vehicle beyond the paper is from Table 1 of F. Huo and H. Dai, "Formulation of a
+//! linearized model for vehicle-track interactions", *Shock and Vibration* 2019, 2015465 (a
+//! Chinese high-speed passenger car): car body mass 34 500 kg and pitch inertia
+//! 1 560 400 kg m², bogie mass 3500 kg and pitch inertia 1722 kg m², semi-distance of the
+//! bogie centres l_c = 8.75 m and semi-wheelbase l_t = 1.25 m. Two are taken as ratios so that
+//! they sit on the paper's own masses: ρ_t = 1722/(3500 · 1.25²) is applied to the paper's
+//! bogie (2μm), and μc = (34 500/2)/950 is the car body's side over Table 2's M1 = 950 kg.
+//! These two transfers are this implementation's assumptions.
 //!
 //! **Jacobian.** Closed form: the linear part is a matrix built once from the equations
 //! above, and the air springs' cubic terms and the Hertz forces add their gradients.
@@ -72,11 +87,16 @@
 //! ```
 //! use wheelrail::vehicle::{HalfCar, VehicleParams, STATE};
 //! use wheelrail::PiecewiseSmooth;
-//! let car = HalfCar::new(VehicleParams::default()).unwrap();
+//! let car = HalfCar::new(VehicleParams { gravity: 0.0, ..VehicleParams::default() }).unwrap();
 //! let mut dy = [0.0; STATE];
-//! car.rhs(0, 0.0, &[0.0; STATE], &mut dy);   // at rest, t = 0: only the delayed forcing
+//! car.rhs(0, 0.0, &[0.0; STATE], &mut dy);   // at rest, t = 0, no weight: only the forcing
 //! assert_eq!(dy[1], 0.0);                    // wheel 1's forcing sin(τ) = 0
 //! assert!(dy[3] != 0.0);                     // wheel 2's, sin(−2π · 2.5/Λ), is not
+//! // Under its weight the car stands on its wheels, each carrying its share.
+//! let car = HalfCar::new(VehicleParams::default()).unwrap();
+//! let rest = car.static_equilibrium().unwrap();
+//! let w = car.params().static_wheel_load();
+//! assert!((car.wheel_force(0, &rest) - w).abs() < 1e-9 * w);
 //! ```
 
 use crate::error::{ParamError, check_finite, check_non_negative, check_positive};
@@ -125,6 +145,19 @@ pub fn excitation_wavelength() -> f64 {
     TAU * (crate::model::speed::empirical_fit().0 / 3.6) * (p.m1 / p.k1).sqrt()
 }
 
+/// The weight of unit mass in the units of Eq 8, g̃ = g M1/(K1 L), with g = 9.80665 m/s²,
+/// Table 2's M1 and K1 and the length scale L = √(δ1² + δ2²) of the `hertz` law.
+///
+/// ```
+/// let g = wheelrail::vehicle::standard_gravity();
+/// assert!((g - 10.77).abs() < 0.01, "{g}");
+/// ```
+pub fn standard_gravity() -> f64 {
+    let p = crate::model::PhysicalInputs::default();
+    let length = (p.delta1.powi(2) + p.delta2.powi(2)).sqrt() * 1e-3;
+    9.80665 * p.m1 / (p.k1 * length)
+}
+
 /// The parameters of the half car (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleParams {
@@ -153,17 +186,23 @@ pub struct VehicleParams {
 }
 
 impl Default for VehicleParams {
-    /// The paper's wheel and suspension under the car of Huo & Dai (2019) (module docs).
+    /// The paper's wheel and suspension under the car of Huo & Dai (2019), with gravity,
+    /// Table 2's damping and a joint force of the order of the wheel load (module docs).
     fn default() -> Self {
+        let phys = crate::model::PhysicalInputs::default();
         VehicleParams {
-            wheel: WheelRailParams::paper(),
+            wheel: WheelRailParams {
+                zeta: phys.c1 / (2.0 * (phys.k1 * phys.m1).sqrt()),
+                forcing: 70.0,
+                ..WheelRailParams::paper()
+            },
             bogie_pitch_ratio: 1722.0 / (3500.0 * 1.25 * 1.25),
             body_mass: 34_500.0 / 2.0 / 950.0,
             body_pitch_ratio: 1_560_400.0 / (34_500.0 * 8.75 * 8.75),
             wheelbase: 2.5,
             bogie_distance: 17.5,
             wavelength: excitation_wavelength(),
-            gravity: 0.0,
+            gravity: standard_gravity(),
             body_held: false,
         }
     }

@@ -94,6 +94,7 @@ fn vehicle_with_body_held_and_axles_in_phase_is_the_built_in_model() {
         wheelbase: 0.0,
         bogie_distance: 0.0,
         body_held: true,
+        gravity: 0.0,
         ..VehicleParams::default()
     };
     let car = HalfCar::new(p).unwrap();
@@ -191,7 +192,11 @@ fn vehicle_jacobian_is_the_derivative_of_the_field() {
 /// forcing phase is π/2, its wheel's acceleration is F(1 − p2).
 #[test]
 fn vehicle_forcing_of_each_wheel_is_delayed_by_its_axle_position() {
-    let car = HalfCar::new(VehicleParams::default()).unwrap();
+    let car = HalfCar::new(VehicleParams {
+        gravity: 0.0,
+        ..VehicleParams::default()
+    })
+    .unwrap();
     let p = car.params();
     let a = p.axle_positions();
     assert_eq!(a, [0.0, 2.5, 17.5, 20.0]);

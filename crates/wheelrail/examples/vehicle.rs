@@ -87,7 +87,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut only_run = false;
     while let Some(a) = args.next() {
         let mut value = |name: &str| -> Result<f64, Box<dyn std::error::Error>> {
-            Ok(args.next().ok_or(format!("{name} needs a value"))?.parse()?)
+            Ok(args
+                .next()
+                .ok_or(format!("{name} needs a value"))?
+                .parse()?)
         };
         match a.as_str() {
             "--figures" => figures = Some(args.next().ok_or("--figures needs a folder")?.into()),
@@ -121,7 +124,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let popts = PeriodicityOptions::default();
     let rest = car.static_equilibrium().unwrap_or([0.0; STATE]);
     let first = run(&car, rest)?;
-    let q = detect_period(&first.strobe, first.strobe_t0, period, &first.impacts, popts);
+    let q = detect_period(
+        &first.strobe,
+        first.strobe_t0,
+        period,
+        &first.impacts,
+        popts,
+    );
     println!(
         "ω = {}: from the static equilibrium after {TRANSIENT} periods: q = {} (wheel 1's impacts), \
          mismatch {:.1e}",
@@ -179,7 +188,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seen = std::cell::Cell::new(0usize);
     let branch = continue_orbit_watched(&car, orbit.state, &spec, &copts, &map, &|p| {
         seen.set(seen.get() + 1);
-        if seen.get() % 10 == 0 {
+        if seen.get().is_multiple_of(10) {
             eprintln!(
                 "  continuation: {} points, ω = {:.4} ({:.1} s)",
                 seen.get(),
@@ -254,7 +263,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             _ => regimes.push((p.omega, p.omega, p.q.clone())),
         }
     }
-    println!("sweep: {SWEEP_POINTS} points in ω from the static equilibrium ({TRANSIENT} + {RECORD} periods each):");
+    println!(
+        "sweep: {SWEEP_POINTS} points in ω from the static equilibrium ({TRANSIENT} + {RECORD} periods each):"
+    );
     for (a, b, q) in &regimes {
         println!("  ω in [{a:.3}, {b:.3}]: {q}");
     }
@@ -303,7 +314,7 @@ mod figures {
         let mm = length * 1e3;
         let (a_v, _) = wheelrail::model::speed::empirical_fit();
         let scatter = Series::from_points(
-            "sweep from rest",
+            "sweep, runs from the rest state",
             sweep
                 .iter()
                 .flat_map(|p| p.x1.iter().map(move |x| (p.omega, x * mm))),
@@ -328,8 +339,10 @@ mod figures {
                 .collect(),
             marks,
         };
-        let axes = Axes::new("", "ω", "wheel 1 displacement X₁ (mm), stroboscopic")
-            .with_x_secondary("v (km/h)", a_v, 0.0);
+        // Head room above the data for the legend.
+        let axes = Axes::new("", "ω", "wheel 1, stroboscopic X₁ (mm)")
+            .with_x_secondary("v (km/h)", a_v, 0.0)
+            .with_y_range(-0.45, 1.05);
         wheelrail_plot::bifurcation_with_branches(
             &dir.join("vehicle_bifurcation"),
             &[scatter],
@@ -342,7 +355,8 @@ mod figures {
         let f = car.forcing();
         let t_scale = (phys.m1 / phys.k1).sqrt() * 1e3;
         let kn = phys.k1 * length * 1e-3;
-        let mut rec = Recorder::<STATE, u8>::new(f.omega, f.tau, t0).with_samples(f.period() / 800.0);
+        let mut rec =
+            Recorder::<STATE, u8>::new(f.omega, f.tau, t0).with_samples(f.period() / 800.0);
         let mut solver = Solver::new(car, t0, *y0, SolverOptions::default())?;
         solver.integrate_to(t0 + 2.0 * f.period(), &mut rec)?;
         let series: Vec<Series> = (0..WHEELS)
@@ -359,7 +373,8 @@ mod figures {
             "",
             format!("time T (ms) at ω = {:.3}", f.omega),
             "wheel-rail force (kN)",
-        );
+        )
+        .with_y_range(-5.0, 235.0);
         wheelrail_plot::time_history(
             &dir.join("vehicle_forces"),
             &series,

@@ -129,7 +129,7 @@ pub const BODY_PITCH: usize = 9;
 
 /// The bogie of wheel j (0 front, 1 rear) and the sign of its axle (+1 front, −1 rear).
 pub const fn wheel_place(j: usize) -> (usize, f64) {
-    (j / 2, if j % 2 == 0 { 1.0 } else { -1.0 })
+    (j / 2, if j.is_multiple_of(2) { 1.0 } else { -1.0 })
 }
 
 /// The wavelength Λ (m) of the excitation along the rail implied by the paper's empirical

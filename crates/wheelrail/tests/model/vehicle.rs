@@ -72,8 +72,12 @@ fn vehicle_static_equilibrium_is_the_closed_form_of_statics_and_hertz() {
     })
     .unwrap();
     assert!(held.static_equilibrium().is_none());
+    let weightless = VehicleParams {
+        gravity: 0.0,
+        ..VehicleParams::default()
+    };
     assert!(
-        HalfCar::new(VehicleParams::default())
+        HalfCar::new(weightless)
             .unwrap()
             .static_equilibrium()
             .is_none()

@@ -6,7 +6,7 @@ weld joint with the delay 2π a_j/Λ of its axle: 10 degrees of freedom, 20 stat
 The model is assembled here from its equations (a mass, stiffness and damping matrix from
 the connections, the cubic air springs, the Hertz forces), written again in Python rather
 than bound from Rust, so that python/tests/test_vehicle.py can hold the two against each
-other. Run it for the orbit, its multipliers and a short continuation in ω::
+other. Run it for the orbit, its multipliers and a short continuation in ω (to the grazing)::
 
     python python/examples/vehicle.py
 
@@ -217,8 +217,9 @@ def main():
     lead = o.multipliers[0]
     print(f"ω = 0.9: q = {o.q}, residual {o.residual:.1e}, stable {o.stable}, "
           f"largest |μ| = {abs(lead):.6f} ({lead:.6f}), Jacobian: {o.jacobian}")
-    c = system.continuation("omega", 0.9, 1.0, o.state)
-    print(f"continuation to ω = 1.0: {len(c.main.states)} points, bifurcations "
+    # Arclength steps as in the Rust example: the states are large beside ω.
+    c = system.continuation("omega", 0.9, 1.03, o.state, max_points=40, step=0.5, step_max=2.0)
+    print(f"continuation to ω = 1.03: {len(c.main.states)} points, bifurcations "
           f"{[(b.kind, round(b.value, 6)) for b in c.bifurcations]}")
 
 

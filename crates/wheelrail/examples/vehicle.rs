@@ -35,7 +35,7 @@ const OMEGA: f64 = 0.9;
 /// The range of the continuation and of the sweep.
 const OMEGA_RANGE: (f64, f64) = (0.85, 1.25);
 /// The upper end of the continuation.
-const CONTINUE_TO: f64 = 1.05;
+const CONTINUE_TO: f64 = 1.08;
 /// Sweep points, forcing periods of transient and of record per point.
 const SWEEP_POINTS: usize = 41;
 const TRANSIENT: usize = 200;
@@ -150,7 +150,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     // 2. The period-1 orbit by shooting, its multipliers.
-    let map = MapOptions::default();
+    // The map's tolerance well below Newton's: the states are about 66 (the bogies hang
+    // that far below the spring-free position under their weight), so at the default
+    // rtol 1e-9 the map's own error, about 7e-8, is as large as Newton's tolerance
+    // 1e-10 (1 + |x|) and the corrector stalls once the wheels strike the rail.
+    let mut map = MapOptions::default();
+    map.solver.tol = wheelrail::Tolerances::new(1e-11, 1e-13)?;
     let newton = NewtonOptions::default();
     let orbit = find_orbit(&car, first.end, car.forcing().tau, 1, &newton, &map)?;
     let lead = orbit.floquet.leading();
@@ -324,7 +329,7 @@ mod figures {
             let label = match b.kind.name() {
                 "period-doubling" => "PD",
                 "neimark-sacker" => "NS",
-                "fold" => "F",
+                "fold" => "LP",
                 "grazing" => "G",
                 _ => "BP",
             };

@@ -267,3 +267,24 @@ def test_a_chain_sweep_ends_on_its_closed_form_orbit_at_each_size(dim):
     for k, a in enumerate(values):
         assert np.abs(s.final_state[k] - sizes.linear_orbit(n, a)).max() < 1e-7
     assert s.q.tolist() == ["0/1", "0/1"] and s.gated_label == ["0/1", "0/1"]
+
+
+def test_ctrl_c_stops_a_long_user_sweep_cleanly():
+    # 64 independent points of 100 000 periods each of a compiled system take minutes; an
+    # interrupt after 0.5 s must stop the sweep once the points already running finish.
+    import _thread
+    import threading
+    import time
+
+    system = oscillator(rhs=compiled_oscillator_rhs())
+    values = [0.3 + 0.001 * i for i in range(64)]
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        system.sweep("a", values, (0.0, 0.0), transient=100000, record=2, threads=2)
+    elapsed = time.perf_counter() - started
+    timer.cancel()
+    assert elapsed < 20.0, elapsed
+    # The interpreter and the package still work.
+    assert system.sweep("a", [0.3, 0.4], (0.0, 0.0), transient=5, record=2).values.shape == (2,)

@@ -5,21 +5,25 @@
 //! callable takes the GIL for each evaluation. The Python layer (`wheelrail.System.sweep`,
 //! `.map`, `.basins`) names the columns.
 
-use crate::convert::{flat_array, no_panic, param_error, vec_array};
+use crate::convert::{flat_array, param_error, vec_array};
 use crate::run::motion_dict;
+use crate::sweep::run_interruptible;
 use crate::user::{Bridge, NativeSystem, solver_options};
 use crate::user_analysis::{UserParam, dim_error, dispatch, forcing_of, state_of};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use wheelrail::IntegrationError;
 use wheelrail::analysis::PeriodicityOptions;
 use wheelrail::analysis::attractors::{BasinLabel, MatchOptions};
 use wheelrail::analysis::gate_evidence::GateOptions;
-use wheelrail::analysis::param_map::{ParamAxis, StateAxis, basins, param_map};
+use wheelrail::analysis::param_map::{
+    ParamAxis, StateAxis, basins_cancellable, param_map_cancellable,
+};
 use wheelrail::analysis::param_sweep::{
-    Direction, PointData, SweepError, SweepMode, SweepOptions, sweep,
+    Direction, PointData, SweepError, SweepMode, SweepOptions, sweep_cancellable,
 };
 use wheelrail::analysis::pool::PoolError;
 use wheelrail::system::PiecewiseSmooth;
@@ -58,6 +62,8 @@ fn sweep_error(e: SweepError) -> PyErr {
         SweepError::Param(p) => param_error(p),
         SweepError::Pool(PoolError::Threads(p)) => param_error(p),
         SweepError::Pool(start) => PyRuntimeError::new_err(start.to_string()),
+        // Raised only after a signal, whose own exception run_interruptible raises instead.
+        SweepError::Cancelled => PyKeyboardInterrupt::new_err("the sweep was cancelled"),
     }
 }
 
@@ -233,7 +239,12 @@ where
     let y0 = state_of::<N>("y0", y0)?;
     forcing_of(&b, "sweep")?;
     let started = Instant::now();
-    let out = py.detach(|| no_panic(|| Ok(sweep(&b, param, values, y0, opts))));
+    let stop = AtomicBool::new(false);
+    let out = run_interruptible(py, &stop, || {
+        sweep_cancellable(&b, param, values, y0, opts, &|| {
+            stop.load(Ordering::Relaxed)
+        })
+    });
     b.raise()?;
     let points = out?.map_err(sweep_error)?;
     let elapsed = started.elapsed().as_secs_f64();
@@ -303,7 +314,10 @@ where
     let y0 = state_of::<N>("y0", y0)?;
     forcing_of(&b, "map")?;
     let started = Instant::now();
-    let out = py.detach(|| no_panic(|| Ok(param_map(&b, x, y, y0, opts))));
+    let stop = AtomicBool::new(false);
+    let out = run_interruptible(py, &stop, || {
+        param_map_cancellable(&b, x, y, y0, opts, &|| stop.load(Ordering::Relaxed))
+    });
     b.raise()?;
     let map = out?.map_err(sweep_error)?;
     let elapsed = started.elapsed().as_secs_f64();
@@ -365,7 +379,12 @@ where
     let y0 = state_of::<N>("y0", y0)?;
     forcing_of(&b, "basins")?;
     let started = Instant::now();
-    let out = py.detach(|| no_panic(|| Ok(basins(&b, x, y, y0, opts, matching))));
+    let stop = AtomicBool::new(false);
+    let out = run_interruptible(py, &stop, || {
+        basins_cancellable(&b, x, y, y0, opts, matching, &|| {
+            stop.load(Ordering::Relaxed)
+        })
+    });
     b.raise()?;
     let grid = out?.map_err(sweep_error)?;
     let elapsed = started.elapsed().as_secs_f64();

@@ -99,6 +99,18 @@ pub fn param_map<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize
     start: [f64; N],
     opts: &SweepOptions,
 ) -> Result<ParamMap<N>, SweepError> {
+    param_map_cancellable(sys, x, y, start, opts, &|| false)
+}
+
+/// [`param_map`], asking `cancel` before each cell (as [`super::param_sweep::sweep_cancellable`]).
+pub fn param_map_cancellable<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    x: &ParamAxis<S::Param>,
+    y: &ParamAxis<S::Param>,
+    start: [f64; N],
+    opts: &SweepOptions,
+    cancel: &(dyn Fn() -> bool + Sync),
+) -> Result<ParamMap<N>, SweepError> {
     opts.validate()?;
     if x.param == y.param {
         return Err(ParamError::text(
@@ -114,22 +126,24 @@ pub fn param_map<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize
     let (nx, ny) = (x.values.len(), y.values.len());
     let total = grid_size(nx, ny)?;
     let (pool, _) = worker_pool(opts.threads)?;
-    let cells = pool.install(|| {
+    let cells: Option<Vec<_>> = pool.install(|| {
         (0..total)
             .into_par_iter()
             .map(|k| {
-                let (vx, vy) = (x.values[k % nx], y.values[k / nx]);
-                let cell = sys
-                    .with_param(x.param, vx)
-                    .and_then(|s| s.with_param(y.param, vy))?;
-                run_point(&cell, start, opts)
+                (!cancel()).then(|| {
+                    let (vx, vy) = (x.values[k % nx], y.values[k / nx]);
+                    let cell = sys
+                        .with_param(x.param, vx)
+                        .and_then(|s| s.with_param(y.param, vy))?;
+                    run_point(&cell, start, opts)
+                })
             })
             .collect()
     });
     Ok(ParamMap {
         x: x.values.clone(),
         y: y.values.clone(),
-        cells,
+        cells: cells.ok_or(SweepError::Cancelled)?,
     })
 }
 
@@ -144,6 +158,19 @@ pub fn basins<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
     base: [f64; N],
     opts: &SweepOptions,
     matching: &MatchOptions,
+) -> Result<BasinGrid<N>, SweepError> {
+    basins_cancellable(sys, x, y, base, opts, matching, &|| false)
+}
+
+/// [`basins`], asking `cancel` before each cell (as [`super::param_sweep::sweep_cancellable`]).
+pub fn basins_cancellable<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    x: &StateAxis,
+    y: &StateAxis,
+    base: [f64; N],
+    opts: &SweepOptions,
+    matching: &MatchOptions,
+    cancel: &(dyn Fn() -> bool + Sync),
 ) -> Result<BasinGrid<N>, SweepError> {
     opts.validate()?;
     for (name, axis) in [("x component", x), ("y component", y)] {
@@ -183,12 +210,13 @@ pub fn basins<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
         })
         .collect();
     let (pool, _) = worker_pool(opts.threads)?;
-    let cells: Vec<Result<PointData<N>, IntegrationError>> = pool.install(|| {
+    let cells: Option<Vec<Result<PointData<N>, IntegrationError>>> = pool.install(|| {
         starts
             .par_iter()
-            .map(|s| run_point(sys, *s, opts))
+            .map(|s| (!cancel()).then(|| run_point(sys, *s, opts)))
             .collect()
     });
+    let cells = cells.ok_or(SweepError::Cancelled)?;
     let runs: Vec<Result<BasinRun, IntegrationError>> = cells
         .iter()
         .map(|c| {

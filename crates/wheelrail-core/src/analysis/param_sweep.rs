@@ -217,6 +217,9 @@ pub enum SweepError {
     /// The worker pool could not be made.
     #[error(transparent)]
     Pool(#[from] PoolError),
+    /// The caller's cancel test said stop (Ctrl-C in Python) before every point had run.
+    #[error("the sweep was cancelled")]
+    Cancelled,
 }
 
 /// Checks a list of parameter values: not empty, at most [`MAX_POINTS`], every value
@@ -264,6 +267,19 @@ pub fn sweep<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
     start: [f64; N],
     opts: &SweepOptions,
 ) -> Result<Vec<SweepPoint<N>>, SweepError> {
+    sweep_cancellable(sys, param, values, start, opts, &|| false)
+}
+
+/// [`sweep`], asking `cancel` before each point: once it says true no new point starts, the
+/// running ones finish, and the result is [`SweepError::Cancelled`].
+pub fn sweep_cancellable<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
+    sys: &S,
+    param: S::Param,
+    values: &[f64],
+    start: [f64; N],
+    opts: &SweepOptions,
+    cancel: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<SweepPoint<N>>, SweepError> {
     opts.validate()?;
     check_values(sys, param, values)?;
     check_state("start", &start)?;
@@ -279,12 +295,13 @@ pub fn sweep<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
     match opts.mode {
         SweepMode::Independent => {
             let (pool, _) = worker_pool(opts.threads)?;
-            Ok(pool.install(|| {
+            let points: Option<Vec<SweepPoint<N>>> = pool.install(|| {
                 (0..values.len())
                     .into_par_iter()
-                    .map(|k| at(k, start))
+                    .map(|k| (!cancel()).then(|| at(k, start)))
                     .collect()
-            }))
+            });
+            points.ok_or(SweepError::Cancelled)
         }
         SweepMode::Follow(direction) => {
             let mut order: Vec<usize> = (0..values.len()).collect();
@@ -295,6 +312,9 @@ pub fn sweep<S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize>(
             let mut out: Vec<Option<SweepPoint<N>>> = vec![None; values.len()];
             let mut y = start;
             for k in order {
+                if cancel() {
+                    return Err(SweepError::Cancelled);
+                }
                 let point = at(k, y);
                 if let Ok(d) = &point.outcome {
                     y = d.final_state;

@@ -454,3 +454,79 @@ fn a_failed_point_keeps_its_error_and_the_continuation_goes_on() {
     assert_eq!(s[0].start, start);
     assert_eq!(s[2].start, s[0].outcome.as_ref().unwrap().final_state);
 }
+
+/// Cancellation (Ctrl-C in Python): a cancel test that says stop after k points ends the
+/// sweep, the map and the basins with `Cancelled` (independent and followed runs alike),
+/// and one that never does gives the uncancelled result.
+#[test]
+fn a_cancelled_sweep_map_or_basin_grid_says_so() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use wheelrail_core::analysis::param_map::{basins_cancellable, param_map_cancellable};
+    use wheelrail_core::analysis::param_sweep::sweep_cancellable;
+    let sys = ImpactOscillator {
+        c: 0.1,
+        k: 1.0,
+        amplitude: 0.5,
+        omega: 0.5,
+        stop: 1.0,
+        restitution: 0.8,
+    };
+    let values = [0.3, 0.4, 0.5, 0.6];
+    let after = |k: usize| {
+        let asked = AtomicUsize::new(0);
+        move || asked.fetch_add(1, Ordering::Relaxed) >= k
+    };
+    for mode in [SweepMode::Independent, SweepMode::Follow(Direction::Up)] {
+        let opts = SweepOptions {
+            transient: 20,
+            record: 4,
+            mode,
+            threads: Some(1),
+            ..SweepOptions::default()
+        };
+        let p = ImpactOscillatorParam::Amplitude;
+        let full = sweep(&sys, p, &values, [0.0, 0.0], &opts).unwrap();
+        let never = sweep_cancellable(&sys, p, &values, [0.0, 0.0], &opts, &|| false).unwrap();
+        assert_eq!(full.len(), never.len());
+        for (a, b) in full.iter().zip(&never) {
+            assert_eq!(
+                a.outcome.as_ref().unwrap().final_state,
+                b.outcome.as_ref().unwrap().final_state
+            );
+        }
+        let r = sweep_cancellable(&sys, p, &values, [0.0, 0.0], &opts, &after(2));
+        assert!(
+            matches!(r, Err(SweepError::Cancelled)),
+            "{mode:?}: {:?}",
+            r.map(|v| v.len())
+        );
+    }
+    let opts = SweepOptions {
+        transient: 20,
+        record: 4,
+        threads: Some(1),
+        ..SweepOptions::default()
+    };
+    let x = ParamAxis {
+        param: ImpactOscillatorParam::Amplitude,
+        values: vec![0.3, 0.5],
+    };
+    let y = ParamAxis {
+        param: ImpactOscillatorParam::Omega,
+        values: vec![0.5, 0.6],
+    };
+    let r = param_map_cancellable(&sys, &x, &y, [0.0, 0.0], &opts, &after(1));
+    assert!(matches!(r, Err(SweepError::Cancelled)));
+    let sx = StateAxis {
+        component: 0,
+        values: vec![-0.5, 0.5],
+    };
+    let sy = StateAxis {
+        component: 1,
+        values: vec![-0.5, 0.5],
+    };
+    let m = MatchOptions::default();
+    let r = basins_cancellable(&sys, &sx, &sy, [0.0, 0.0], &opts, &m, &after(3));
+    assert!(matches!(r, Err(SweepError::Cancelled)));
+    assert!(basins_cancellable(&sys, &sx, &sy, [0.0, 0.0], &opts, &m, &|| false).is_ok());
+}

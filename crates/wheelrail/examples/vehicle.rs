@@ -14,11 +14,11 @@
 //! `DIR/vehicle_forces.png` (the four wheel-rail forces over two periods of the orbit), each
 //! with its SVG.
 //!
-//! The sweep is a plain loop over library calls (one `Solver` run and one
-//! `detect_period` per point, in parallel with rayon).
+//! The sweep is the core's generic `analysis::param_sweep::sweep` (independent points on the
+//! worker pool, each labelled q = p/n by the periodicity test).
 
-use rayon::prelude::*;
 use std::path::PathBuf;
+use wheelrail::analysis::param_sweep::{self, SweepOptions};
 use wheelrail::analysis::{PeriodicityOptions, detect_period};
 use wheelrail::model::PhysicalInputs;
 use wheelrail::section::Recorder;
@@ -45,12 +45,12 @@ const RECORD: usize = 64;
 const FORCES_OMEGA: f64 = 1.05;
 
 /// One point of the sweep: its ω, its label q = p/n, its stroboscopic wheel-1
-/// displacements and the state at the end of its run.
+/// displacements and the time and state at the end of its run.
 struct Point {
     omega: f64,
     q: String,
     x1: Vec<f64>,
-    end: Option<[f64; STATE]>,
+    end: Option<(f64, [f64; STATE])>,
 }
 
 /// The stroboscopic states and impact times of a run from `y0` over `transient + record`
@@ -210,10 +210,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (a.min(p.param), b.max(p.param))
         });
     println!(
-        "branch: {} points over ω in [{lo:.4}, {hi:.4}], ends {:?} / {:?}",
+        "branch: {} points over ω in [{lo:.4}, {hi:.4}]; it ended {}{}",
         branch.points.len(),
         branch.end,
-        branch.start_end
+        branch
+            .start_end
+            .as_ref()
+            .map_or(String::new(), |e| format!(" (from its start: {e})"))
     );
     for b in &branch.bifurcations {
         println!(
@@ -232,33 +235,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             OMEGA_RANGE.0 + (OMEGA_RANGE.1 - OMEGA_RANGE.0) * i as f64 / (SWEEP_POINTS - 1) as f64
         })
         .collect();
-    let sweep: Vec<Point> = omegas
-        .par_iter()
-        .map(|&w| {
-            let sys = car.with_param(VehicleParam::Omega, w).expect("ω in range");
-            match run(&sys, rest) {
-                Ok(r) => {
-                    let per = detect_period(
-                        &r.strobe,
-                        r.strobe_t0,
-                        sys.forcing().period(),
-                        &r.impacts,
-                        popts,
-                    );
-                    Point {
-                        omega: w,
-                        q: per.q(),
-                        x1: r.strobe.iter().map(|s| s[0]).collect(),
-                        end: Some(r.end),
-                    }
-                }
-                Err(e) => Point {
-                    omega: w,
-                    q: format!("failed: {e}"),
-                    x1: Vec::new(),
-                    end: None,
-                },
-            }
+    let opts = SweepOptions {
+        transient: TRANSIENT as u64,
+        record: RECORD as u64,
+        ..SweepOptions::default()
+    };
+    let sweep: Vec<Point> = param_sweep::sweep(&car, VehicleParam::Omega, &omegas, rest, &opts)?
+        .into_iter()
+        .map(|p| match p.outcome {
+            Ok(d) => Point {
+                omega: p.value,
+                q: d.periodicity.q(),
+                x1: d.section.iter().map(|s| s.state[0]).collect(),
+                end: Some((d.final_time, d.final_state)),
+            },
+            Err(e) => Point {
+                omega: p.value,
+                q: format!("failed: {e}"),
+                x1: Vec::new(),
+                end: None,
+            },
         })
         .collect();
     let mut regimes: Vec<(f64, f64, String)> = Vec::new();
@@ -288,8 +284,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })
             .ok_or("no sweep point finished")?;
         let sys = car.with_param(VehicleParam::Omega, near.omega)?;
-        let end = near.end.expect("filtered");
-        let t0 = (TRANSIENT + RECORD) as f64 * sys.forcing().period();
+        let (t0, end) = near.end.expect("filtered");
         figures::draw(&dir, &sys, t0, &end, &branch, &sweep)?;
         println!("figures written to {}", dir.display());
     }

@@ -292,6 +292,26 @@ pub enum BranchEnd {
     },
 }
 
+/// Why a branch ended, in words (the CLI's `continue` adds its option names).
+///
+/// ```
+/// use wheelrail_core::stability::BranchEnd;
+/// assert_eq!(BranchEnd::Bound { value: 0.85 }.to_string(), "at the end of the range, 0.85");
+/// ```
+impl std::fmt::Display for BranchEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BranchEnd::Bound { value } => write!(f, "at the end of the range, {value}"),
+            BranchEnd::MaxPoints => write!(f, "at the most points allowed"),
+            BranchEnd::StepTooSmall { param, error } => write!(
+                f,
+                "the corrector failed at {param} even at the smallest step ({error})"
+            ),
+            BranchEnd::Stopped { param } => write!(f, "stopped by the caller at {param}"),
+        }
+    }
+}
+
 /// A continued branch.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Branch<const N: usize> {

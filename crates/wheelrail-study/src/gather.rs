@@ -1617,6 +1617,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
             .find(|c| c.name == name)
             .cloned()
     };
+    let all_located = &located;
     let judged = claims
         .iter()
         .zip(&located)
@@ -1640,7 +1641,7 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
                 _ => None,
             };
             let (continuation, continuation_missing) = match located {
-                None => (None, None),
+                None => (range_branch(c, &claims, all_located), None),
                 Some(Ok((ev, _))) => (Some(ev.clone()), None),
                 Some(Err(gap)) => (None, Some(gap.to_string())),
             };
@@ -1733,6 +1734,37 @@ pub fn run_study(o: &StudyOptions, hooks: &dyn StudyHooks) -> Result<StudyOutcom
         ],
         cases: runs,
     })
+}
+
+/// The continued branch a range claim's band ends are read from
+/// ([`crate::judge::band_end`]): for a range of periodic p/n, the continuation of a
+/// bifurcation claim read from the same sweep whose orbit before is that p/n, when it
+/// succeeded; `None` otherwise (the band's ends then come from the sweep).
+fn range_branch(
+    claim: &Claim,
+    claims: &[Claim],
+    located: &[Option<LocateResult>],
+) -> Option<ContinuationEvidence> {
+    let ClaimKind::Range {
+        state: state @ ClaimedState::Periodic { .. },
+        ..
+    } = &claim.kind
+    else {
+        return None;
+    };
+    claims
+        .iter()
+        .zip(located)
+        .find_map(|(c, l)| match (&c.kind, l) {
+            (
+                ClaimKind::Bifurcation {
+                    before: Some(before),
+                    ..
+                },
+                Some(Ok((ev, _))),
+            ) if before == state && claim_sweep(c) == claim_sweep(claim) => Some(ev.clone()),
+            _ => None,
+        })
 }
 
 /// The claim at the ends of the scan's ω range, the paper's other plausible readings: 1.15

@@ -21,7 +21,8 @@
 //! - *State* at v: the run at v decides; if it shows another state, the nearest sweep point
 //!   (more than half a step from v) of a band with the claimed state gives the shift.
 //! - *Range* [a, b]: the band of the claimed state with the largest overlap; each end of the
-//!   range that lies inside the sweep is compared with the band's end.
+//!   range that lies inside the sweep is compared with the band's end, read by the band-end
+//!   rule of [`band_end`] (from continuation where a branch of the band's orbit is known).
 //! - *Window* [a, b]: a band of the claimed state overlapping the window, else the nearest.
 //! - *Bifurcation* (torus, period doubling): where each band of the state before it ends, in
 //!   the claim's direction, the next band (skipping not-settled ones) names the mechanism:
@@ -124,6 +125,17 @@ pub enum NotJudged {
     MissingEvidence {
         /// What is missing.
         what: String,
+    },
+    /// A band's end read off the sweep and the continued branch's located point there differ
+    /// by more than the sweep's step, and the two readings give different verdicts
+    /// ([`band_end`]).
+    EndsDisagree {
+        /// The paper's end of the range.
+        paper: f64,
+        /// The band's end on the sweep.
+        sweep: f64,
+        /// The located point on the continued branch.
+        continuation: f64,
     },
     /// The claim has a part this program does not measure.
     Unmeasured {
@@ -264,6 +276,10 @@ pub enum Finding {
         band: Option<BandSummary>,
         /// The bands overlapping the claimed range.
         inside: Vec<BandSummary>,
+        /// Each end of the range inside the sweep, with the band's end there and how it was
+        /// read ([`band_end`]).
+        #[serde(default)]
+        ends: Vec<BandEnd>,
     },
     /// A window claim: the nearest band with the claimed state.
     Window {
@@ -301,6 +317,111 @@ pub struct Judgement {
     pub finding: Finding,
 }
 
+/// How one end of a periodic band was read, by the rule of [`band_end`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum EndMethod {
+    /// No located point of the band's orbit lies within the shift bound of the sweep's end
+    /// (no branch known there): the sweep's end stands.
+    Sweep,
+    /// The nearest located point of the band's orbit lies within one sweep step of the
+    /// sweep's end: its value is the end.
+    Continuation {
+        /// The located point.
+        located: LocatedBifurcation,
+    },
+    /// The nearest located point of the band's orbit lies farther than one step from the
+    /// sweep's end but within the bound: both readings are kept, neither is picked.
+    Disagree {
+        /// The located point.
+        located: LocatedBifurcation,
+    },
+}
+
+/// One end of the band a range claim is compared with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BandEnd {
+    /// The paper's end of the range.
+    pub paper: f64,
+    /// The band's end on the sweep (its last point on that side).
+    pub sweep: f64,
+    /// The sweep's grid step.
+    pub step: f64,
+    /// How the end was read.
+    pub method: EndMethod,
+}
+
+impl BandEnd {
+    /// The located point, when continuation gave one (agreeing or not).
+    pub fn located(&self) -> Option<&LocatedBifurcation> {
+        match &self.method {
+            EndMethod::Sweep => None,
+            EndMethod::Continuation { located } | EndMethod::Disagree { located } => Some(located),
+        }
+    }
+}
+
+/// The band-end rule: the end of a band of periodic p/n at `sweep_end` (its last point on
+/// that side, inside the sweep) comes from continuation where a branch of that orbit is
+/// known. The located point (fold, period doubling, torus or grazing) of the p/n orbit nearest
+/// the sweep's end is the branch's end of the band, when it lies within `bound` (the claim's
+/// shift bound: farther away it is another place on the paper's diagram, not this end). Within
+/// one grid `step` of the sweep's end the two agree and the located value is the end
+/// ([`EndMethod::Continuation`]); farther, they disagree and both are kept
+/// ([`EndMethod::Disagree`]); with no such point, or no continuation, the sweep's end stands
+/// ([`EndMethod::Sweep`]).
+///
+/// ```
+/// use wheelrail_study::evidence::{ContinuationEvidence, LocatedBifurcation};
+/// use wheelrail_study::judge::{EndMethod, band_end};
+/// use wheelrail_study::BifurcationKind;
+/// let ns = LocatedBifurcation { kind: BifurcationKind::Torus, value: 1.12233, orbit: Some((1, 1)),
+///     multipliers: vec![], uncertainty: Some(5e-12), bracket: 1e-12 };
+/// let c = ContinuationEvidence { from: 1.08, to: 1.15, tolerance: 1e-11, located: vec![ns] };
+/// // The sweep's last 1/1 point 1.1224, one step of 0.0002 from the located point: agree.
+/// let end = band_end(1.1382, 1.1224, (1, 1), Some(&c), 0.0002, 0.0035);
+/// assert!(matches!(end.method, EndMethod::Continuation { .. }));
+/// // 1.1226 is 0.00027 away, more than the step: both are kept.
+/// let end = band_end(1.1382, 1.1226, (1, 1), Some(&c), 0.0002, 0.0035);
+/// assert!(matches!(end.method, EndMethod::Disagree { .. }));
+/// // No branch: the sweep's end stands.
+/// let end = band_end(1.1382, 1.1226, (1, 1), None, 0.0002, 0.0035);
+/// assert_eq!(end.method, EndMethod::Sweep);
+/// ```
+pub fn band_end(
+    paper: f64,
+    sweep_end: f64,
+    orbit: (usize, usize),
+    continuation: Option<&ContinuationEvidence>,
+    step: f64,
+    bound: f64,
+) -> BandEnd {
+    let nearest = continuation.and_then(|c| {
+        c.located
+            .iter()
+            .filter(|l| l.orbit.is_none_or(|o| o == orbit))
+            .filter(|l| (l.value - sweep_end).abs() <= bound)
+            .min_by(|a, b| {
+                (a.value - sweep_end)
+                    .abs()
+                    .total_cmp(&(b.value - sweep_end).abs())
+            })
+    });
+    let method = match nearest {
+        None => EndMethod::Sweep,
+        Some(l) if (l.value - sweep_end).abs() <= step => {
+            EndMethod::Continuation { located: l.clone() }
+        }
+        Some(l) => EndMethod::Disagree { located: l.clone() },
+    };
+    BandEnd {
+        paper,
+        sweep: sweep_end,
+        step,
+        method,
+    }
+}
+
 /// Judges a claim on its evidence by the rules of this module.
 ///
 /// ```
@@ -314,9 +435,13 @@ pub fn judge(claim: &Claim, evidence: &Evidence, method: &Rules) -> Judgement {
     let bound = method.shift_bound * claim.section.window().width();
     let j = match &claim.kind {
         ClaimKind::State { value, state } => judge_state(*value, state, evidence, bound),
-        ClaimKind::Range { from, to, state } => {
-            judge_range(*from, *to, state, evidence.sweep.as_ref(), bound)
-        }
+        ClaimKind::Range { from, to, state } => judge_range(
+            (*from, *to),
+            state,
+            evidence.sweep.as_ref(),
+            evidence.continuation.as_ref(),
+            bound,
+        ),
         ClaimKind::Window { from, to, state } => {
             judge_window(*from, *to, state, evidence.sweep.as_ref(), bound)
         }
@@ -566,10 +691,10 @@ fn inside_sweep(sweep: &SweepEvidence, v: f64) -> bool {
 }
 
 fn judge_range(
-    from: f64,
-    to: f64,
+    (from, to): (f64, f64),
     state: &ClaimedState,
     sweep: Option<&SweepEvidence>,
+    continuation: Option<&ContinuationEvidence>,
     bound: f64,
 ) -> Judgement {
     let Some(sweep) = sweep else {
@@ -589,23 +714,28 @@ fn judge_range(
         .iter()
         .filter(|b| band_matches(b, state) && overlap(b) >= 0.0)
         .max_by(|a, b| overlap(a).total_cmp(&overlap(b)));
+    let mut ends: Vec<BandEnd> = Vec::new();
     let verdict = match best {
         None => Verdict::NotReproduced,
         Some(b) => {
             let (lo, hi) = b.span();
-            // The end of the claimed range farthest from ours decides.
-            let mut worst: Option<(f64, f64)> = None;
+            let (first, last) = sweep_span(sweep);
+            let orbit = match state {
+                ClaimedState::Periodic { p, n } => Some((*p, *n)),
+                _ => None,
+            };
             for (paper, ours) in [(from, lo), (to, hi)] {
-                if inside_sweep(sweep, paper)
-                    && worst.is_none_or(|(p, o)| (ours - paper).abs() > (o - p).abs())
-                {
-                    worst = Some((paper, ours));
+                if inside_sweep(sweep, paper) {
+                    // A band that reaches the sweep's edge ends there by the sweep, not by an
+                    // event of its orbit.
+                    let branch = continuation.filter(|_| ours > first && ours < last);
+                    ends.push(match orbit {
+                        Some(o) => band_end(paper, ours, o, branch, sweep.step, bound),
+                        None => band_end(paper, ours, (0, 0), None, sweep.step, bound),
+                    });
                 }
             }
-            match worst {
-                Some((paper, ours)) => shift_verdict(paper, ours, sweep.step, bound),
-                None => Verdict::Reproduced,
-            }
+            range_verdict(&ends, continuation.map_or(0.0, |c| c.tolerance), bound)
         }
     };
     let verdict = unless_failed(verdict, sweep, &all, from - bound, to + bound);
@@ -614,7 +744,60 @@ fn judge_range(
         finding: Finding::Range {
             band: best.map(|b| summary(sweep, b)),
             inside,
+            ends,
         },
+    }
+}
+
+/// The smallest and the largest value of a sweep's points.
+fn sweep_span(sweep: &SweepEvidence) -> (f64, f64) {
+    sweep
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.value), b.max(p.value))
+        })
+}
+
+/// The verdict of a range from its band's ends: the end farthest from the paper's decides,
+/// within one grid step of a sweep's end or the continuation's tolerance of a located one.
+/// Where an end's two readings disagree ([`EndMethod::Disagree`]), the verdict is read with
+/// the sweep's ends and with the continuation's; the same label stands (with the sweep's
+/// numbers, both printed in the finding), different labels cannot be judged.
+fn range_verdict(ends: &[BandEnd], tolerance: f64, bound: f64) -> Verdict {
+    let read = |sweep_side: bool| {
+        let mut worst: Option<(f64, f64, f64)> = None;
+        for e in ends {
+            let (ours, resolution) = match &e.method {
+                EndMethod::Continuation { located } => (located.value, tolerance),
+                EndMethod::Disagree { located } if !sweep_side => (located.value, tolerance),
+                _ => (e.sweep, e.step),
+            };
+            if worst.is_none_or(|(p, o, _)| (ours - e.paper).abs() > (o - p).abs()) {
+                worst = Some((e.paper, ours, resolution));
+            }
+        }
+        match worst {
+            Some((paper, ours, resolution)) => shift_verdict(paper, ours, resolution, bound),
+            None => Verdict::Reproduced,
+        }
+    };
+    let (by_sweep, by_branch) = (read(true), read(false));
+    if by_sweep.label() == by_branch.label() {
+        return by_sweep;
+    }
+    match ends
+        .iter()
+        .find(|e| matches!(e.method, EndMethod::Disagree { .. }))
+    {
+        Some(e) => Verdict::CouldNotJudge {
+            reason: NotJudged::EndsDisagree {
+                paper: e.paper,
+                sweep: e.sweep,
+                continuation: e.located().map_or(e.sweep, |l| l.value),
+            },
+        },
+        None => by_sweep,
     }
 }
 

@@ -4,9 +4,13 @@
 //! parameters actually run, the verdicts the judge computed, the mechanisms it found.
 
 use crate::claims::{BifurcationKind, ClaimKind, ClaimedState, PaperSection};
-use crate::evidence::{CaseEvidence, StartSource, SweepEvidence, SweepPointEvidence, bands};
+use crate::evidence::{
+    CaseEvidence, LocatedBifurcation, StartSource, SweepEvidence, SweepPointEvidence, bands,
+};
 use crate::gather::{FIG12_CHOICE, JudgedClaim, OMEGA_FIGURES, StudyReport, study_gate};
-use crate::judge::{BandSummary, Finding, Mechanism, NotJudged, SweepTransition, Verdict};
+use crate::judge::{
+    BandEnd, BandSummary, EndMethod, Finding, Mechanism, NotJudged, SweepTransition, Verdict,
+};
 use std::fmt::Write as _;
 use wheelrail::analysis::classify::{EVIDENCE_BLOCKS, ExponentEvidence, MotionClass};
 use wheelrail::analysis::convergence::GateVerdict;
@@ -250,8 +254,15 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
             }
             s
         }
-        Finding::Range { band, inside } => match band {
-            Some(b) => format!("{sweep_name}: {}", band_text(b)),
+        Finding::Range { band, inside, ends } => match band {
+            Some(b) => {
+                let param = sweep.map_or(Param::Omega, |s| s.param);
+                let mut s = format!("{sweep_name}: {}", band_text(b));
+                for e in ends {
+                    let _ = write!(s, "; {}", band_end_text(e, param));
+                }
+                s
+            }
             None => format!(
                 "{sweep_name}: no such band in the range; there: {}",
                 inside.iter().map(band_text).collect::<Vec<_>>().join("; ")
@@ -311,6 +322,46 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
     }
 }
 
+/// How a band's end was read ([`crate::judge::band_end`]), with both numbers where the
+/// sweep and the continuation disagree.
+fn band_end_text(e: &BandEnd, param: Param) -> String {
+    let event = |l: &LocatedBifurcation| {
+        format!(
+            "the {}{}",
+            l.kind.name(),
+            l.orbit
+                .map_or(String::new(), |(p, n)| format!(" of the {p}/{n} orbit"))
+        )
+    };
+    let head = format!(
+        "the band's end at the paper's {}",
+        value_text(param, e.paper)
+    );
+    match &e.method {
+        EndMethod::Sweep => format!(
+            "{head}: {} from the sweep (no located point of the band's orbit within the bound)",
+            value_text(param, e.sweep)
+        ),
+        EndMethod::Continuation { located } => format!(
+            "{head}: {} ± {} from continuation ({}; the sweep's last point {} lies within one \
+             step)",
+            value_text(param, located.value),
+            uncertainty_text(located.uncertainty, located.bracket),
+            event(located),
+            value_text(param, e.sweep)
+        ),
+        EndMethod::Disagree { located } => format!(
+            "{head}: the sweep's {} and continuation's {} at {} disagree by {}, more than the \
+             step {}; both kept",
+            value_text(param, e.sweep),
+            event(located),
+            value_text(param, located.value),
+            num((located.value - e.sweep).abs()),
+            num(e.step)
+        ),
+    }
+}
+
 /// A located point's uncertainty from two map tolerances, with its bracket beside it.
 fn uncertainty_text(uncertainty: Option<f64>, bracket: f64) -> String {
     match uncertainty {
@@ -355,6 +406,17 @@ fn verdict_text(v: &Verdict, param: Param) -> String {
             NotJudged::MissingEvidence { what } => {
                 format!("**could not be judged**: no evidence: {what}")
             }
+            NotJudged::EndsDisagree {
+                paper,
+                sweep,
+                continuation,
+            } => format!(
+                "**could not be judged**: the band's end at the paper's {} is {} by the sweep \
+                 and {} by continuation, which give different verdicts",
+                value_text(param, *paper),
+                value_text(param, *sweep),
+                value_text(param, *continuation)
+            ),
             NotJudged::Unmeasured { part, measured } => format!(
                 "**could not be judged**: {part} is not measured (the measured part: {})",
                 verdict_text(measured, param).replace("**", "")
@@ -664,7 +726,7 @@ fn method_lines(r: &StudyReport, out: &mut String) {
     );
     for rule in [
         "*state at v*: the case at v decides; if it shows another state, the nearest sweep point more than half a step away in a band of the claimed state gives the shift;".to_string(),
-        "*range [a, b]*: the band of the claimed state overlapping it most; each end of the range inside the sweep is compared with the band's end;".to_string(),
+        format!("*range [a, b]*: the band of the claimed state overlapping it most; each end of the range inside the sweep is compared with the band's end. **Band ends** (one rule, `wheelrail_study::judge::band_end`): a p/n band's end comes from continuation where a branch of that orbit is known: the located point (fold, period doubling, torus, grazing) of the p/n orbit nearest the sweep's last p/n point, if within the shift bound; within one grid step of it the located value is the end (*continuation*); farther, both are printed (*disagree*) and the row is judged with either, the same label standing and different labels making it *could not be judged*; with no such point the sweep's end stands (*sweep*). The end farthest from the paper's decides, within one grid step (a sweep's end) or the continuation's tolerance (a located one), bound ±{} % of the window;", 100.0 * rules.shift_bound),
         "*window [a, b]*: a band of the claimed state overlapping it, else the nearest one;".to_string(),
         format!(
             "*torus or period doubling of p/n*: where each p/n band ends, in the paper's direction, the next band (not-settled bands skipped) names the mechanism: 2p/2n a period doubling; quasi-periodic a torus, also after one locked band of period k·n with k ≥ {} (a resonance on the torus; k = 1, 2 would be a fold or a period doubling); anything else a jump. The end nearest the paper's location decides: its mechanism must be the claimed one, and its value gives the shift;",

@@ -2,6 +2,7 @@
 //! (One binary with a module per topic: each file in `tests/` would be a binary of its own,
 //! linked against the whole library.)
 
+mod band_ends;
 mod case_gate;
 mod gated_bands;
 mod scan_gate;

@@ -211,6 +211,15 @@ fn continue_with_a_second_parameter_writes_the_curves() {
         stdout.contains("curve 1 (neimark-sacker) in (omega, mu_k22)"),
         "{stdout}"
     );
+    // Every curve point in run.json carries the uncertainty of its ω from two map
+    // tolerances: positive (at least the corrector's tolerance) and far below the curve's
+    // extent.
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    for p in run["curves"][0]["points"].as_array().unwrap() {
+        let u = p["uncertainty"].as_f64().unwrap_or(f64::NAN);
+        assert!(u > 0.0 && u < 1e-6, "{p}");
+    }
     let curves = std::fs::read_to_string(dir.join("curves.csv")).unwrap();
     assert!(curves.starts_with("curve,type,omega,mu_k22,x1,v1,x2,v2,impacts,argument\n"));
     // Along the first curve ω_NS grows with μk22.

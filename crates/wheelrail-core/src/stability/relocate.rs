@@ -25,12 +25,18 @@
 //! [`GRAZING_END_POINTS`]: a point within the loose map's error of the surface may touch it
 //! at the tight tolerance).
 //!
+//! Two-parameter curve points ([`super::two_param`]) carry the same uncertainty in the first
+//! parameter: each is corrected again at its second parameter with the tightened map, and
+//! the shift of the first parameter is stated by the same rule, with the corrector's
+//! tolerance in place of the bracket.
+//!
 //! Cost: each located point costs one more location at the tight tolerance (about
 //! 100^(1/8) ≈ 1.8 times the integration work per map evaluation for DOP853).
 
 use super::StabilityError;
 use super::arclength::Evaluated;
 use super::continuation::{BifurcationKind, BranchPoint, OrbitData, Tracer, extrapolate_grazing};
+use super::map::MapOptions;
 use super::orbit::find_orbit;
 use crate::system::Forced;
 use crate::tangent::TangentDim;
@@ -50,12 +56,27 @@ pub const MIN_RTOL: f64 = 1e-15;
 
 type Eval<S, const N: usize> = Evaluated<OrbitData<S, N>>;
 
+/// The map's options with its rtol and atol tightened by [`TIGHTENING`] (rtol floored at
+/// [`MIN_RTOL`]): the second of the two map tolerances of every uncertainty of this module,
+/// for one-parameter located points and two-parameter curve points alike.
+pub(super) fn tightened_map(map: &MapOptions) -> MapOptions {
+    let mut map = *map;
+    map.solver.tol.rtol = (map.solver.tol.rtol * TIGHTENING).max(MIN_RTOL);
+    map.solver.tol.atol *= TIGHTENING;
+    map
+}
+
+/// The stated uncertainty from the shift between the two locations:
+/// `max(SAFETY · |shift|, floor)`, `None` when the shift is not finite.
+pub(super) fn stated(shift: f64, floor: f64) -> Option<f64> {
+    let u = SAFETY * shift.abs();
+    u.is_finite().then_some(u.max(floor))
+}
+
 impl<'a, S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer<'a, S, N, M> {
     /// The same equations with the map's tolerances tightened by [`TIGHTENING`].
     fn tightened(&self) -> Tracer<'a, S, N, M> {
-        let mut map = self.map;
-        map.solver.tol.rtol = (map.solver.tol.rtol * TIGHTENING).max(MIN_RTOL);
-        map.solver.tol.atol *= TIGHTENING;
+        let map = tightened_map(&self.map);
         Tracer {
             sys: self.sys,
             param: self.param,
@@ -95,8 +116,7 @@ impl<'a, S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer
                 .locate_count(a, va, h, impacts_before)
                 .map(|(e, width, s, _)| (e, width, s)),
         }?;
-        let shift = SAFETY * (relocated.0.point.p - param).abs();
-        shift.is_finite().then_some(shift.max(bracket))
+        stated(relocated.0.point.p - param, bracket)
     }
 
     /// The uncertainty of a grazing extrapolated to `param` from the last two points of a
@@ -143,7 +163,6 @@ impl<'a, S: Forced<N> + TangentDim<N, M>, const N: usize, const M: usize> Tracer
             return None;
         }
         let relocated = extrapolate_grazing(pa, ga, pb, gb);
-        let shift = SAFETY * (relocated - param).abs();
-        shift.is_finite().then_some(shift.max(bracket))
+        stated(relocated - param, bracket)
     }
 }

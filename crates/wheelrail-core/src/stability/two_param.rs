@@ -17,6 +17,7 @@ use super::continuation::{
 use super::floquet::{Floquet, floquet_multipliers};
 use super::linalg::{bialternate_square, det_shifted, dmatrix};
 use super::map::{MapOptions, stroboscopic_map};
+use super::relocate::{stated, tightened_map};
 use crate::error::{ParamError, check_finite};
 use crate::system::Forced;
 use crate::tangent::TangentDim;
@@ -96,6 +97,14 @@ pub struct CurvePoint {
     pub impacts: usize,
     /// For a Neimark-Sacker curve, arg μ of the critical pair.
     pub argument: Option<f64>,
+    /// The uncertainty of `first` at this `second`, from two map tolerances, by the rule of
+    /// the one-parameter located points ([`Bifurcation::uncertainty`]): the point corrected
+    /// again at the same second parameter with the map's tolerances tightened by
+    /// [`TIGHTENING`](super::TIGHTENING), and `max(SAFETY · |first_tight − first|, the
+    /// corrector's tolerance in the first parameter)` ([`SAFETY`](super::SAFETY)); `None`
+    /// when the tight corrector does not converge.
+    #[serde(default)]
+    pub uncertainty: Option<f64>,
 }
 
 /// A continued bifurcation curve.
@@ -279,6 +288,16 @@ pub fn continue_bifurcation<S: Forced<N> + TangentDim<N, M>, const N: usize, con
     let mut along = vec![0.0; N + 2];
     along[N + 1] = toward;
     let v0 = tangent(&start, &along);
+    // The same equations at the tightened map, for each point's uncertainty.
+    let tight: CurveTracer<'_, S, N, M> = CurveTracer {
+        map: tightened_map(map),
+        ..tracer
+    };
+    let floor = opts.newton.tol * tracer.sigma.0;
+    let uncertainty = |e: &Evaluated<CurveData<N>>| {
+        let (again, _) = correct(&tight, &e.z, &fix_second, &opts.newton).ok()?;
+        stated(again.point.first - e.point.first, floor)
+    };
     let to_point = |e: &Evaluated<CurveData<N>>| CurvePoint {
         first: e.point.first,
         second: e.point.second,
@@ -286,6 +305,7 @@ pub fn continue_bifurcation<S: Forced<N> + TangentDim<N, M>, const N: usize, con
         floquet: e.point.floquet.clone(),
         impacts: e.point.impacts,
         argument: (kind == CurveKind::NeimarkSacker).then(|| critical_argument(&e.point.floquet)),
+        uncertainty: uncertainty(e),
     };
     let mut points = vec![to_point(&start)];
     let steps = Steps {

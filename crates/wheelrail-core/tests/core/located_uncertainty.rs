@@ -113,3 +113,65 @@ fn the_bouncing_ball_period_doubling_uncertainty_covers_its_error() {
         assert!(u < 1e-12, "e = {e}: {u:e}");
     }
 }
+
+/// Two-parameter curve points carry the uncertainty of their first parameter by the same
+/// rule (the point corrected again at its second parameter with the map tightened ×1/100):
+/// on the bouncing ball's period-doubling curve Γ_PD(e) (Holmes 1982) at map rtol 1e-8,
+/// every point has one, it covers the error to the closed form and is at least the
+/// corrector's tolerance, and it is not inflated (the flight is exact, so the error is at
+/// rounding level).
+#[test]
+fn curve_points_carry_an_uncertainty_that_covers_their_error() {
+    use wheelrail_core::stability::{CurveSpec, NewtonOptions, continue_bifurcation};
+    let e = 0.5;
+    let ball = BouncingBall {
+        gamma: BouncingBall::gamma_period1(e) * 1.3,
+        restitution: e,
+    };
+    let phi = ball.period1_phase().unwrap();
+    let pi = std::f64::consts::PI;
+    let spec = BranchSpec {
+        param: BouncingBallParam::Gamma,
+        from: ball.gamma,
+        to: 2.0,
+        phase: phi + 1.0,
+        periods: 1,
+    };
+    let start = [ball.table(phi) + pi - 0.5, pi - 1.0];
+    let (opts, map) = (ContinuationOptions::default(), map_options(1e-8));
+    let branch = continue_orbit(&ball, start, &spec, &opts, &map).unwrap();
+    let pd = branch
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
+        .unwrap();
+    let curve = continue_bifurcation(
+        &ball,
+        pd,
+        &CurveSpec {
+            first: BouncingBallParam::Gamma,
+            first_range: (0.5, 3.0),
+            second: BouncingBallParam::Restitution,
+            second_range: (0.5, 0.7),
+            phase: phi + 1.0,
+            periods: 1,
+        },
+        &opts,
+        &map,
+    )
+    .unwrap();
+    assert!(curve.points.len() > 3, "{} points", curve.points.len());
+    let floor = NewtonOptions::default().tol * (3.0 - 0.5);
+    for p in &curve.points {
+        let u = p
+            .uncertainty
+            .unwrap_or_else(|| panic!("e = {}: none", p.second));
+        let error = (p.first - BouncingBall::gamma_period_doubling(p.second)).abs();
+        assert!(
+            u >= error && u >= floor,
+            "e = {}: {u:e} vs {error:e}",
+            p.second
+        );
+        assert!(u < 1e-8, "e = {}: {u:e}", p.second);
+    }
+}

@@ -115,6 +115,21 @@ pub fn title(
     }
 }
 
+/// The caption words of a case figure's Poincaré map, panel (a), so that the figure always
+/// names its state (the class, or the convergence gate's line where the gate changed or
+/// withheld the record's label): a group's figures with their state (`Figs 11–14: 1/1`); a
+/// single case whose [`title`] shows our matching values instead of the state, its name and
+/// state (`Fig 17: not settled, drifting`); else `Poincaré map` (the title carries the
+/// state).
+pub fn map_caption(names: &[&str], state: &str, has_ours: bool) -> String {
+    let short = |n: &str| n.trim_start_matches("fig").to_string();
+    match names {
+        [one] if has_ours => format!("Fig {}: {state}", short(one)),
+        [_] | [] => "Poincaré map".into(),
+        [first, .., last] => format!("Figs {}–{}: {state}", short(first), short(last)),
+    }
+}
+
 /// The figure cases (of `runs`, in order) grouped by the one rule of
 /// `wheelrail_study::view::same_motion_groups`; a case alone is a group of one. A case
 /// without a claim keeps its own figure.
@@ -160,5 +175,88 @@ pub fn paper_values(outcome: &StudyOutcome, group: &[&CaseRun]) -> String {
         [v] => symbol_value(param, *v),
         [a, .., b] => format!("{}…{}", symbol_value(param, a.min(*b)), short(a.max(*b))),
         [] => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wheelrail::analysis::MotionClass;
+    use wheelrail::analysis::convergence::{GateVerdict, Unconfirmed};
+
+    fn ours(value: f64) -> (Matching, Ours) {
+        (
+            Matching {
+                sweep: "fig09-down".into(),
+                point: 3,
+                value,
+                class: MotionClass::QuasiPeriodic,
+            },
+            Ours {
+                caption: format!("ours: ω = {value}"),
+                legend: "quasi-periodic".into(),
+                section: vec![[0.0; 6]],
+            },
+        )
+    }
+
+    /// Every gate verdict's line (`GateVerdict::describe`, what `state_of` gives a gated
+    /// case) appears in the title or in panel (a) of every kind of case figure: alone or a
+    /// group, with or without our matching values. A figure that dropped the state where the
+    /// title shows our values (the single case beside its matching point) fails here.
+    #[test]
+    fn every_case_figure_names_the_gate_line() {
+        let verdicts = [
+            GateVerdict::Confirmed {
+                p: 1,
+                n: 1,
+                modulus: 0.94,
+            },
+            GateVerdict::Converging {
+                p: 1,
+                n: 1,
+                modulus: 0.998,
+                distance: 1e-5,
+            },
+            GateVerdict::Approaching {
+                p: 1,
+                n: 1,
+                modulus: 0.999,
+                distance: 1e-3,
+                bound: 1e-4,
+            },
+            GateVerdict::Unconfirmed {
+                p: 5,
+                n: 5,
+                why: Unconfirmed::NoOrbit,
+            },
+            GateVerdict::BesideStable {
+                p: 2,
+                n: 2,
+                modulus: 0.9,
+            },
+            GateVerdict::Drifting,
+            GateVerdict::TooShort,
+            GateVerdict::Contracting,
+        ];
+        for v in verdicts {
+            let state = if matches!(v, GateVerdict::Confirmed { .. }) {
+                v.label()
+            } else {
+                v.describe()
+            };
+            for names in [vec!["fig17"], vec!["fig11", "fig12a", "fig13"]] {
+                for with_ours in [vec![], vec![ours(1.1222)]] {
+                    let group = names.len() > 1;
+                    let t = title("Fig 17", group, "ω = 1.1", &state, &with_ours);
+                    let c = map_caption(&names, &state, !with_ours.is_empty());
+                    assert!(
+                        t.contains(&state) || c.contains(&state),
+                        "{v:?}, {names:?}, ours {}: title {t:?}, caption {c:?}",
+                        with_ours.len()
+                    );
+                }
+            }
+        }
     }
 }

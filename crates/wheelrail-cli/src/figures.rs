@@ -298,8 +298,9 @@ pub fn phase_series(
     let coord = |s: &TrajectorySample<4, ContactMode>, i: usize| {
         if i == 4 { s.t } else { s.state[i] }
     };
-    let mut free = Series::new("", vec![], vec![]);
-    let mut contact = Series::new("", vec![], vec![]);
+    // Named, so that every figure with the contact colour has its legend.
+    let mut free = Series::new("free flight", vec![], vec![]);
+    let mut contact = Series::new("in contact", vec![], vec![]);
     let mut last: Option<ContactMode> = None;
     for s in trajectory {
         let (own, other) = match s.mode {
@@ -401,8 +402,9 @@ pub struct Ours {
 }
 
 /// A case's 2×2 panel ([`case_panel`]) with, below it, one Poincaré map per entry of
-/// `ours`, two to a row. `members` (when not empty) replaces the case's own Poincaré map by
-/// the section points of every case the figure stands for, captioned `members.0`.
+/// `ours`, two to a row. `members.1` (when not empty) replaces the case's own Poincaré map
+/// by the section points of every case the figure stands for; `members.0` (when not empty)
+/// captions the map, `Poincaré map` otherwise.
 pub fn case_figure(
     stem: &Path,
     title: &str,
@@ -419,10 +421,15 @@ pub fn case_figure(
         col(data.section, px),
         col(data.section, py),
     )];
-    let (poincare, words): (&[Series], &str) = if members.1.is_empty() {
-        (&own, "Poincaré map")
+    let poincare: &[Series] = if members.1.is_empty() {
+        &own
     } else {
-        (members.1, members.0)
+        members.1
+    };
+    let words = if members.0.is_empty() {
+        "Poincaré map"
+    } else {
+        members.0
     };
     let ax_p = Axes::new(
         style.caption("(a)", words),
@@ -446,7 +453,12 @@ pub fn case_figure(
     if let Some(hz) = data.hertz_per_omega {
         ax_s = ax_s.with_x_secondary("f (Hz)", hz, 0.0);
     }
-    let time = motion(data, 4, 0);
+    // The time history shows the same colours as the phase plane beside it, whose legend
+    // names them; a legend here would cover the contacts at the top of the signal.
+    let mut time = motion(data, 4, 0);
+    for s in &mut time {
+        s.label.clear();
+    }
     let ax_t = Axes::new(style.caption("(c)", "time history"), "t", "x₁");
     let phase = motion(data, 0, 1);
     let ax_ph = Axes::new(style.caption("(d)", "phase plane"), "x₁", "ẋ₁");
@@ -556,10 +568,19 @@ pub fn column_of_three(
             }
         })
         .collect();
+    // One range for the whole column (the paper's sequences share their axes), with room
+    // above the phase planes' curves for the legend of the contact colour.
+    let range = shared_range(&series, if phase { 0.4 } else { 0.05 });
     let axes: Vec<Axes> = charts
         .iter()
         .enumerate()
-        .map(|(i, c)| Axes::new(style.caption(letters[i.min(5)], &c.caption), "x₂", "ẋ₂"))
+        .map(|(i, c)| {
+            let a = Axes::new(style.caption(letters[i.min(5)], &c.caption), "x₂", "ẋ₂");
+            match range {
+                Some(((x0, x1), (y0, y1))) => a.with_x_range(x0, x1).with_y_range(y0, y1),
+                None => a,
+            }
+        })
         .collect();
     let panels: Vec<Panel<'_>> = series
         .iter()
@@ -592,6 +613,33 @@ pub fn column_of_three(
     )
     .map(Some)
     .map_err(|e| anyhow!("{e}"))
+}
+
+/// The x and y range of every finite point of `series`, padded by 5 % of each span on
+/// every side and by `top` of the y span above: one range for the charts of a sequence.
+/// `None` without a finite point.
+pub fn shared_range(series: &[[Series; 2]], top: f64) -> Option<((f64, f64), (f64, f64))> {
+    let mut b = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for s in series.iter().flatten() {
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            if x.is_finite() && y.is_finite() {
+                b = (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y));
+            }
+        }
+    }
+    if !(b.0 <= b.1 && b.2 <= b.3) {
+        return None;
+    }
+    let (sx, sy) = ((b.1 - b.0).max(1e-9), (b.3 - b.2).max(1e-9));
+    Some((
+        (b.0 - 0.05 * sx, b.1 + 0.05 * sx),
+        (b.2 - 0.05 * sy, b.3 + top.max(0.05) * sy),
+    ))
 }
 
 /// A zoom window around the first section point: the bounding box of the points within a
@@ -828,6 +876,22 @@ mod tests {
 
     /// The free line ends at the entry point and resumes at the exit point; the contact line
     /// holds exactly the contact phase: no chord joins the free points across the contact.
+    /// The column's range holds every chart's points (NaN breaks ignored), with the
+    /// padding and the room on top asked for.
+    #[test]
+    fn shared_range_covers_every_chart() {
+        let a = Series::new("", vec![0.0, f64::NAN, 1.0], vec![-1.0, f64::NAN, 0.0]);
+        let b = Series::new("", vec![2.0], vec![3.0]);
+        let r = shared_range(&[[a, Series::default()], [b, Series::default()]], 0.4);
+        let ((x0, x1), (y0, y1)) = r.expect("a range");
+        assert!((x0 + 0.1).abs() < 1e-12 && (x1 - 2.1).abs() < 1e-12);
+        assert!((y0 + 1.2).abs() < 1e-12 && (y1 - 4.6).abs() < 1e-12);
+        assert_eq!(
+            shared_range(&[[Series::default(), Series::default()]], 0.4),
+            None
+        );
+    }
+
     #[test]
     fn phase_series_break_at_the_contacts() {
         use ContactMode::{Contact, Free};

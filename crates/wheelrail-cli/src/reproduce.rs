@@ -319,14 +319,7 @@ fn draw_case(
     } else {
         Vec::new()
     };
-    let figs = match (group.first(), group.last()) {
-        (Some(a), Some(b)) => format!(
-            "Figs {}–{}: {state}",
-            a.name.trim_start_matches("fig"),
-            b.name.trim_start_matches("fig")
-        ),
-        _ => String::new(),
-    };
+    let figs = crate::compare::map_caption(&names, &state, !ours.is_empty());
     let ours_panels: Vec<crate::figures::Ours> = ours.into_iter().map(|(_, o)| o).collect();
     let mut files = Vec::new();
     let w = crate::figures::case_figure(

@@ -327,7 +327,7 @@ fn finding_text(f: &Finding, sweep: Option<&SweepEvidence>) -> String {
 fn band_end_text(e: &BandEnd, param: Param) -> String {
     let event = |l: &LocatedBifurcation| {
         format!(
-            "the {}{}",
+            "{}{}",
             l.kind.name(),
             l.orbit
                 .map_or(String::new(), |(p, n)| format!(" of the {p}/{n} orbit"))
@@ -343,16 +343,16 @@ fn band_end_text(e: &BandEnd, param: Param) -> String {
             value_text(param, e.sweep)
         ),
         EndMethod::Continuation { located } => format!(
-            "{head}: {} ± {} from continuation ({}; the sweep's last point {} lies within one \
-             step)",
+            "{head}: {} ± {} from continuation (the {}; the sweep's last point {} lies within \
+             one step)",
             value_text(param, located.value),
             uncertainty_text(located.uncertainty, located.bracket),
             event(located),
             value_text(param, e.sweep)
         ),
         EndMethod::Disagree { located } => format!(
-            "{head}: the sweep's {} and continuation's {} at {} disagree by {}, more than the \
-             step {}; both kept",
+            "{head}: the sweep's {} and the continuation's {} at {} disagree by {}, more than \
+             the step {}; both kept",
             value_text(param, e.sweep),
             event(located),
             value_text(param, located.value),
@@ -1316,11 +1316,17 @@ fn gate_method_line(r: &StudyReport, out: &mut String) {
              transient, reached in one extension from the record's end): a case converging \
              to a stable orbit takes that orbit's p/n (*converging*), a case the gate does \
              not settle is *not settled*, and only a stationary aperiodic record is classed \
-             by λ1 (the motion labels above).",
+             by λ1 (the motion labels above). Why two ways to the cap: a sweep point's record \
+             is short ({} periods), so doubling lets each point stop at the first transient \
+             where it settles, for one short record per doubling; a case's record is long ({} periods, sampled for its spectrum, its \
+             trajectory kept for the figures), so every intermediate stop would record it \
+             again, and one extension records it once, at the cap.",
             g.aperiodic_periods,
             g.cap,
             wheelrail::analysis::convergence::MIN_HALF_POINTS,
             crate::gather::GATE_CAP_FACTOR,
+            s.sweep_record,
+            s.case_record,
         ),
     );
 }

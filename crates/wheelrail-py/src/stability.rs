@@ -472,7 +472,7 @@ impl BifurcationHandle {
     }
 }
 
-pub(crate) fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>> {
+fn end_dict<'py>(py: Python<'py>, e: &BranchEnd) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     match e {
         BranchEnd::Bound { value } => {
@@ -598,8 +598,15 @@ pub(crate) fn branch_dict<'py, const N: usize>(
     Ok(d)
 }
 
-fn curve_dict<'py>(py: Python<'py>, c: &BifurcationCurve) -> PyResult<Bound<'py, PyDict>> {
-    let mut table = Vec::with_capacity(c.points.len() * 8);
+/// A two-parameter curve of an N-component system as a dictionary: its kind, the two
+/// parameters' names, the table `first, second, state…, impacts, argument`, the
+/// multipliers (`(points, N)` real and imaginary parts) and why it ended. For the model
+/// (N = 4) and for user systems alike.
+pub(crate) fn curve_dict<'py, const N: usize>(
+    py: Python<'py>,
+    c: &BifurcationCurve,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut table = Vec::with_capacity(c.points.len() * (N + 4));
     let (mut re, mut im) = (Vec::new(), Vec::new());
     for p in &c.points {
         table.extend([p.first, p.second]);
@@ -612,9 +619,9 @@ fn curve_dict<'py>(py: Python<'py>, c: &BifurcationCurve) -> PyResult<Bound<'py,
     d.set_item("kind", c.kind.name())?;
     d.set_item("first", c.first.as_str())?;
     d.set_item("second", c.second.as_str())?;
-    d.set_item("table", flat_array(py, table, 8))?;
-    d.set_item("multipliers_re", flat_array(py, re, 4))?;
-    d.set_item("multipliers_im", flat_array(py, im, 4))?;
+    d.set_item("table", flat_array(py, table, N + 4))?;
+    d.set_item("multipliers_re", flat_array(py, re, N))?;
+    d.set_item("multipliers_im", flat_array(py, im, N))?;
     d.set_item("end", end_dict(py, &c.end)?)?;
     Ok(d)
 }
@@ -740,7 +747,7 @@ pub fn continuation_raw<'py>(
     d.set_item("branches", branches)?;
     let curves = PyList::empty(py);
     for c in &done.curves {
-        curves.append(curve_dict(py, c)?)?;
+        curves.append(curve_dict::<4>(py, c)?)?;
     }
     d.set_item("curves", curves)?;
     d.set_item("warnings", done.warnings)?;
@@ -783,5 +790,5 @@ pub fn continue_bifurcation_raw<'py>(
     let curve = py.detach(|| {
         no_panic(|| continue_bifurcation(&sys, b, &spec, &opts, &map).map_err(stability_error))
     })?;
-    curve_dict(py, &curve)
+    curve_dict::<4>(py, &curve)
 }

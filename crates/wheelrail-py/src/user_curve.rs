@@ -4,14 +4,14 @@
 //! `wheelrail.continue_bifurcation` does for the model. The located point travels to Python
 //! as its JSON (the library's serde form), since its state size is a const generic.
 
-use crate::convert::{flat_array, no_panic};
-use crate::stability::{continuation_from, end_dict, stability_error, stability_from};
+use crate::convert::no_panic;
+use crate::stability::{continuation_from, curve_dict, stability_error, stability_from};
 use crate::user::{Bridge, NativeSystem};
 use crate::user_analysis::{UserParam, dim_error, dispatch};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use wheelrail::stability::{Bifurcation, BifurcationCurve, CurveSpec, continue_bifurcation};
+use wheelrail::stability::{Bifurcation, CurveSpec, continue_bifurcation};
 use wheelrail::system::PiecewiseSmooth;
 use wheelrail::tangent::TangentDim;
 
@@ -92,28 +92,4 @@ where
     base.raise()?;
     let curve = curve?.map_err(stability_error)?;
     curve_dict::<N>(py, &curve)
-}
-
-/// The curve's points as a table `first, second, state…, impacts, argument` and its
-/// multipliers (`(points, N)` real and imaginary parts).
-fn curve_dict<'py, const N: usize>(
-    py: Python<'py>,
-    c: &BifurcationCurve,
-) -> PyResult<Bound<'py, PyDict>> {
-    let mut table = Vec::with_capacity(c.points.len() * (N + 4));
-    let (mut re, mut im) = (Vec::new(), Vec::new());
-    for p in &c.points {
-        table.extend([p.first, p.second]);
-        table.extend(p.state.iter().copied());
-        table.extend([p.impacts as f64, p.argument.unwrap_or(f64::NAN)]);
-        re.extend(p.floquet.multipliers.iter().map(|m| m.re));
-        im.extend(p.floquet.multipliers.iter().map(|m| m.im));
-    }
-    let d = PyDict::new(py);
-    d.set_item("kind", c.kind.name())?;
-    d.set_item("table", flat_array(py, table, N + 4))?;
-    d.set_item("multipliers_re", flat_array(py, re, N))?;
-    d.set_item("multipliers_im", flat_array(py, im, N))?;
-    d.set_item("end", end_dict(py, &c.end)?)?;
-    Ok(d)
 }
